@@ -1,41 +1,18 @@
 /* param.h - the one parameter table: name, where it lives, type, unit,
- * default, valid range, help.  It drives `set`, `show`, validation,
- * completion and the man page's parameter list. */
+ * default, valid range, help (descriptor.h).  It drives `set`, `show`,
+ * validation, completion, the store and the man page's parameter list. */
 #ifndef DMF_PARAM_H
 #define DMF_PARAM_H
 
 #include <stddef.h>
+#include "dmf/descriptor.h"
 #include "dmf/model.h"
 
-typedef enum { DMF_SCOPE_VEHICLE, DMF_SCOPE_CASE, DMF_SCOPE_SETTINGS } dmf_scope;
-
-typedef enum {
-    DMF_P_REAL,   /* double in `unit` */
-    DMF_P_ANGLE,  /* stored in rad, entered and shown in deg (or with a rad suffix) */
-    DMF_P_RATE,   /* stored in rad/s, entered and shown in deg/s (or rad/s) */
-    DMF_P_AUTO,   /* double, or "auto" (stored as NaN): a computed value is used */
-    DMF_P_INT,    /* long */
-    DMF_P_CHOICE, /* int index into a list of names */
-    DMF_P_TEXT,   /* char[DMF_TEXT_MAX] */
-} dmf_ptype;
-
-typedef struct dmf_param {
-    const char *name;
-    dmf_scope scope;
-    size_t offset;            /* into dmf_vehicle, dmf_case or dmf_settings */
-    dmf_ptype type;
-    const char *unit;         /* as shown; "" for dimensionless */
-    double def;               /* default, in display units (deg for angles) */
-    double lo, hi;            /* valid range, display units */
-    int lo_open;              /* lo itself is not allowed */
-    const char *(*choice)(int i); /* DMF_P_CHOICE: name of choice i, NULL past the end;
-                                     DMF_P_TEXT: choice(0) is the default text */
-    const char *help;
-} dmf_param;
-
-extern const dmf_param dmf_params[];
-extern const int dmf_nparams;
-
+/* The table: the core's parameters, then every aero model's and every
+ * stepper's (in registry order), each at its offset in dmf_vehicle,
+ * dmf_case or dmf_settings.  Built on first use; never changes after. */
+int dmf_param_count(void);
+const dmf_param *dmf_param_at(int i); /* NULL outside 0 .. count - 1 */
 const dmf_param *dmf_param_find(const char *name);
 
 /* The object a parameter lives in. */

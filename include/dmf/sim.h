@@ -51,6 +51,7 @@ struct dmf_sim {
     void *aero;
     const dmf_stepper_type *stepper;
     dmf_stepper_state st;
+    dmf_inputs inputs;              /* controls and wind handed to the aero model (zero) */
     long step;                      /* steps taken */
     dmf_sample now;                 /* current state; loads valid if now_loads_ok */
     int now_loads_ok;

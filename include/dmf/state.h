@@ -25,20 +25,6 @@ static inline void dmf_state_set_quat(double *U, quat q)
     U[DMF_Q1] = q.q1; U[DMF_Q2] = q.q2; U[DMF_Q3] = q.q3; U[DMF_Q4] = q.q4;
 }
 
-/* What an aerodynamic model reports besides its loads (zero where it has
- * no such thing): wing coefficients, wake rows, wing heave (m) and pitch
- * (rad), trailing-edge circulation (m^2/s). */
-enum { DMF_AUX_CLW, DMF_AUX_CDW, DMF_AUX_CMW, DMF_AUX_WAKE, DMF_AUX_HEAVE, DMF_AUX_PITCH,
-       DMF_AUX_GTE, DMF_NAUX };
-
-/* Aerodynamic loads on the vehicle: force in inertial axes (N), moment
- * about the CG in body axes (N m).  Gravity is not included. */
-typedef struct {
-    vec3 force_I;
-    vec3 moment_B;
-    double aux[DMF_NAUX];
-} dmf_loads;
-
 /* Mass properties (body axes, XZ plane of symmetry) and gravity. */
 typedef struct {
     double m;                 /* kg */
@@ -46,7 +32,8 @@ typedef struct {
     double g;                 /* m/s^2, along -Z inertial */
 } dmf_body;
 
-/* dU/dt of eq. 2.33-2.44 and 2.13 for the given loads. */
-void dmf_body_rhs(const dmf_body *b, const double *U, const dmf_loads *L, double *dU);
+/* dU/dt of eq. 2.33-2.44 and 2.13 for the aerodynamic force (inertial
+ * axes, N) and moment about the CG (body axes, N m); gravity is added. */
+void dmf_body_rhs(const dmf_body *b, const double *U, vec3 force_I, vec3 moment_B, double *dU);
 
 #endif

@@ -5,6 +5,7 @@
 #ifndef DMF_STEPPER_H
 #define DMF_STEPPER_H
 
+#include "dmf/descriptor.h"
 #include "dmf/state.h"
 
 #define DMF_AB_MAX 4
@@ -18,6 +19,7 @@ typedef struct {
     int nhist;                           /* valid rows of hist */
     int trial_ok;                        /* f may be evaluated at trial states */
     double k[4][DMF_NSTATE], ytmp[DMF_NSTATE];
+    const void *cfg;                     /* the stepper's configuration (its parameters) */
 } dmf_stepper_state;
 
 typedef struct dmf_stepper_type {
@@ -33,12 +35,28 @@ typedef struct dmf_stepper_type {
                 double *y_out);
     int ab_steps;     /* Adams-Bashforth steps (0: not a multistep scheme) */
     int rk4_start;    /* start-up steps by RK4 when the model allows trials */
+    /* Its parameters: case scope, offsets into its configuration struct
+     * (dmf_stepper_state.cfg points to it during a run).  None so far. */
+    const dmf_param *params;
+    int nparams;
 } dmf_stepper_type;
 
-/* Registry, in the order `help stepper` lists them; NULL-terminated. */
-extern const dmf_stepper_type *const dmf_steppers[];
+/* The registry, in the order `help steppers` lists them: adding a stepper
+ * is a file defining `const dmf_stepper_type dmf_step_ID` and a row here. */
+#define DMF_STEPPERS(X) X(euler) X(ab2) X(ab3) X(ab4) X(rk4)
+
+enum dmf_stepper_id {
+#define DMF_STEPPER_ENUM(id) DMF_STEPPER_ID_##id,
+    DMF_STEPPERS(DMF_STEPPER_ENUM)
+#undef DMF_STEPPER_ENUM
+    DMF_NSTEPPERS
+};
+
+extern const dmf_stepper_type *const dmf_steppers[]; /* by enum dmf_stepper_id, NULL-terminated */
+extern const char *const dmf_stepper_names[];
 const dmf_stepper_type *dmf_stepper_find(const char *name);
 
+/* A fresh start: no history, no configuration (the caller sets cfg). */
 void dmf_stepper_reset(dmf_stepper_state *s, int trial_ok);
 
 /* Classical RK4 with k1 = f(t, y) already in s->k[0]. */

@@ -1,26 +1,28 @@
-/* aero.c - the registry of aerodynamic models. */
+/* aero.c - the registry of aerodynamic models, built from DMF_AERO_MODELS. */
 #include <string.h>
 #include "dmf/aero.h"
-#include "dmf/stepper.h"
 
-extern const dmf_aero_type dmf_aero_none, dmf_aero_linear, dmf_aero_uvlm;
+#define DMF_AERO_EXTERN(id, nout) extern const dmf_aero_type dmf_aero_##id;
+DMF_AERO_MODELS(DMF_AERO_EXTERN)
+#undef DMF_AERO_EXTERN
 
-const dmf_aero_type *const dmf_aero_models[] = {&dmf_aero_none, &dmf_aero_linear, &dmf_aero_uvlm,
-                                                NULL};
+const dmf_aero_type *const dmf_aero_models[] = {
+#define DMF_AERO_ROW(id, nout) [DMF_AERO_ID_##id] = &dmf_aero_##id,
+    DMF_AERO_MODELS(DMF_AERO_ROW)
+#undef DMF_AERO_ROW
+    NULL,
+};
+
+const char *const dmf_aero_names[] = {
+#define DMF_AERO_NAME(id, nout) [DMF_AERO_ID_##id] = #id,
+    DMF_AERO_MODELS(DMF_AERO_NAME)
+#undef DMF_AERO_NAME
+    NULL,
+};
 
 const dmf_aero_type *dmf_aero_find(const char *name)
 {
     for (int i = 0; dmf_aero_models[i]; i++)
         if (strcmp(dmf_aero_models[i]->name, name) == 0) return dmf_aero_models[i];
     return NULL;
-}
-
-const char *dmf_aero_name(int i)
-{
-    return i >= 0 && dmf_aero_models[i] ? dmf_aero_models[i]->name : NULL;
-}
-
-const char *dmf_stepper_name(int i)
-{
-    return i >= 0 && dmf_steppers[i] ? dmf_steppers[i]->name : NULL;
 }

@@ -11,17 +11,68 @@
  * acceleration.  Z = Z' + Zwdot wdot and m (wdot + p v - q u) = Z + m g_z
  * are solved for wdot algebraically, so there is no lag and no iteration. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
-#include "dmf/aero.h"
+#include "dmf/aero_linear.h"
 
-void dmf_linear_aero_init(dmf_linear_aero *a, const dmf_vehicle *v, double g)
+enum dmf_scale {
+    HALF_US, QUARTER_UCS, QUARTER_CS, HALF_UCS, QUARTER_UC2S, QUARTER_C2S,
+    QUARTER_UBS, HALF_UBS, QUARTER_UB2S
+};
+
+static const struct {
+    const char *dim, *nd, *unit;
+    enum dmf_scale scale;
+} deriv_table[DMF_NDERIV] = {
+#define DMF_D_ROW(dim, nd, scale, unit) {#dim, #nd, unit, scale},
+    DMF_DERIVATIVES(DMF_D_ROW)
+#undef DMF_D_ROW
+};
+
+const char *dmf_deriv_dim_name(int i) { return deriv_table[i].dim; }
+const char *dmf_deriv_nd_name(int i) { return deriv_table[i].nd; }
+const char *dmf_deriv_dim_unit(int i) { return deriv_table[i].unit; }
+
+static double scale_value(enum dmf_scale s, const dmf_airframe *a, double u)
 {
-    dmf_derivatives(v, g, a->D, NULL);
-    a->m = v->m;
-    a->u0 = v->u0;
-    a->X0 = v->m * g * sin(v->theta0);   /* eq. 2.21 */
-    a->Z0 = -v->m * g * cos(v->theta0);  /* eq. 2.23 */
-    a->half_rho_S_CD = 0.5 * v->rho * v->S * v->CDconst;
+    double r = a->rho, S = a->S, b = a->b, c = a->c;
+    switch (s) {
+    case HALF_US: return 0.5 * r * u * S;
+    case QUARTER_UCS: return 0.25 * r * u * c * S;
+    case QUARTER_CS: return 0.25 * r * c * S;
+    case HALF_UCS: return 0.5 * r * u * c * S;
+    case QUARTER_UC2S: return 0.25 * r * u * c * c * S;
+    case QUARTER_C2S: return 0.25 * r * c * c * S;
+    case QUARTER_UBS: return 0.25 * r * u * b * S;
+    case HALF_UBS: return 0.5 * r * u * b * S;
+    case QUARTER_UB2S: return 0.25 * r * u * b * b * S;
+    }
+    return 0;
+}
+
+void dmf_linear_derivatives(const dmf_airframe *a, const dmf_linear_config *L, double g,
+                            double out[DMF_NDERIV], double computed[DMF_NDERIV])
+{
+    /* C_W0 = m g / (rho u0^2 S / 2): the weight coefficient (Etkin). */
+    double CW0 = a->m * g / (0.5 * a->rho * L->u0 * L->u0 * a->S);
+    for (int i = 0; i < DMF_NDERIV; i++) {
+        double d = scale_value(deriv_table[i].scale, a, L->u0) * L->nd[i];
+        if (i == DMF_D_Xu) d += a->rho * L->u0 * a->S * CW0 * sin(L->theta0);
+        if (i == DMF_D_Zu) d -= a->rho * L->u0 * a->S * CW0 * cos(L->theta0);
+        if (computed) computed[i] = d;
+        out[i] = isnan(L->dim[i]) ? d : L->dim[i];
+    }
+}
+
+void dmf_linear_aero_init(dmf_linear_aero *a, const dmf_airframe *air,
+                          const dmf_linear_config *L, double g)
+{
+    dmf_linear_derivatives(air, L, g, a->D, NULL);
+    a->m = air->m;
+    a->u0 = L->u0;
+    a->X0 = air->m * g * sin(L->theta0);   /* eq. 2.21 */
+    a->Z0 = -air->m * g * cos(L->theta0);  /* eq. 2.23 */
+    a->half_rho_S_CD = 0.5 * air->rho * air->S * L->CDconst;
 }
 
 void dmf_linear_aero_fm(const dmf_linear_aero *a, vec3 v_fm, vec3 w_fm, vec3 g_fm,
@@ -46,27 +97,52 @@ void dmf_linear_aero_fm(const dmf_linear_aero *a, vec3 v_fm, vec3 w_fm, vec3 g_f
                     D[DMF_D_Nv] * v + D[DMF_D_Np] * p + D[DMF_D_Nr] * r);
 }
 
+#define BIG 1e12
+#define LIN(name, field, unit, def, lo, hi, lo_open, help) \
+    DMF_PARAM_REAL(name, DMF_SCOPE_VEHICLE, dmf_linear_config, field, unit, def, lo, hi, lo_open, help)
+
+static const dmf_param linear_params[] = {
+    LIN("u0", u0, "m/s", 10, 0, 1e4, 1, "option 1: reference airspeed (forward, along -X body)"),
+    DMF_PARAM_ANGLE("theta0", DMF_SCOPE_VEHICLE, dmf_linear_config, theta0, 0, -89, 89,
+                    "option 1: reference pitch of the stability axes"),
+    LIN("CDconst", CDconst, "", 0, 0, 10, 0,
+        "option 1: extra constant drag coefficient opposite the airspeed (seed section 4.4)"),
+#define LIN_ND(d_, n_, s_, u_) \
+    LIN(#n_, nd[DMF_D_##d_], "", 0, -BIG, BIG, 0, "option 1: non-dimensional derivative (FM axes)"),
+    DMF_DERIVATIVES(LIN_ND)
+#undef LIN_ND
+#define LIN_DIM(d_, n_, s_, u_)                                                           \
+    {#d_, DMF_SCOPE_VEHICLE, offsetof(dmf_linear_config, dim[DMF_D_##d_]), DMF_P_AUTO, u_,    \
+     NAN, -BIG, BIG, 0, NULL, NULL, "option 1: dimensional derivative; auto = computed from " #n_},
+    DMF_DERIVATIVES(LIN_DIM)
+#undef LIN_DIM
+};
+DMF_MODEL_CFG_FITS(dmf_linear_config);
+
 typedef struct {
     dmf_linear_aero lin;
     double g;
 } linear_model;
 
-static void *linear_create(const dmf_vehicle *v, const dmf_case *c, char *err, size_t n)
+static void *linear_create(const dmf_aero_setup *su, char *err, size_t n)
 {
-    (void)err; (void)n;
     linear_model *m = malloc(sizeof *m);
-    if (!m) return NULL;
-    dmf_linear_aero_init(&m->lin, v, c->g);
-    m->g = c->g;
+    if (!m) {
+        snprintf(err, n, "aero linear: out of memory");
+        return NULL;
+    }
+    dmf_linear_aero_init(&m->lin, &su->air, su->vehicle_cfg, su->g);
+    m->g = su->g;
     return m;
 }
 
-static int linear_loads(void *self, double t, const double *U, dmf_loads *out)
+/* The wind at the CG shifts the airspeed the derivatives see. */
+static int linear_loads(void *self, double t, const double *U, const dmf_inputs *in, dmf_loads *out)
 {
-    (void)t;
     const linear_model *m = self;
     mat3 R = dmf_quat_to_dcm(dmf_state_quat(U));
-    vec3 v_B = m3_mul_v(&R, dmf_state_vel(U));
+    vec3 v_air = v3_sub(dmf_state_vel(U), dmf_wind_at(in, t, dmf_state_pos(U)));
+    vec3 v_B = m3_mul_v(&R, v_air);
     vec3 g_B = m3_mul_v(&R, v3(0, 0, -m->g));
     vec3 F_fm, M_fm;
     dmf_linear_aero_fm(&m->lin, dmf_body_to_fm(v_B), dmf_body_to_fm(dmf_state_omega(U)),
@@ -76,15 +152,19 @@ static int linear_loads(void *self, double t, const double *U, dmf_loads *out)
     return 0;
 }
 
-static int linear_advance(void *self, double t, const double *U)
+static int linear_advance(void *self, double t, const double *U, const dmf_inputs *in)
 {
-    (void)self; (void)t; (void)U;
+    (void)self; (void)t; (void)U; (void)in;
     return 0;
 }
 
 static void linear_destroy(void *self) { free(self); }
 
 const dmf_aero_type dmf_aero_linear = {
-    "linear", "option 1: linear stability derivatives about (u0, theta0)", 1, 1,
-    linear_create, linear_loads, linear_advance, linear_destroy, NULL, NULL,
+    .name = "linear",
+    .help = "option 1: linear stability derivatives about (u0, theta0)",
+    .trial_ok = 1, .memoryless = 1,
+    .params = linear_params, .nparams = DMF_COUNT(linear_params),
+    .create = linear_create, .loads = linear_loads, .advance = linear_advance,
+    .destroy = linear_destroy,
 };

@@ -16,6 +16,104 @@
 #include <string.h>
 #include "dmf/aero.h"
 #include "dmf/uvlm.h"
+#include "dmf/wing.h"
+
+typedef enum { DRAG_CONSTANT, DRAG_COMPUTED } drag_kind;
+static const char *const drag_model_names[] = {[DRAG_CONSTANT] = "constant",
+                                               [DRAG_COMPUTED] = "computed", NULL};
+typedef enum { COUPLING_EXPLICIT, COUPLING_PARTITIONED } coupling_scheme;
+static const char *const coupling_names[] = {[COUPLING_EXPLICIT] = "explicit",
+                                             [COUPLING_PARTITIONED] = "partitioned", NULL};
+static const char *const wake_names[] = {[DMF_UVLM_WAKE_PRESCRIBED] = "prescribed",
+                                         [DMF_UVLM_WAKE_FREE] = "free", NULL};
+static const char *const start_names[] = {[DMF_UVLM_START_PREROLLED] = "prerolled",
+                                          [DMF_UVLM_START_IMPULSIVE] = "impulsive", NULL};
+static const char *const suction_names[] = {[DMF_UVLM_SUCTION_KP] = "kp",
+                                            [DMF_UVLM_SUCTION_FULL] = "full",
+                                            [DMF_UVLM_SUCTION_NONE] = "none", NULL};
+
+/* The model's part of a vehicle: the wing, the tail, the drag model. */
+typedef struct {
+    dmf_wing_geometry wing;
+    double tail_S;             /* tail area, m^2 */
+    double tail_dist;          /* tail quarter chord aft of the CG, m (table 2.1 dt) */
+    double tail_incidence;     /* rad (alpha_tI) */
+    double tail_CLa;           /* tail lift slope, 1/rad */
+    int drag;                  /* drag_kind */
+    double CD0, CDi;           /* parasite and imposed induced drag coefficients */
+} uvlm_vehicle_config;
+DMF_MODEL_CFG_FITS(uvlm_vehicle_config);
+
+/* Its part of a case: the wing's motion and the solver. */
+typedef struct {
+    dmf_wing_kinematics flap;
+    int wake;                  /* dmf_uvlm_wake_model */
+    int start;                 /* dmf_uvlm_start */
+    double nc;                 /* wake length in chords (eq. 2.31) */
+    long rows;                 /* wake rows kept; 0: from nc */
+    int suction;               /* dmf_uvlm_suction */
+    int farwake;               /* 1: the dropped wake continues to infinity */
+    double massratio;          /* largest wing added mass / vehicle mass allowed (explicit) */
+    int coupling;              /* coupling_scheme */
+} uvlm_case_config;
+DMF_MODEL_CFG_FITS(uvlm_case_config);
+
+#define VREAL(name, field, unit, def, lo, hi, lo_open, help) \
+    DMF_PARAM_REAL(name, DMF_SCOPE_VEHICLE, uvlm_vehicle_config, field, unit, def, lo, hi, lo_open, help)
+#define CREAL(name, field, unit, def, lo, hi, lo_open, help) \
+    DMF_PARAM_REAL(name, DMF_SCOPE_CASE, uvlm_case_config, field, unit, def, lo, hi, lo_open, help)
+#define CCHOICE(name, field, names, def, help) \
+    DMF_PARAM_CHOICE(name, DMF_SCOPE_CASE, uvlm_case_config, field, names, def, help)
+
+/* Seed table 2.1 and section 4.2. */
+static const dmf_param uvlm_params[] = {
+    DMF_WING_GEOMETRY_PARAMS("wing.", uvlm_vehicle_config, wing),
+    VREAL("tail.S", tail_S, "m^2", 0.07, 0, 1e6, 0, "option 2: tail area (0: no tail)"),
+    VREAL("tail.dist", tail_dist, "m", 1.033, -1000, 1000, 0,
+          "option 2: tail quarter chord aft of the CG (table 2.1 dt)"),
+    DMF_PARAM_ANGLE("tail.incidence", DMF_SCOPE_VEHICLE, uvlm_vehicle_config, tail_incidence, -1,
+                    -30, 30, "option 2: tail installation angle alpha_tI"),
+    VREAL("tail.CLa", tail_CLa, "1/rad", 4.8869, 0, 20, 0,
+          "option 2: tail lift slope (default: lifting line 2 pi AR / (AR + 2) for AR 7)"),
+    DMF_PARAM_CHOICE("drag.model", DMF_SCOPE_VEHICLE, uvlm_vehicle_config, drag, drag_model_names,
+                     "constant",
+                     "option 2: constant (CD0 + CDi imposed) or computed (CD0 + the wing's induced drag)"),
+    VREAL("drag.CD0", CD0, "", 0.01, 0, 10, 0, "option 2: parasite drag coefficient"),
+    VREAL("drag.CDi", CDi, "", 0.0035, 0, 10, 0,
+          "option 2: imposed induced drag coefficient (drag.model constant)"),
+    DMF_WING_KINEMATICS_PARAMS("flap.", uvlm_case_config, flap),
+    CCHOICE("uvlm.wake", wake, wake_names, "prescribed",
+            "option 2: prescribed (wake stays where shed: the seed) or free (roll-up)"),
+    CCHOICE("uvlm.start", start, start_names, "prerolled",
+            "option 2: prerolled (a wake of steady flight at t = 0: the seed) or impulsive"),
+    CREAL("uvlm.nc", nc, "", 4, 0, 1000, 1,
+          "option 2: wake length in chords, rows = round(nc c / (U dt)) (eq. 2.31)"),
+    DMF_PARAM_INT("uvlm.rows", DMF_SCOPE_CASE, uvlm_case_config, rows, "", 0, 0, 100000,
+                  "option 2: wake rows kept; 0: from uvlm.nc"),
+    CCHOICE("uvlm.suction", suction, suction_names, "kp",
+            "option 2: in-plane force: kp (Katz-Plotkin induced drag, the seed), full (leading-edge "
+            "suction: a heaving plate makes thrust), none"),
+    CCHOICE("uvlm.farwake", farwake, dmf_onoff_names, "on",
+            "option 2: the wake beyond the kept rows continues to infinity (off: truncated, as the seed)"),
+    CREAL("uvlm.massratio", massratio, "", 0.2, 0, 100, 1,
+          "option 2: largest added mass of the wing (rho pi c^2 b / 4) over the vehicle's mass "
+          "that aero uvlm accepts; its explicit coupling diverges above about 0.28"),
+    CCHOICE("uvlm.coupling", coupling, coupling_names, "explicit",
+            "option 2: explicit (loads handed over once per step, the seed) or partitioned (the "
+            "wing's heave added mass moved to the body's side: stable for light vehicles)"),
+};
+
+enum { OUT_CLW, OUT_CDW, OUT_CMW, OUT_WAKE, OUT_HEAVE, OUT_PITCH, OUT_GTE };
+static const dmf_var uvlm_outputs[] = {
+    [OUT_CLW] = {"CLw", "", "wing", "wing lift coefficient (vortex-lattice model)", 0},
+    [OUT_CDW] = {"CDw", "", "wing", "wing induced-drag coefficient (vortex-lattice model)", 0},
+    [OUT_CMW] = {"CMw", "", "wing", "wing pitching-moment coefficient about its quarter chord", 0},
+    [OUT_WAKE] = {"wake", "", "-", "wake rows behind the wing", 0},
+    [OUT_HEAVE] = {"heave", "m", "wing", "wing heave h(t) relative to the body", 0},
+    [OUT_PITCH] = {"wpitch", "deg", "wing", "wing pitch Theta(t) relative to the body", 1},
+    [OUT_GTE] = {"GammaTE", "m^2/s", "wing", "trailing-edge circulation at mid-span", 0},
+};
+DMF_AERO_OUTPUTS_MATCH(uvlm, uvlm_outputs);
 
 typedef struct {
     dmf_uvlm *wing;
@@ -44,67 +142,67 @@ static dmf_uvlm_motion wing_motion(const uvlm_model *m, const double *U, vec3 *v
     return mo;
 }
 
-static void *uvlm_create(const dmf_vehicle *v, const dmf_case *c, char *err, size_t n)
+static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
 {
+    const uvlm_vehicle_config *vc = su->vehicle_cfg;
+    const uvlm_case_config *cc = su->case_cfg;
+    const dmf_airframe *v = &su->air;
     uvlm_model *m = calloc(1, sizeof *m);
     if (!m) {
-        snprintf(err, n, "out of memory");
+        snprintf(err, n, "aero uvlm: out of memory");
         return NULL;
     }
     dmf_uvlm_config cfg;
     dmf_uvlm_defaults(&cfg);
     cfg.b = v->b;
     cfg.c = v->c;
-    cfg.nx = (int)v->wing_nx;
-    cfg.ny = (int)v->wing_ny;
+    cfg.nx = (int)vc->wing.nx;
+    cfg.ny = (int)vc->wing.ny;
     cfg.rho = v->rho;
-    cfg.dt = c->dt;
+    cfg.dt = su->dt;
     cfg.t0 = 0;
-    cfg.wake_rows = (int)c->uvlm_rows;
-    cfg.nc = c->uvlm_nc;
-    cfg.far_wake = c->uvlm_farwake;
-    cfg.wake = c->uvlm_wake ? DMF_UVLM_WAKE_FREE : DMF_UVLM_WAKE_PRESCRIBED;
-    cfg.start = c->uvlm_start ? DMF_UVLM_START_IMPULSIVE : DMF_UVLM_START_PREROLLED;
-    cfg.suction = c->uvlm_suction == 1 ? DMF_UVLM_SUCTION_FULL
-                  : c->uvlm_suction == 2 ? DMF_UVLM_SUCTION_NONE : DMF_UVLM_SUCTION_KP;
-    cfg.kin.h0 = c->flap_h0;
-    cfg.kin.f = c->flap_f;
-    cfg.kin.theta_m = c->flap_thetaM + v->wing_incidence;
-    cfg.kin.theta0 = c->flap_theta0;
-    cfg.kin.phi = c->flap_phase;
-    cfg.kin.pivot = c->flap_pivot;
+    cfg.wake_rows = (int)cc->rows;
+    cfg.nc = cc->nc;
+    cfg.far_wake = cc->farwake;
+    cfg.wake = (dmf_uvlm_wake_model)cc->wake;
+    cfg.start = (dmf_uvlm_start)cc->start;
+    cfg.suction = (dmf_uvlm_suction)cc->suction;
+    cfg.kin.h0 = cc->flap.h0;
+    cfg.kin.f = cc->flap.f;
+    cfg.kin.theta_m = cc->flap.thetaM + vc->wing.incidence;
+    cfg.kin.theta0 = cc->flap.theta0;
+    cfg.kin.phi = cc->flap.phase;
+    cfg.kin.pivot = cc->flap.pivot;
     /* The dGamma/dt loads carry the wing's added mass, about that of a flat
      * plate in heave, rho pi c^2 b / 4.  Handed over explicitly once per
      * step, they make the coupled motion diverge within tens of steps, at
      * any dt, once that mass is about 0.28 of the vehicle's (measured with
      * ab2; see dymoflaps(1)).  Refuse before it happens. */
     double added = v->rho * M_PI * v->c * v->c * v->b / 4;
-    m->partitioned = c->uvlm_coupling == 1;
+    m->partitioned = cc->coupling == COUPLING_PARTITIONED;
     m->mass = v->m;
     m->added = added;
-    m->g = c->g;
-    if (!c->captive && !m->partitioned && added > c->uvlm_massratio * v->m) {
+    m->g = su->g;
+    if (!su->captive && !m->partitioned && added > cc->massratio * v->m) {
         snprintf(err, n, "aero uvlm: the wing's added mass rho pi c^2 b / 4 = %.3g kg is %.2f of the "
                  "vehicle's %.3g kg, above uvlm.massratio = %g: the explicit coupling would "
                  "diverge (set uvlm.coupling partitioned, or a heavier vehicle)", added,
-                 added / v->m, v->m, c->uvlm_massratio);
+                 added / v->m, v->m, cc->massratio);
         free(m);
         return NULL;
     }
-    m->r_wing = v3(v->wing_dist, 0, 0);
-    m->r_tail = v3(v->tail_dist, 0, 0);
+    m->r_wing = v3(vc->wing.dist, 0, 0);
+    m->r_tail = v3(vc->tail_dist, 0, 0);
     m->rho = v->rho;
     m->S = v->S;
-    m->tail_S = v->tail_S;
-    m->tail_CLa = v->tail_CLa;
-    m->tail_incidence = v->tail_incidence;
-    m->drag_model = v->drag_model;
-    m->CD0 = v->CD0;
-    m->CDi = v->CDi;
-    double U0[DMF_NSTATE];
-    dmf_case_initial_state(c, U0);
+    m->tail_S = vc->tail_S;
+    m->tail_CLa = vc->tail_CLa;
+    m->tail_incidence = vc->tail_incidence;
+    m->drag_model = vc->drag;
+    m->CD0 = vc->CD0;
+    m->CDi = vc->CDi;
     vec3 vB, wB;
-    dmf_uvlm_motion m0 = wing_motion(m, U0, &vB, &wB);
+    dmf_uvlm_motion m0 = wing_motion(m, su->U0, &vB, &wB);
     char why[256];
     if (!(m->wing = dmf_uvlm_create(&cfg, &m0, why, sizeof why))) {
         snprintf(err, n, "aero uvlm: %s", why);
@@ -145,8 +243,9 @@ static double uvlm_partition(const uvlm_model *m, double t, double wn, double Fz
     return m->mass * (Fz + m->added * (wdot_lag - gz + cz)) / (m->mass + m->added);
 }
 
-static int uvlm_loads(void *self, double t, const double *U, dmf_loads *out)
+static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *in, dmf_loads *out)
 {
+    (void)in; /* the wind at the collocation points comes with the gust work */
     uvlm_model *m = self;
     vec3 v_B, w_B;
     dmf_uvlm_motion mo = wing_motion(m, U, &v_B, &w_B);
@@ -161,7 +260,7 @@ static int uvlm_loads(void *self, double t, const double *U, dmf_loads *out)
     double speed = v3_norm(v_B);
     vec3 e_D = speed > 0 ? v3_scale(v_B, -1 / speed) : v3(0, 0, 0);
     double qS = 0.5 * m->rho * speed * speed * m->S;
-    if (m->drag_model == 0) { /* constant: the imposed drag replaces the wing's */
+    if (m->drag_model == DRAG_CONSTANT) { /* the imposed drag replaces the wing's */
         vec3 vw = v3(mo.v[0], mo.v[1], mo.v[2]);
         double sw = v3_norm(vw);
         vec3 e_Dw = sw > 0 ? v3_scale(vw, -1 / sw) : v3(0, 0, 0);
@@ -188,18 +287,19 @@ static int uvlm_loads(void *self, double t, const double *U, dmf_loads *out)
     }
     out->force_I = m3_tmul_v(&R, F);
     out->moment_B = M;
-    out->aux[DMF_AUX_CLW] = f.CL;
-    out->aux[DMF_AUX_CDW] = f.CD;
-    out->aux[DMF_AUX_CMW] = f.CM;
-    out->aux[DMF_AUX_WAKE] = f.wake_rows;
-    out->aux[DMF_AUX_HEAVE] = f.h;
-    out->aux[DMF_AUX_PITCH] = f.theta;
-    out->aux[DMF_AUX_GTE] = f.gamma_te;
+    out->out[OUT_CLW] = f.CL;
+    out->out[OUT_CDW] = f.CD;
+    out->out[OUT_CMW] = f.CM;
+    out->out[OUT_WAKE] = f.wake_rows;
+    out->out[OUT_HEAVE] = f.h;
+    out->out[OUT_PITCH] = f.theta;
+    out->out[OUT_GTE] = f.gamma_te;
     return 0;
 }
 
-static int uvlm_advance(void *self, double t, const double *U)
+static int uvlm_advance(void *self, double t, const double *U, const dmf_inputs *in)
 {
+    (void)in;
     uvlm_model *m = self;
     vec3 v_B, w_B;
     dmf_uvlm_motion mo = wing_motion(m, U, &v_B, &w_B);
@@ -237,6 +337,11 @@ static int uvlm_warning(void *self, char *msg, size_t n)
 }
 
 const dmf_aero_type dmf_aero_uvlm = {
-    "uvlm", "option 2: unsteady vortex-lattice wing (heave, pitch) with a linear tail and drag",
-    1, 0, uvlm_create, uvlm_loads, uvlm_advance, uvlm_destroy, uvlm_error, uvlm_warning,
+    .name = "uvlm",
+    .help = "option 2: unsteady vortex-lattice wing (heave, pitch) with a linear tail and drag",
+    .trial_ok = 1, .memoryless = 0,
+    .params = uvlm_params, .nparams = DMF_COUNT(uvlm_params),
+    .outputs = uvlm_outputs, .noutputs = DMF_COUNT(uvlm_outputs),
+    .create = uvlm_create, .loads = uvlm_loads, .advance = uvlm_advance,
+    .destroy = uvlm_destroy, .error = uvlm_error, .warning = uvlm_warning,
 };

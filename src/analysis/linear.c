@@ -35,7 +35,8 @@ int dmf_linear_matrix(const dmf_vehicle *v, double g, dmf_linsys sys, dmf_linmod
 {
     double D[DMF_NDERIV];
     dmf_derivatives(v, g, D, NULL);
-    double m = v->m, u0 = v->u0, st = sin(v->theta0), ct = cos(v->theta0);
+    const dmf_linear_config *L = dmf_vehicle_linear(v);
+    double m = v->m, u0 = L->u0, st = sin(L->theta0), ct = cos(L->theta0);
     memset(out, 0, sizeof *out);
     out->sys = sys;
     out->n = DMF_LIN_N;
@@ -76,9 +77,10 @@ int dmf_linear_matrix(const dmf_vehicle *v, double g, dmf_linsys sys, dmf_linmod
 void dmf_reference_state(const dmf_vehicle *v, double U[DMF_NSTATE])
 {
     memset(U, 0, sizeof(double) * DMF_NSTATE);
-    quat q = dmf_quat_from_euler(0, v->theta0, 0);
+    const dmf_linear_config *L = dmf_vehicle_linear(v);
+    quat q = dmf_quat_from_euler(0, L->theta0, 0);
     mat3 R = dmf_quat_to_dcm(q);
-    vec3 vI = m3_tmul_v(&R, dmf_fm_to_body(v3(v->u0, 0, 0)));
+    vec3 vI = m3_tmul_v(&R, dmf_fm_to_body(v3(L->u0, 0, 0)));
     U[DMF_U] = vI.x; U[DMF_V] = vI.y; U[DMF_W] = vI.z;
     dmf_state_set_quat(U, q);
 }
@@ -92,7 +94,8 @@ void dmf_perturbation(const dmf_vehicle *v, const double *U, dmf_linsys sys, dou
     double phi, theta, psi;
     dmf_quat_to_euler(Q, &phi, &theta, &psi);
     if (sys == DMF_LONG) {
-        x[0] = v_fm.x - v->u0; x[1] = v_fm.z; x[2] = w_fm.y; x[3] = theta - v->theta0;
+        const dmf_linear_config *L = dmf_vehicle_linear(v);
+        x[0] = v_fm.x - L->u0; x[1] = v_fm.z; x[2] = w_fm.y; x[3] = theta - L->theta0;
     } else {
         x[0] = v_fm.y; x[1] = w_fm.x; x[2] = w_fm.z; x[3] = -phi; /* phi_FM = -phi_B */
     }
@@ -117,8 +120,9 @@ static int full_rhs(const full_model *fm, const double *z, double *zdot)
     U[DMF_P] = w.x; U[DMF_Q] = w.y; U[DMF_R] = w.z;
     dmf_state_set_quat(U, Q);
     dmf_loads L;
-    if (fm->aero_type->loads(fm->aero, 0, U, &L) != 0) return -1;
-    dmf_body_rhs(&fm->body, U, &L, dU);
+    memset(&L, 0, sizeof L);
+    if (fm->aero_type->loads(fm->aero, 0, U, NULL, &L) != 0) return -1;
+    dmf_body_rhs(&fm->body, U, L.force_I, L.moment_B, dU);
     /* d(vB)/dt = R a_I - w x vB */
     vec3 aB = v3_sub(m3_mul_v(&R, v3(dU[DMF_U], dU[DMF_V], dU[DMF_W])), v3_cross(w, vB));
     double sf = sin(z[9]), cf = cos(z[9]), tt = tan(z[10]), ct = cos(z[10]);
@@ -142,15 +146,18 @@ int dmf_full_jacobian(const dmf_vehicle *v, const dmf_case *c, dmf_linmodel *out
         return -1;
     }
     full_model fm = {dmf_aero_models[c->aero], NULL, {v->m, v->Ix, v->Iy, v->Iz, v->Ixz, c->g}};
-    fm.aero = fm.aero_type->create(v, c, err, errlen);
+    dmf_aero_setup setup = dmf_aero_setup_of(v, c);
+    snprintf(err, errlen, "aero model %s could not be built", fm.aero_type->name);
+    fm.aero = fm.aero_type->create(&setup, err, errlen);
     if (!fm.aero) return -1;
+    const dmf_linear_config *L = dmf_vehicle_linear(v);
     double z0[DMF_FULL_N] = {0};
-    z0[3] = -v->u0; /* reference: body velocity (-u0, 0, 0), pitched by theta0 */
-    z0[10] = v->theta0;
+    z0[3] = -L->u0; /* reference: body velocity (-u0, 0, 0), pitched by theta0 */
+    z0[10] = L->theta0;
     memset(out, 0, sizeof *out);
     out->sys = DMF_FULL;
     out->n = DMF_FULL_N;
-    out->u0 = v->u0;
+    out->u0 = L->u0;
     int rc = 0;
     for (int j = 0; j < DMF_FULL_N && rc == 0; j++) {
         double zp[DMF_FULL_N], zm[DMF_FULL_N], fp[DMF_FULL_N], fmn[DMF_FULL_N];

@@ -134,7 +134,8 @@ int dmf_excite(const dmf_vehicle *v, const dmf_mode *mode, dmf_linsys sys, doubl
     }
     /* Normalized components that measure the amplitude: speeds over u0 and
      * angles; rates follow from them through lambda. */
-    double w[DMF_LIN_N] = {1 / v->u0, sys == DMF_LONG ? 1 / v->u0 : 0, 0, 1};
+    const dmf_linear_config *L = dmf_vehicle_linear(v);
+    double w[DMF_LIN_N] = {1 / L->u0, sys == DMF_LONG ? 1 / L->u0 : 0, 0, 1};
     int best = 0;
     for (int i = 0; i < DMF_LIN_N; i++)
         if (cabs(mode->vec[i]) * w[i] > cabs(mode->vec[best]) * w[best]) best = i;
@@ -147,8 +148,8 @@ int dmf_excite(const dmf_vehicle *v, const dmf_mode *mode, dmf_linsys sys, doubl
     double x[DMF_LIN_N];
     for (int i = 0; i < DMF_LIN_N; i++) x[i] = creal(mode->vec[i] * phase) * amplitude / big;
 
-    vec3 v_fm = v3(v->u0, 0, 0), w_fm = v3(0, 0, 0);
-    double phi_fm = 0, theta = v->theta0;
+    vec3 v_fm = v3(L->u0, 0, 0), w_fm = v3(0, 0, 0);
+    double phi_fm = 0, theta = L->theta0;
     if (sys == DMF_LONG) {
         v_fm.x += x[0]; v_fm.z = x[1]; w_fm.y = x[2]; theta += x[3];
     } else {
@@ -203,7 +204,7 @@ int dmf_compare_linear(const dmf_sim *sim, double g, dmf_linsys sys, double *max
                 xl[i] = creal(acc);
                 if (!pass) { lin_max[i] = fmax(lin_max[i], fabs(xl[i])); continue; }
                 int speed = i == 0 || (sys == DMF_LONG && i == 1);
-                double norm = speed ? sim->vehicle.u0 : lin_max[i];
+                double norm = speed ? dmf_vehicle_linear(&sim->vehicle)->u0 : lin_max[i];
                 double e = norm > 0 ? (xn[i] - xl[i]) / norm : 0;
                 if (series) {
                     double *row = series + s * (1 + 2 * n);

@@ -70,8 +70,8 @@ static void show_scope(dmf_session *S, dmf_scope scope, void *obj)
     dmf_param_target t = cur_target(S);
     if (scope == DMF_SCOPE_VEHICLE) t.vehicle = obj;
     if (scope == DMF_SCOPE_CASE) t.cas = obj;
-    for (int i = 0; i < dmf_nparams; i++) {
-        const dmf_param *p = &dmf_params[i];
+    for (int i = 0; i < dmf_param_count(); i++) {
+        const dmf_param *p = dmf_param_at(i);
         if (p->scope != scope) continue;
         char value[128];
         dmf_param_format(p, t, value, sizeof value);

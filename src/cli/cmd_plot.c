@@ -273,7 +273,7 @@ static long block_from_trace(FILE *f, const char *name, const plot_spec *p, cons
     size_t n = sim->trace.n, stride = 1;
     if (max_points > 0 && n > (size_t)max_points) stride = (n + (size_t)max_points - 1) / (size_t)max_points;
     fprintf(f, "$%s << EOD\n", name);
-    double var[64];
+    double var[DMF_NVARS];
     long rows = 0;
     for (size_t k = 0; k < n; k += stride) {
         dmf_vars_eval(&sim->trace.s[k], &sim->vehicle, var);
@@ -306,8 +306,8 @@ static long block_from_store(dmf_session *S, FILE *f, const char *name, const pl
     dmf_store *st = session_store(S);
     if (!st) return -1;
     char sql[1024], idtext[32];
-    size_t len = (size_t)snprintf(sql, sizeof sql, "SELECT %s", dmf_vars[p->x].name);
-    for (int j = 0; j < p->ncols; j++) len += (size_t)snprintf(sql + len, sizeof sql - len, ", %s", dmf_vars[p->cols[j]].name);
+    size_t len = (size_t)snprintf(sql, sizeof sql, "SELECT %s", dmf_var_at(p->x)->name);
+    for (int j = 0; j < p->ncols; j++) len += (size_t)snprintf(sql + len, sizeof sql - len, ", %s", dmf_var_at(p->cols[j])->name);
     /* Every k-th row, so that at most PLOT_MAX_POINTS come back. */
     snprintf(sql + len, sizeof sql - len, " FROM (SELECT *, row_number() OVER (ORDER BY step) AS k_ "
              "FROM samples WHERE run = ?1) WHERE (k_ - 1) %% (1 + (SELECT count(*) FROM samples "
@@ -381,7 +381,7 @@ static int block_over_runs(dmf_session *S, FILE *f, const plot_spec *p)
                                   "WHERE run = ?1 AND name = ?2)");
     for (int j = 0; j < p->ncols; j++)
         len += (size_t)snprintf(sql + len, sizeof sql - len, ", (SELECT value FROM metrics WHERE run = ?1 "
-                                "AND name = 'final_%s')", dmf_vars[p->cols[j]].name);
+                                "AND name = 'final_%s')", dmf_var_at(p->cols[j])->name);
     run_row rows[PLOT_MAX_RUNS];
     for (int r = 0; r < p->nruns; r++) {
         char id[32];
@@ -408,9 +408,9 @@ static void axis_label(FILE *f, const char *axis, const int *vars, int n)
 {
     char text[1024] = "";
     int same_unit = 1;
-    for (int j = 1; j < n; j++) same_unit &= !strcmp(dmf_vars[vars[j]].unit, dmf_vars[vars[0]].unit);
+    for (int j = 1; j < n; j++) same_unit &= !strcmp(dmf_var_at(vars[j])->unit, dmf_var_at(vars[0])->unit);
     for (int j = 0; j < n; j++) {
-        const dmf_var *v = &dmf_vars[vars[j]];
+        const dmf_var *v = dmf_var_at(vars[j]);
         size_t len = strlen(text);
         if (same_unit)
             snprintf(text + len, sizeof text - len, "%s%s", j ? ", " : "", v->name);
@@ -419,7 +419,7 @@ static void axis_label(FILE *f, const char *axis, const int *vars, int n)
     }
     if (same_unit) {
         size_t len = strlen(text);
-        snprintf(text + len, sizeof text - len, " [%s]", dmf_vars[vars[0]].unit[0] ? dmf_vars[vars[0]].unit : "-");
+        snprintf(text + len, sizeof text - len, " [%s]", dmf_var_at(vars[0])->unit[0] ? dmf_var_at(vars[0])->unit : "-");
     }
     fprintf(f, "set %slabel ", axis);
     sq(f, text);

@@ -48,7 +48,7 @@ static void print_watch_header(dmf_session *S)
 {
     printf("#");
     for (int i = 0; i < S->nwatch; i++) {
-        const dmf_var *v = &dmf_vars[S->watch[i]];
+        const dmf_var *v = dmf_var_at(S->watch[i]);
         printf("%s%s%s%s%s", i ? "\t" : " ", v->name, v->unit[0] ? "[" : "", v->unit,
                v->unit[0] ? "]" : "");
     }
@@ -59,7 +59,7 @@ static int watch_sink(void *ctx, dmf_sim *sim)
 {
     dmf_session *S = ctx;
     if (dmf_sim_current_loads(sim) != 0) return 1;
-    double var[64];
+    double var[DMF_NVARS];
     dmf_vars_eval(&sim->now, &sim->vehicle, var);
     if (S->watch_header_due) {
         print_watch_header(S);
@@ -208,7 +208,7 @@ int cmd_print(dmf_session *S, int argc, char **argv)
     dmf_sim *sim = ensure_sim(S);
     if (!sim) return CMD_ERROR;
     if (dmf_sim_current_loads(sim) != 0) return cli_error(S, "%s", sim->err);
-    double var[64];
+    double var[DMF_NVARS];
     dmf_vars_eval(&sim->now, &sim->vehicle, var);
     for (int i = 0; i < n; i++) printf("%s%.17g", i ? "\t" : "", var[idx[i]]);
     printf("\n");

@@ -22,8 +22,8 @@ static const char *scope_name(dmf_scope s)
 
 static void help_parameters(void)
 {
-    for (int i = 0; i < dmf_nparams; i++) {
-        const dmf_param *p = &dmf_params[i];
+    for (int i = 0; i < dmf_param_count(); i++) {
+        const dmf_param *p = dmf_param_at(i);
         char range[256];
         dmf_param_describe_range(p, range, sizeof range);
         printf("  %-12s %-7s %s; %s\n", p->name, scope_name(p->scope), p->help, range);
@@ -43,9 +43,9 @@ int cmd_help(dmf_session *S, int argc, char **argv)
     if (strcmp(topic, "parameters") == 0) {
         help_parameters();
     } else if (strcmp(topic, "variables") == 0) {
-        for (int i = 0; i < dmf_nvars; i++)
-            printf("  %-6s %-6s %-9s %s\n", dmf_vars[i].name, dmf_vars[i].unit[0] ? dmf_vars[i].unit : "-",
-                   dmf_vars[i].frame, dmf_vars[i].help);
+        for (int i = 0; i < DMF_NVARS; i++)
+            printf("  %-6s %-6s %-9s %s\n", dmf_var_at(i)->name, dmf_var_at(i)->unit[0] ? dmf_var_at(i)->unit : "-",
+                   dmf_var_at(i)->frame, dmf_var_at(i)->help);
     } else if (strcmp(topic, "steppers") == 0) {
         for (int i = 0; dmf_steppers[i]; i++)
             printf("  %-6s order %d  %s\n", dmf_steppers[i]->name, dmf_steppers[i]->order,
@@ -88,8 +88,8 @@ int dump_man_table(const char *which)
             printf("\n");
         }
     } else if (strcmp(which, "parameters") == 0) {
-        for (int i = 0; i < dmf_nparams; i++) {
-            const dmf_param *p = &dmf_params[i];
+        for (int i = 0; i < dmf_param_count(); i++) {
+            const dmf_param *p = dmf_param_at(i);
             char range[256];
             dmf_param_describe_range(p, range, sizeof range);
             printf(".TP\n.BR ");
@@ -101,14 +101,14 @@ int dump_man_table(const char *which)
             printf(".\n");
         }
     } else if (strcmp(which, "variables") == 0) {
-        for (int i = 0; i < dmf_nvars; i++) {
+        for (int i = 0; i < DMF_NVARS; i++) {
             printf(".TP\n.B ");
-            man_text(dmf_vars[i].name);
+            man_text(dmf_var_at(i)->name);
             printf("\n");
-            man_text(dmf_vars[i].help);
+            man_text(dmf_var_at(i)->help);
             printf(" [");
-            man_text(dmf_vars[i].unit[0] ? dmf_vars[i].unit : "-");
-            printf("], %s.\n", dmf_vars[i].frame);
+            man_text(dmf_var_at(i)->unit[0] ? dmf_var_at(i)->unit : "-");
+            printf("], %s.\n", dmf_var_at(i)->frame);
         }
     } else if (strcmp(which, "steppers") == 0) {
         for (int i = 0; dmf_steppers[i]; i++) {

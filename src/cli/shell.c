@@ -63,21 +63,21 @@ static void collect(dmf_comp kind, const dmf_command *cmd, char **words, int nwo
                                              "quat", "rotation", "euler", "forces", "coeffs",
                                              "derivatives", NULL};
         for (int i = 0; topics[i]; i++) add_candidate(topics[i]);
-        for (int i = 0; i < dmf_nparams; i++) add_candidate(dmf_params[i].name);
+        for (int i = 0; i < dmf_param_count(); i++) add_candidate(dmf_param_at(i)->name);
         break;
     }
     case COMP_PARAM:
-        for (int i = 0; i < dmf_nparams; i++) add_candidate(dmf_params[i].name);
+        for (int i = 0; i < dmf_param_count(); i++) add_candidate(dmf_param_at(i)->name);
         break;
     case COMP_VALUE: {
         const dmf_param *p = nwords >= 2 ? dmf_param_find(words[1]) : NULL;
         if (p && p->type == DMF_P_CHOICE)
-            for (int i = 0; p->choice(i); i++) add_candidate(p->choice(i));
+            for (int i = 0; p->choices[i]; i++) add_candidate(p->choices[i]);
         if (p && p->type == DMF_P_AUTO) add_candidate("auto");
         break;
     }
     case COMP_VAR:
-        for (int i = 0; i < dmf_nvars; i++) add_candidate(dmf_vars[i].name);
+        for (int i = 0; i < DMF_NVARS; i++) add_candidate(dmf_var_at(i)->name);
         if (cmd->fn == cmd_watch) { add_candidate("every"); add_candidate("off"); }
         break;
     case COMP_SYSTEM:

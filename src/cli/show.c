@@ -21,15 +21,16 @@ static void show_state(const dmf_sim *s)
 static void show_derivatives(dmf_session *S)
 {
     const dmf_vehicle *v = cur_vehicle(S);
+    const dmf_linear_config *L = dmf_vehicle_linear(v);
     double D[DMF_NDERIV];
     dmf_derivatives(v, cur_case(S)->g, D, NULL);
     printf("# option-1 derivatives of vehicle %s, FM axes, about u0 = %g m/s, theta0 = %g deg\n",
-           v->name, v->u0, v->theta0 * DEG);
+           v->name, L->u0, L->theta0 * DEG);
     printf("# %-8s %14s   %-6s %16s  %-9s %s\n", "nondim", "value", "dim", "value", "unit", "source");
     for (int i = 0; i < DMF_NDERIV; i++)
-        printf("  %-8s %14.6g   %-6s %16.8g  %-9s %s\n", dmf_deriv_nd_name(i), v->nd[i],
+        printf("  %-8s %14.6g   %-6s %16.8g  %-9s %s\n", dmf_deriv_nd_name(i), L->nd[i],
                dmf_deriv_dim_name(i), D[i], dmf_deriv_dim_unit(i),
-               isnan(v->dim[i]) ? "computed" : "override");
+               isnan(L->dim[i]) ? "computed" : "override");
 }
 
 int cmd_show(dmf_session *S, int argc, char **argv)
@@ -56,7 +57,7 @@ int cmd_show(dmf_session *S, int argc, char **argv)
     dmf_sim *s = ensure_sim(S);
     if (!s) return CMD_ERROR;
     if (dmf_sim_current_loads(s) != 0) return cli_error(S, "%s", s->err);
-    double var[64];
+    double var[DMF_NVARS];
     dmf_vars_eval(&s->now, &s->vehicle, var);
 #define VAR(name) var[dmf_var_find(name)]
     quat Q = dmf_state_quat(s->now.U);

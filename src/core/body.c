@@ -10,21 +10,21 @@
  * solved exactly, which is what eq. 2.33 and 2.35 do with Ix', Iz', Ixz'. */
 #include "dmf/state.h"
 
-void dmf_body_rhs(const dmf_body *b, const double *U, const dmf_loads *L, double *dU)
+void dmf_body_rhs(const dmf_body *b, const double *U, vec3 F, vec3 M, double *dU)
 {
     double p = U[DMF_P], q = U[DMF_Q], r = U[DMF_R];
     double det = b->Ix * b->Iz - b->Ixz * b->Ixz;
-    double a = L->moment_B.x + b->Ixz * p * q - (b->Iz - b->Iy) * q * r;
-    double c = L->moment_B.z - b->Ixz * q * r - (b->Iy - b->Ix) * p * q;
+    double a = M.x + b->Ixz * p * q - (b->Iz - b->Iy) * q * r;
+    double c = M.z - b->Ixz * q * r - (b->Iy - b->Ix) * p * q;
 
     dU[DMF_X] = U[DMF_U];
     dU[DMF_Y] = U[DMF_V];
     dU[DMF_Z] = U[DMF_W];
-    dU[DMF_U] = L->force_I.x / b->m;
-    dU[DMF_V] = L->force_I.y / b->m;
-    dU[DMF_W] = L->force_I.z / b->m - b->g;
+    dU[DMF_U] = F.x / b->m;
+    dU[DMF_V] = F.y / b->m;
+    dU[DMF_W] = F.z / b->m - b->g;
     dU[DMF_P] = (b->Iz * a + b->Ixz * c) / det;
-    dU[DMF_Q] = (L->moment_B.y - (b->Ix - b->Iz) * p * r - b->Ixz * (p * p - r * r)) / b->Iy;
+    dU[DMF_Q] = (M.y - (b->Ix - b->Iz) * p * r - b->Ixz * (p * p - r * r)) / b->Iy;
     dU[DMF_R] = (b->Ixz * a + b->Ix * c) / det;
 
     quat dq = dmf_quat_rate(dmf_state_quat(U), v3(p, q, r));

@@ -40,11 +40,14 @@ static int ab_step(const dmf_stepper_type *type, dmf_stepper_state *s, dmf_rhs_f
 }
 
 const dmf_stepper_type dmf_step_euler = {
-    "euler", "explicit Euler (Adams-Bashforth 1), first order", 1, 0, ab_step, 1, 0};
+    .name = "euler", .help = "explicit Euler (Adams-Bashforth 1), first order",
+    .order = 1, .step = ab_step, .ab_steps = 1};
 const dmf_stepper_type dmf_step_ab2 = {
-    "ab2", "Adams-Bashforth 2 with an Euler first step (the seed's eq. 2.19-2.20)", 2, 0,
-    ab_step, 2, 0};
+    .name = "ab2", .help = "Adams-Bashforth 2 with an Euler first step (the seed's eq. 2.19-2.20)",
+    .order = 2, .step = ab_step, .ab_steps = 2};
 const dmf_stepper_type dmf_step_ab3 = {
-    "ab3", "Adams-Bashforth 3, RK4 start-up where the model allows it", 3, 0, ab_step, 3, 1};
+    .name = "ab3", .help = "Adams-Bashforth 3, RK4 start-up where the model allows it",
+    .order = 3, .step = ab_step, .ab_steps = 3, .rk4_start = 1};
 const dmf_stepper_type dmf_step_ab4 = {
-    "ab4", "Adams-Bashforth 4, RK4 start-up where the model allows it", 4, 0, ab_step, 4, 1};
+    .name = "ab4", .help = "Adams-Bashforth 4, RK4 start-up where the model allows it",
+    .order = 4, .step = ab_step, .ab_steps = 4, .rk4_start = 1};

@@ -28,5 +28,5 @@ static int rk4_step(const dmf_stepper_type *type, dmf_stepper_state *s, dmf_rhs_
 }
 
 const dmf_stepper_type dmf_step_rk4 = {
-    "rk4", "classical Runge-Kutta 4 (needs a model that allows trial states)", 4, 1,
-    rk4_step, 0, 0};
+    .name = "rk4", .help = "classical Runge-Kutta 4 (needs a model that allows trial states)",
+    .order = 4, .needs_trial = 1, .step = rk4_step};

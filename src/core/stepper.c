@@ -2,11 +2,22 @@
 #include <string.h>
 #include "dmf/stepper.h"
 
-extern const dmf_stepper_type dmf_step_euler, dmf_step_ab2, dmf_step_ab3, dmf_step_ab4,
-    dmf_step_rk4;
+#define DMF_STEPPER_EXTERN(id) extern const dmf_stepper_type dmf_step_##id;
+DMF_STEPPERS(DMF_STEPPER_EXTERN)
+#undef DMF_STEPPER_EXTERN
 
 const dmf_stepper_type *const dmf_steppers[] = {
-    &dmf_step_euler, &dmf_step_ab2, &dmf_step_ab3, &dmf_step_ab4, &dmf_step_rk4, NULL,
+#define DMF_STEPPER_ROW(id) [DMF_STEPPER_ID_##id] = &dmf_step_##id,
+    DMF_STEPPERS(DMF_STEPPER_ROW)
+#undef DMF_STEPPER_ROW
+    NULL,
+};
+
+const char *const dmf_stepper_names[] = {
+#define DMF_STEPPER_NAME(id) [DMF_STEPPER_ID_##id] = #id,
+    DMF_STEPPERS(DMF_STEPPER_NAME)
+#undef DMF_STEPPER_NAME
+    NULL,
 };
 
 const dmf_stepper_type *dmf_stepper_find(const char *name)

@@ -1,57 +1,44 @@
-/* model.c - vehicles and cases: defaults, derivative formulas, checks. */
+/* model.c - vehicles and cases: defaults, the models' slots, checks. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include "dmf/param.h"
 #include "dmf/state.h"
 
-enum dmf_scale {
-    HALF_US, QUARTER_UCS, QUARTER_CS, HALF_UCS, QUARTER_UC2S, QUARTER_C2S,
-    QUARTER_UBS, HALF_UBS, QUARTER_UB2S
-};
-
-static const struct {
-    const char *dim, *nd, *unit;
-    enum dmf_scale scale;
-} deriv_table[DMF_NDERIV] = {
-#define DMF_D_ROW(dim, nd, scale, unit) {#dim, #nd, unit, scale},
-    DMF_DERIVATIVES(DMF_D_ROW)
-#undef DMF_D_ROW
-};
-
-const char *dmf_deriv_dim_name(int i) { return deriv_table[i].dim; }
-const char *dmf_deriv_nd_name(int i) { return deriv_table[i].nd; }
-const char *dmf_deriv_dim_unit(int i) { return deriv_table[i].unit; }
-
-static double scale_value(enum dmf_scale s, const dmf_vehicle *v)
+void *dmf_vehicle_aero_cfg(const dmf_vehicle *v, int aero_id)
 {
-    double r = v->rho, u = v->u0, S = v->S, b = v->b, c = v->c;
-    switch (s) {
-    case HALF_US: return 0.5 * r * u * S;
-    case QUARTER_UCS: return 0.25 * r * u * c * S;
-    case QUARTER_CS: return 0.25 * r * c * S;
-    case HALF_UCS: return 0.5 * r * u * c * S;
-    case QUARTER_UC2S: return 0.25 * r * u * c * c * S;
-    case QUARTER_C2S: return 0.25 * r * c * c * S;
-    case QUARTER_UBS: return 0.25 * r * u * b * S;
-    case HALF_UBS: return 0.5 * r * u * b * S;
-    case QUARTER_UB2S: return 0.25 * r * u * b * b * S;
-    }
-    return 0;
+    return (void *)v->aero[aero_id].bytes;
+}
+
+void *dmf_case_aero_cfg(const dmf_case *c, int aero_id)
+{
+    return (void *)c->aero_cfg[aero_id].bytes;
+}
+
+void *dmf_case_stepper_cfg(const dmf_case *c, int stepper_id)
+{
+    return (void *)c->stepper_cfg[stepper_id].bytes;
+}
+
+dmf_airframe dmf_vehicle_airframe(const dmf_vehicle *v)
+{
+    dmf_airframe a = {v->m, v->Ix, v->Iy, v->Iz, v->Ixz, v->S, v->b, v->c, v->rho};
+    return a;
+}
+
+dmf_aero_setup dmf_aero_setup_of(const dmf_vehicle *v, const dmf_case *c)
+{
+    dmf_aero_setup su = {v->name, dmf_vehicle_airframe(v), dmf_vehicle_aero_cfg(v, c->aero),
+                         dmf_case_aero_cfg(c, c->aero), c->dt, c->g, c->captive, {0}};
+    dmf_case_initial_state(c, su.U0);
+    return su;
 }
 
 void dmf_derivatives(const dmf_vehicle *v, double g, double out[DMF_NDERIV],
                      double computed[DMF_NDERIV])
 {
-    /* C_W0 = m g / (rho u0^2 S / 2): the weight coefficient (Etkin). */
-    double CW0 = v->m * g / (0.5 * v->rho * v->u0 * v->u0 * v->S);
-    for (int i = 0; i < DMF_NDERIV; i++) {
-        double d = scale_value(deriv_table[i].scale, v) * v->nd[i];
-        if (i == DMF_D_Xu) d += v->rho * v->u0 * v->S * CW0 * sin(v->theta0);
-        if (i == DMF_D_Zu) d -= v->rho * v->u0 * v->S * CW0 * cos(v->theta0);
-        if (computed) computed[i] = d;
-        out[i] = isnan(v->dim[i]) ? d : v->dim[i];
-    }
+    dmf_airframe a = dmf_vehicle_airframe(v);
+    dmf_linear_derivatives(&a, dmf_vehicle_linear(v), g, out, computed);
 }
 
 void dmf_vehicle_defaults(dmf_vehicle *v, const char *name)

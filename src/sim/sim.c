@@ -15,8 +15,9 @@
 static int sim_rhs_loads(dmf_sim *sim, double t, const double *U, double *dU, dmf_loads *L)
 {
     memset(L, 0, sizeof *L); /* models fill only what they have */
-    if (sim->aero_type->loads(sim->aero, t, U, L) != 0) return -1;
-    dmf_body_rhs(&sim->body, U, L, dU);
+    L->model = sim->cas.aero;
+    if (sim->aero_type->loads(sim->aero, t, U, &sim->inputs, L) != 0) return -1;
+    dmf_body_rhs(&sim->body, U, L->force_I, L->moment_B, dU);
     if (sim->cas.captive) /* a wind-tunnel run: the body moves on at its initial velocity */
         for (int i = DMF_U; i < DMF_NSTATE; i++) dU[i] = 0;
     return 0;
@@ -48,13 +49,16 @@ dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, long record_eve
     sim->cas = *c;
     sim->body = (dmf_body){v->m, v->Ix, v->Iy, v->Iz, v->Ixz, c->g};
     sim->aero_type = aero;
-    sim->aero = aero->create(v, c, err, errlen);
+    dmf_aero_setup setup = dmf_aero_setup_of(&sim->vehicle, &sim->cas);
+    snprintf(err, errlen, "aero model %s could not be built", aero->name); /* unless it says why */
+    sim->aero = aero->create(&setup, err, errlen);
     if (!sim->aero) {
         free(sim);
         return NULL;
     }
     sim->stepper = stepper;
     dmf_stepper_reset(&sim->st, aero->trial_ok);
+    sim->st.cfg = dmf_case_stepper_cfg(&sim->cas, c->stepper);
     dmf_case_initial_state(c, sim->now.U);
     sim->record_every = record_every;
     sim->last_recorded = -1;
@@ -79,6 +83,7 @@ void dmf_sim_restore(dmf_sim *sim, double t, long step, const double U[DMF_NSTAT
     sim->trace.n = 0;
     sim->last_recorded = -1;
     dmf_stepper_reset(&sim->st, sim->aero_type->trial_ok);
+    sim->st.cfg = dmf_case_stepper_cfg(&sim->cas, sim->cas.stepper);
 }
 
 int dmf_sim_current_loads(dmf_sim *sim)
@@ -175,7 +180,7 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
             break;
         }
         double t_next = dt * (double)(sim->step + 1); /* no drift from repeated sums */
-        if (sim->aero_type->advance(sim->aero, t_next, next) != 0) {
+        if (sim->aero_type->advance(sim->aero, t_next, next, &sim->inputs) != 0) {
             const char *why = sim->aero_type->error ? sim->aero_type->error(sim->aero) : NULL;
             snprintf(sim->err, sizeof sim->err, "aero model %s failed to advance at t = %.6g s%s%.180s",
                      sim->aero_type->name, t_next, why ? ": " : "", why ? why : "");

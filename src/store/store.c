@@ -55,6 +55,45 @@ static int user_version(dmf_store *st, int *v, char *err, size_t n)
  * file (version 0) gets the current schema at once. */
 static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql};
 
+/* Sample columns follow the variable list: a variable this program has
+ * and the file lacks (a new model's output) becomes a new REAL column. */
+static int add_missing_columns(dmf_store *st, char *err, size_t n)
+{
+    sqlite3_stmt *s;
+    int have[DMF_NVARS] = {0}, missing = 0, rc;
+    if (sqlite3_prepare_v2(st->db, "SELECT name FROM pragma_table_info('samples')", -1, &s, NULL) != SQLITE_OK)
+        return fail(st, err, n, "cannot read the samples table");
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        int k = dmf_var_find((const char *)sqlite3_column_text(s, 0));
+        if (k >= 0) have[k] = 1;
+    }
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) return fail(st, err, n, "cannot read the samples table");
+    for (int k = 0; k < DMF_NVARS; k++) missing += !have[k];
+    /* A read-only file stays as it is: reading it needs no new column. */
+    if (missing == 0 || sqlite3_db_readonly(st->db, "main") == 1) return 0;
+    if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
+    for (int k = 0; k < DMF_NVARS; k++) {
+        if (have[k]) continue;
+        /* Another process may have added it meanwhile: a duplicate is fine. */
+        char *sql = sqlite3_mprintf("ALTER TABLE samples ADD COLUMN \"%w\" REAL", dmf_var_at(k)->name);
+        if (!sql) { sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL); return snprintf(err, n, "out of memory"), -1; }
+        char *msg = NULL;
+        rc = sqlite3_exec(st->db, sql, NULL, NULL, &msg);
+        sqlite3_free(sql);
+        int dup = rc != SQLITE_OK && msg && strstr(msg, "duplicate column");
+        if (rc != SQLITE_OK && !dup) {
+            snprintf(err, n, "database %s: cannot add sample column %s: %s", st->path,
+                     dmf_var_at(k)->name, msg ? msg : sqlite3_errmsg(st->db));
+            sqlite3_free(msg);
+            sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
+            return -1;
+        }
+        sqlite3_free(msg);
+    }
+    return exec(st, "COMMIT", err, n);
+}
+
 int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
 {
     *out = NULL;
@@ -96,6 +135,7 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
         snprintf(sql, sizeof sql, "PRAGMA user_version = %d", DMF_SCHEMA_VERSION);
         if (exec(st, sql, err, n) != 0 || exec(st, "COMMIT", err, n) != 0) goto rollback;
     }
+    if (add_missing_columns(st, err, n) != 0) goto bad;
     *out = st;
     return 0;
 rollback:
@@ -169,8 +209,8 @@ static int insert_params(dmf_store *st, const char *sql, int64_t owner, int with
 {
     sqlite3_stmt *s;
     if (prepare(st, sql, &s, err, n) != 0) return -1;
-    for (int i = 0; i < dmf_nparams; i++) {
-        const dmf_param *p = &dmf_params[i];
+    for (int i = 0; i < dmf_param_count(); i++) {
+        const dmf_param *p = dmf_param_at(i);
         if (p->scope != scope) continue;
         int k = 1;
         sqlite3_reset(s);
@@ -181,7 +221,7 @@ static int insert_params(dmf_store *st, const char *sql, int64_t owner, int with
         if (p->type == DMF_P_CHOICE || p->type == DMF_P_TEXT) {
             sqlite3_bind_null(s, k++);
             sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
-            sqlite3_bind_text(s, k++, p->type == DMF_P_TEXT ? dmf_param_text(p, t) : p->choice((int)shown),
+            sqlite3_bind_text(s, k++, p->type == DMF_P_TEXT ? dmf_param_text(p, t) : p->choices[(int)shown],
                               -1, SQLITE_TRANSIENT);
             sqlite3_bind_null(s, k++);
         } else if (isnan(shown)) { /* auto */
@@ -369,22 +409,26 @@ rollback:
 static int write_samples(dmf_store *st, int64_t run, const dmf_sim *sim, size_t from, char *err,
                          size_t n)
 {
-    char sql[2048];
-    size_t len = (size_t)snprintf(sql, sizeof sql, "INSERT OR REPLACE INTO samples (run, step");
-    for (int i = 0; i < dmf_nvars; i++) len += (size_t)snprintf(sql + len, sizeof sql - len, ", %s", dmf_vars[i].name);
-    len += (size_t)snprintf(sql + len, sizeof sql - len, ") VALUES (?, ?");
-    for (int i = 0; i < dmf_nvars; i++) len += (size_t)snprintf(sql + len, sizeof sql - len, ", ?");
-    snprintf(sql + len, sizeof sql - len, ")");
+    sqlite3_str *q = sqlite3_str_new(st->db);
+    sqlite3_str_appendall(q, "INSERT OR REPLACE INTO samples (run, step");
+    for (int i = 0; i < DMF_NVARS; i++) sqlite3_str_appendf(q, ", \"%w\"", dmf_var_at(i)->name);
+    sqlite3_str_appendall(q, ") VALUES (?, ?");
+    for (int i = 0; i < DMF_NVARS; i++) sqlite3_str_appendall(q, ", ?");
+    sqlite3_str_appendall(q, ")");
+    char *sql = sqlite3_str_finish(q);
+    if (!sql) return snprintf(err, n, "out of memory"), -1;
     sqlite3_stmt *s;
-    if (prepare(st, sql, &s, err, n) != 0) return -1;
-    double var[64];
+    int rc = prepare(st, sql, &s, err, n);
+    sqlite3_free(sql);
+    if (rc != 0) return -1;
+    double var[DMF_NVARS];
     for (size_t k = from; k < sim->trace.n; k++) {
         const dmf_sample *smp = &sim->trace.s[k];
         dmf_vars_eval(smp, &sim->vehicle, var);
         sqlite3_reset(s);
         sqlite3_bind_int64(s, 1, run);
         sqlite3_bind_int64(s, 2, llround(smp->t / sim->cas.dt));
-        for (int i = 0; i < dmf_nvars; i++) sqlite3_bind_double(s, 3 + i, var[i]);
+        for (int i = 0; i < DMF_NVARS; i++) sqlite3_bind_double(s, 3 + i, var[i]);
         if (sqlite3_step(s) != SQLITE_DONE) {
             sqlite3_finalize(s);
             return fail(st, err, n, "cannot write samples");
@@ -408,20 +452,20 @@ static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *si
     }
     sqlite3_finalize(s);
     /* The final value of every variable: final_<name>, in its unit. */
-    double var[64];
+    double var[DMF_NVARS];
     dmf_sample now = sim->now;
     dmf_vars_eval(&now, &sim->vehicle, var);
     if (prepare(st, "INSERT OR REPLACE INTO metrics (run, name, value, unit) VALUES (?1, ?2, ?3, ?4)",
                 &s, err, n) != 0)
         return -1;
-    for (int k = 0; k < dmf_nvars; k++) {
+    for (int k = 0; k < DMF_NVARS; k++) {
         char name[32];
-        snprintf(name, sizeof name, "final_%s", dmf_vars[k].name);
+        snprintf(name, sizeof name, "final_%s", dmf_var_at(k)->name);
         sqlite3_reset(s);
         sqlite3_bind_int64(s, 1, run);
         sqlite3_bind_text(s, 2, name, -1, SQLITE_TRANSIENT);
         sqlite3_bind_double(s, 3, var[k]);
-        sqlite3_bind_text(s, 4, dmf_vars[k].unit, -1, SQLITE_STATIC);
+        sqlite3_bind_text(s, 4, dmf_var_at(k)->unit, -1, SQLITE_STATIC);
         if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return fail(st, err, n, "cannot write metrics"); }
     }
     sqlite3_finalize(s);
@@ -541,20 +585,26 @@ int dmf_store_export_csv(dmf_store *st, int64_t run, const char *path, char *err
         snprintf(err, n, "cannot write '%s': %s", path, strerror(errno));
         return -1;
     }
-    char sql[1024];
-    size_t len = (size_t)snprintf(sql, sizeof sql, "SELECT step");
-    for (int i = 0; i < dmf_nvars; i++) len += (size_t)snprintf(sql + len, sizeof sql - len, ", %s", dmf_vars[i].name);
-    snprintf(sql + len, sizeof sql - len, " FROM samples WHERE run = ?1 ORDER BY step");
+    sqlite3_str *q = sqlite3_str_new(st->db);
+    sqlite3_str_appendall(q, "SELECT step");
+    for (int i = 0; i < DMF_NVARS; i++) sqlite3_str_appendf(q, ", \"%w\"", dmf_var_at(i)->name);
+    sqlite3_str_appendall(q, " FROM samples WHERE run = ?1 ORDER BY step");
+    char *sql = sqlite3_str_finish(q);
     fprintf(f, "step");
-    for (int i = 0; i < dmf_nvars; i++)
-        fprintf(f, ",%s[%s]", dmf_vars[i].name, dmf_vars[i].unit[0] ? dmf_vars[i].unit : "-");
+    for (int i = 0; i < DMF_NVARS; i++)
+        fprintf(f, ",%s[%s]", dmf_var_at(i)->name, dmf_var_at(i)->unit[0] ? dmf_var_at(i)->unit : "-");
     fprintf(f, "\n");
-    if (prepare(st, sql, &s, err, n) != 0) { fclose(f); return -1; }
+    int bad = !sql || prepare(st, sql, &s, err, n) != 0;
+    if (!sql) snprintf(err, n, "out of memory");
+    sqlite3_free(sql);
+    if (bad) { fclose(f); return -1; }
     sqlite3_bind_int64(s, 1, run);
     int rc;
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
         fprintf(f, "%lld", (long long)sqlite3_column_int64(s, 0));
-        for (int i = 0; i < dmf_nvars; i++) fprintf(f, ",%.17g", sqlite3_column_double(s, i + 1));
+        for (int i = 0; i < DMF_NVARS; i++) /* NULL: a model that did not fly */
+            if (sqlite3_column_type(s, i + 1) == SQLITE_NULL) fputc(',', f);
+            else fprintf(f, ",%.17g", sqlite3_column_double(s, i + 1));
         fprintf(f, "\n");
     }
     sqlite3_finalize(s);

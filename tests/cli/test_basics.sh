@@ -156,8 +156,8 @@ assert_lines "help steppers: five steppers" "$OUT" 5
 assert_eq "help steppers: names and orders" "$(printf '%s\n' "$OUT" | awk '{ printf "%s:%s ", $1, $3 }')" \
     "euler:1 ab2:2 ab3:3 ab4:4 rk4:4 "
 run_dmf -c 'help aero'
-assert_lines "help aero: three models" "$OUT" 3
-assert_eq "help aero: none, linear, uvlm" "$(printf '%s\n' "$OUT" | awk '{ printf "%s ", $1 }')" "none linear uvlm "
+assert_lines "help aero: four models" "$OUT" 4
+assert_eq "help aero: none, linear, uvlm, constant" "$(printf '%s\n' "$OUT" | awk '{ printf "%s ", $1 }')" "none linear uvlm constant "
 run_dmf -c 'help frames'
 assert_rc "help frames: exit status 0" 0
 assert_eq "help frames: title" "$(printf '%s\n' "$OUT" | head -1)" "Frames (seed section 2.1.1):"
@@ -166,10 +166,11 @@ assert_match "help frames: R takes inertial to body" "$OUT" "v_B = R v_I"
 
 run_dmf -c 'help variables'
 assert_rc "help variables: exit status 0" 0
-# The 37 variables of the core issue, then the wing variables of option 2.
-assert_eq "help variables: the core list, then the wing variables" \
+# The 37 variables of the core issue, then the outputs of the aero models:
+# the wing variables of option 2, the constant model's force.
+assert_eq "help variables: the core list, then the models' outputs" \
     "$(printf '%s\n' "$OUT" | awk '{ printf "%s ", $1 }')" \
-    "t x y z uI vI wI uB vB wB p q r q1 q2 q3 q4 phi theta psi alpha gamma vT FxI FyI FzI FxB FyB FzB L M N CL CD CM CXI CZI CXB CZB LD CLw CDw CMw wake heave wpitch GammaTE "
+    "t x y z uI vI wI uB vB wB p q r q1 q2 q3 q4 phi theta psi alpha gamma vT FxI FyI FzI FxB FyB FzB L M N CL CD CM CXI CZI CXB CZB LD CLw CDw CMw wake heave wpitch GammaTE Fconst "
 NVARS=$(printf '%s\n' "$OUT" | grep -c '')
 assert_match "help variables: z is up, in m, inertial" "$OUT" "^  z +m +inertial +CG position along Z \(up\)$"
 assert_match "help variables: q in deg/s, body" "$OUT" "^  q +deg/s +body "
@@ -188,7 +189,7 @@ assert_match "help parameters: m with scope, help and range" "$OUT" \
 assert_match "help parameters: dt" "$OUT" "^  dt +case +time step; 0 < value <= 10 s$"
 assert_match "help parameters: stepper choices" "$OUT" \
     "^  stepper +case +time integrator; one of: euler ab2 ab3 ab4 rk4$"
-assert_match "help parameters: aero choices" "$OUT" "^  aero +case +aerodynamic model; one of: none linear uvlm$"
+assert_match "help parameters: aero choices" "$OUT" "^  aero +case +aerodynamic model; one of: none linear uvlm constant$"
 assert_match "help parameters: auto derivatives" "$OUT" \
     "^  Zw +vehicle .*auto = computed from Czw; auto, or -1e\+12 <= value <= 1e\+12 kg/s$"
 assert_match "help parameters: record.every (or store.every) is an integer setting" "$OUT" \

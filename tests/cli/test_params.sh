@@ -83,7 +83,7 @@ assert_eq "stepper choices" "$OUT" "stepper = euler${NL}stepper = ab3${NL}steppe
 run_dmf -c 'show aero; set aero linear; show aero; set aero none; show aero'
 assert_eq "aero choices, none by default" "$OUT" "aero = none${NL}aero = linear${NL}aero = none"
 run_dmf -c 'set aero Linear'
-assert_eq "choices are case-sensitive" "$ERR" "-c:1: aero: 'Linear' is not allowed; one of: none linear uvlm"
+assert_eq "choices are case-sensitive" "$ERR" "-c:1: aero: 'Linear' is not allowed; one of: none linear uvlm constant"
 
 # --- integers ----------------------------------------------------------------------------
 run_dmf -c "set $EVERY 3; show $EVERY; set $EVERY 1e2; show $EVERY"

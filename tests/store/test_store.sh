@@ -87,7 +87,9 @@ assert_match "load of an unknown vehicle: one line naming it" "$ERR" "^-c:1: dat
 run_dmf --db "$DB" -c "db export 2 $TMPD/sp.csv"
 assert_rc "db export" 0
 head=$(head -n 1 "$TMPD/sp.csv")
-assert_match "CSV header: names with units" "$head" "^step,t\[s\],x\[m\],y\[m\],z\[m\],uI\[m/s\],.*,theta\[deg\],.*,CZI\[-\],CXB\[-\],CZB\[-\],LD\[-\],CLw\[-\],.*,GammaTE\[m\^2/s\]$"
+assert_match "CSV header: names with units" "$head" "^step,t\[s\],x\[m\],y\[m\],z\[m\],uI\[m/s\],.*,theta\[deg\],.*,CZI\[-\],CXB\[-\],CZB\[-\],LD\[-\],CLw\[-\],.*,GammaTE\[m\^2/s\],Fconst\[N\]$"
+clw=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "CLw[-]") k = i } NR == 2 { print "[" $k "]" }' "$TMPD/sp.csv")
+assert_eq "CSV: an output of a model that did not fly is empty (NULL), not 0" "$clw" "[]"
 rows=$(($(wc -l < "$TMPD/sp.csv") - 1))
 assert_close "CSV: one row per sample (5000 steps every 10: 501)" "$rows" 501 0
 run_dmf --db "$DB" -c 'db delete run 2; db vacuum; db info'
@@ -134,7 +136,11 @@ assert_match "migration 1 -> 2: the old run is kept and a new one stored" "$OUT"
 assert_match "migration 1 -> 2: old samples intact, new columns empty" \
     "$(sqlite3 "$TMPD/v1.db" "SELECT t, uB, CLw IS NULL FROM samples WHERE run = 1")" "^1.0\|-3.5\|1$"
 assert_match "migration 1 -> 2: new runs fill the new columns" \
-    "$(sqlite3 "$TMPD/v1.db" "SELECT count(CLw) > 0 FROM samples WHERE run = 2")" "^1$"
+    "$(sqlite3 "$TMPD/v1.db" "SELECT count(CXB) > 0 FROM samples WHERE run = 2")" "^1$"
+assert_match "a linear run leaves the vortex-lattice outputs NULL (that model did not fly)" \
+    "$(sqlite3 "$TMPD/v1.db" "SELECT count(*) > 0, count(CLw) FROM samples WHERE run = 2")" "^1\|0$"
+assert_match "opening adds the sample columns of variables the file lacks (Fconst)" \
+    "$(sqlite3 "$TMPD/v1.db" "SELECT count(*) FROM pragma_table_info('samples') WHERE name = 'Fconst'")" "^1$"
 after=$(sqlite3 "$TMPD/v1.db" .schema | grep -c 'CLw')
 fresh=$(sqlite3 "$TMPD/v0.db" .schema | grep -c 'CLw')
 assert_close "migrated and new databases both have the wing columns" "$after" "$fresh" 0

@@ -45,9 +45,9 @@ static void test_script_is_appendix_a(void **state)
     (void)state;
     assert_true(V.m == 17329 && V.S == 50.40 && V.b == 16.38 && V.c == 3.33);
     assert_true(V.Ix == 161064 && V.Iy == 182479 && V.Iz == 330210 && V.Ixz == 6863);
-    assert_true(V.u0 == 136.33 && V.theta0 == 0 && V.rho == 1.225);
+    assert_true(dmf_vehicle_linear(&V)->u0 == 136.33 && dmf_vehicle_linear(&V)->theta0 == 0 && V.rho == 1.225);
     assert_int_equal(C.aero, test_aero_index("linear"));
-    assert_true(C.uI == -V.u0); /* level flight: forward is -X body = -X inertial */
+    assert_true(C.uI == -dmf_vehicle_linear(&V)->u0); /* level flight: forward is -X body = -X inertial */
 }
 
 /* Section 3.3.1 prints lambda_SP = -0.7026 +- 2.4196i and lambda_PH =
@@ -146,7 +146,7 @@ static void test_derivatives_vs_tables(void **state)
     }
     assert_true(D[DMF_D_Xq] == 0 && D[DMF_D_Xwdot] == 0);
     /* Zu = -2 m g / u0 at theta0 = 0 with Czu = 0 (the weight term alone). */
-    assert_rel(D[DMF_D_Zu], -2 * V.m * C.g / V.u0, 1e-14);
+    assert_rel(D[DMF_D_Zu], -2 * V.m * C.g / dmf_vehicle_linear(&V)->u0, 1e-14);
     /* Errata: table Zw = -2188.4 is 1/10 of rho u0 S Czw / 2 = -21884. */
     assert_rel(-2188.4 / D[DMF_D_Zw], 0.1, 0.005);
     /* Errata: table Lp, Lr, Np, Nr are twice rho u0 b^2 S C / 4. */
@@ -167,18 +167,18 @@ static void test_trim_is_equilibrium(void **state)
     for (int j = 0; j < 2; j++) {
         dmf_vehicle v = V;
         dmf_case c = C;
-        v.theta0 = thetas[j];
+        dmf_vehicle_linear(&v)->theta0 = thetas[j];
         double U[DMF_NSTATE];
         dmf_reference_state(&v, U);
         c.uI = U[DMF_U]; c.vI = U[DMF_V]; c.wI = U[DMF_W];
-        c.theta = v.theta0;
+        c.theta = dmf_vehicle_linear(&v)->theta0;
         dmf_sim *sim = test_sim(&v, &c, 0);
         test_advance(sim, lround(100 / c.dt));
-        for (int i = DMF_U; i <= DMF_W; i++) assert_close(sim->now.U[i], U[i], 1e-12 * v.u0);
+        for (int i = DMF_U; i <= DMF_W; i++) assert_close(sim->now.U[i], U[i], 1e-12 * dmf_vehicle_linear(&v)->u0);
         for (int i = DMF_P; i <= DMF_R; i++) assert_close(sim->now.U[i], 0, 1e-15);
         for (int i = DMF_Q1; i <= DMF_Q4; i++) assert_close(sim->now.U[i], U[i], 1e-14);
         /* and the path is the straight line x = uI t, z = wI t */
-        assert_close(sim->now.U[DMF_Z], U[DMF_W] * sim->now.t, 1e-9 * v.u0 * sim->now.t);
+        assert_close(sim->now.U[DMF_Z], U[DMF_W] * sim->now.t, 1e-9 * dmf_vehicle_linear(&v)->u0 * sim->now.t);
         dmf_sim_free(sim);
     }
 }
@@ -201,7 +201,7 @@ static double phugoid_eps_u(double amplitude, double *eps_theta)
      * and frame conversions, 1e-12). */
     double x0[DMF_LIN_N];
     dmf_perturbation(&V, sim->now.U, DMF_LONG, x0);
-    double big = fmax(fmax(fabs(x0[0]) / V.u0, fabs(x0[1]) / V.u0), fabs(x0[3]));
+    double big = fmax(fmax(fabs(x0[0]) / dmf_vehicle_linear(&V)->u0, fabs(x0[1]) / dmf_vehicle_linear(&V)->u0), fabs(x0[3]));
     assert_close(big, amplitude, 1e-12);
     test_advance(sim, lround(300 / c.dt));
     double e[DMF_LIN_N], t_at[DMF_LIN_N];

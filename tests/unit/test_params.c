@@ -75,15 +75,15 @@ static void test_units_accepted(void **state)
     (void)state;
     objects *o = fresh();
     set_ok(o, "u0", "20 m/s");
-    assert_true(o->v.u0 == 20);
+    assert_true(dmf_vehicle_linear(&o->v)->u0 == 20);
     set_ok(o, "u0", "136.33");
-    assert_true(o->v.u0 == 136.33);
+    assert_true(dmf_vehicle_linear(&o->v)->u0 == 136.33);
     set_ok(o, "theta0", "5 deg");
-    assert_close(o->v.theta0, 5 * DEG, DBL_EPSILON * 5 * DEG);
+    assert_close(dmf_vehicle_linear(&o->v)->theta0, 5 * DEG, DBL_EPSILON * 5 * DEG);
     set_ok(o, "theta0", "5");
-    assert_close(o->v.theta0, 5 * DEG, DBL_EPSILON * 5 * DEG);
+    assert_close(dmf_vehicle_linear(&o->v)->theta0, 5 * DEG, DBL_EPSILON * 5 * DEG);
     set_ok(o, "theta0", "0.1 rad");
-    assert_true(o->v.theta0 == 0.1);
+    assert_true(dmf_vehicle_linear(&o->v)->theta0 == 0.1);
     set_ok(o, "init.p", "10 deg/s");
     assert_close(o->c.p, 10 * DEG, DBL_EPSILON * 10 * DEG);
     set_ok(o, "init.q", "0.5 rad/s");
@@ -95,7 +95,7 @@ static void test_units_accepted(void **state)
     set_ok(o, "g", "9.81 m/s^2");
     assert_true(o->c.g == 9.81);
     set_ok(o, "Cxu", "-0.05");
-    assert_true(o->v.nd[DMF_D_Xu] == -0.05);
+    assert_true(dmf_vehicle_linear(&o->v)->nd[DMF_D_Xu] == -0.05);
     /* an underflow is harmless: it reads as 0 */
     set_ok(o, "Ixz", "1e-400");
     assert_true(o->v.Ixz == 0);
@@ -150,18 +150,18 @@ static void test_ranges(void **state)
     set_bad(o, "init.phi", "181", "181");
     set_bad(o, "init.psi", "-3.2 rad", "-3.2 rad");
     set_ok(o, "CDconst", "0");
-    assert_true(o->v.CDconst == 0);
+    assert_true(dmf_vehicle_linear(&o->v)->CDconst == 0);
     set_ok(o, "dt", "10");
     assert_true(o->c.dt == 10);
     set_ok(o, "theta0", "-89");
-    assert_close(o->v.theta0, -89 * DEG, DBL_EPSILON);
+    assert_close(dmf_vehicle_linear(&o->v)->theta0, -89 * DEG, DBL_EPSILON);
     set_ok(o, "init.theta", "90");
     assert_close(o->c.theta, M_PI / 2, DBL_EPSILON);
     set_ok(o, "init.phi", "-180");
     assert_close(o->c.phi, -M_PI, 2 * DBL_EPSILON);
     /* Every closed bound of every numeric parameter is accepted. */
-    for (int i = 0; i < dmf_nparams; i++) {
-        const dmf_param *p = &dmf_params[i];
+    for (int i = 0; i < dmf_param_count(); i++) {
+        const dmf_param *p = dmf_param_at(i);
         if (!numeric(p)) continue;
         char text[64];
         if (!p->lo_open) {
@@ -181,7 +181,7 @@ static void test_auto_derivatives(void **state)
 {
     (void)state;
     objects *o = fresh();
-    assert_true(isnan(o->v.dim[DMF_D_Zw])); /* default: auto */
+    assert_true(isnan(dmf_vehicle_linear(&o->v)->dim[DMF_D_Zw])); /* default: auto */
     set_ok(o, "Czw", "-5.2");
     set_ok(o, "u0", "136.33");
     set_ok(o, "S", "50.4");
@@ -189,7 +189,7 @@ static void test_auto_derivatives(void **state)
     dmf_derivatives(&o->v, 9.81, D, Dc);
     assert_rel(D[DMF_D_Zw], formula, 1e-14);
     set_ok(o, "Zw", "-2188.4 kg/s");
-    assert_true(o->v.dim[DMF_D_Zw] == -2188.4);
+    assert_true(dmf_vehicle_linear(&o->v)->dim[DMF_D_Zw] == -2188.4);
     dmf_derivatives(&o->v, 9.81, D, Dc);
     assert_true(D[DMF_D_Zw] == -2188.4);
     assert_rel(Dc[DMF_D_Zw], formula, 1e-14); /* computed[] ignores the override */
@@ -197,7 +197,7 @@ static void test_auto_derivatives(void **state)
     dmf_param_format(param("Zw"), target(o), buf, sizeof buf);
     assert_string_equal(buf, "-2188.4 kg/s");
     set_ok(o, "Zw", "auto");
-    assert_true(isnan(o->v.dim[DMF_D_Zw]));
+    assert_true(isnan(dmf_vehicle_linear(&o->v)->dim[DMF_D_Zw]));
     dmf_param_format(param("Zw"), target(o), buf, sizeof buf);
     assert_string_equal(buf, "auto");
     dmf_derivatives(&o->v, 9.81, D, NULL);
@@ -275,8 +275,8 @@ static void test_defaults(void **state)
 {
     (void)state;
     objects *o = fresh();
-    for (int i = 0; i < dmf_nparams; i++) {
-        const dmf_param *p = &dmf_params[i];
+    for (int i = 0; i < dmf_param_count(); i++) {
+        const dmf_param *p = dmf_param_at(i);
         if (!numeric(p)) continue;
         double x = dmf_param_get(p, target(o));
         if (isnan(p->def)) assert_true(isnan(x));
@@ -286,8 +286,8 @@ static void test_defaults(void **state)
     assert_ptr_equal(dmf_steppers[o->c.stepper], dmf_stepper_find("ab2"));
     assert_ptr_equal(dmf_aero_models[o->c.aero], dmf_aero_find("none"));
     for (int i = 0; i < DMF_NDERIV; i++) {
-        assert_true(isnan(o->v.dim[i]));
-        assert_true(o->v.nd[i] == 0);
+        assert_true(isnan(dmf_vehicle_linear(&o->v)->dim[i]));
+        assert_true(dmf_vehicle_linear(&o->v)->nd[i] == 0);
     }
     assert_int_equal(o->s.store_every, 1);
     assert_int_equal(o->s.store_runs, 1);
@@ -315,8 +315,8 @@ static void test_format(void **state)
     dmf_param_format(param("Cxu"), target(o), buf, sizeof buf);
     assert_string_equal(buf, "-0.05");
     /* every numeric parameter at an awkward value round-trips its format */
-    for (int i = 0; i < dmf_nparams; i++) {
-        const dmf_param *p = &dmf_params[i];
+    for (int i = 0; i < dmf_param_count(); i++) {
+        const dmf_param *p = dmf_param_at(i);
         if (!numeric(p) || p->type == DMF_P_INT) continue;
         double lo = p->lo, hi = p->hi;
         double x = lo + (hi - lo) * 0.3183098861837907; /* 1/pi of the way up */
@@ -339,8 +339,8 @@ static void test_si_accessors(void **state)
     (void)state;
     objects *o = fresh();
     char err[256];
-    for (int i = 0; i < dmf_nparams; i++) {
-        const dmf_param *p = &dmf_params[i];
+    for (int i = 0; i < dmf_param_count(); i++) {
+        const dmf_param *p = dmf_param_at(i);
         if (!numeric(p)) continue;
         double f = p->type == DMF_P_ANGLE || p->type == DMF_P_RATE ? DEG : 1;
         double si = (p->lo + (p->hi - p->lo) * 0.3183098861837907) * f;
@@ -357,7 +357,7 @@ static void test_si_accessors(void **state)
     }
     /* angle: stored in rad, shown in deg */
     assert_int_equal(dmf_param_set_si(param("theta0"), target(o), 0.1, err, sizeof err), 0);
-    assert_true(o->v.theta0 == 0.1);
+    assert_true(dmf_vehicle_linear(&o->v)->theta0 == 0.1);
     assert_close(dmf_param_get(param("theta0"), target(o)), 0.1 / DEG, 1e-13);
 }
 

@@ -254,8 +254,8 @@ typedef struct { dmf_body b; } body_ctx;
 static int torque_free_rhs(void *ctx, double t, const double *y, double *dy)
 {
     (void)t;
-    dmf_loads L = {{0, 0, 0}, {0, 0, 0}, {0}};
-    dmf_body_rhs(&((body_ctx *)ctx)->b, y, &L, dy);
+    vec3 zero = v3(0, 0, 0);
+    dmf_body_rhs(&((body_ctx *)ctx)->b, y, zero, zero, dy);
     return 0;
 }
 
