@@ -141,6 +141,11 @@ completed a 'modes f' 'modes full '
 completed a 'compare li' 'compare linear '
 completed a 'print vB gam' 'print vB gamma '
 completed a 'set aero l' 'set aero linear '
+# A model's own parameters, choice and output complete like the core's
+# (the constant-force model: one file and one registry row).
+completed a 'set aero co' 'set aero constant '
+completed a 'set constant.Fz' 'set constant.Fz '
+completed a 'print Fco' 'print Fconst '
 seg_begin a; keys a -l 'modes l'; keys a Tab; keys a Tab; keys a C-u; seg_end a
 assert_match "Tab Tab lists the choices: modes l -> lat long" "$AT" "^lat +long *$"
 seg_begin a; keys a -l 'set init.'; keys a Tab; keys a Tab; keys a C-u; seg_end a

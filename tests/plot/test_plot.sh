@@ -91,7 +91,9 @@ if command -v tmux >/dev/null; then
     tmux -S "$sock" new-session -d -x 150 -y 40 "cd '$TMPD' && '$DMF' --db '$TMPD/p.db' -q '$J' -i -c 'run 1'; sleep 5"
     tmux -S "$sock" send-keys 'plot uB to k1.png' Enter 'echo one-done' Enter
     i=0; while [ $i -lt 50 ] && ! tmux -S "$sock" capture-pane -p | grep -q '^one-done'; do sleep 0.1; i=$((i + 1)); done
-    dpid=$(pgrep -n -x dymoflaps)
+    # This session's dymoflaps: the child of the pane's shell (other tests
+    # may run dymoflaps at the same time).
+    dpid=$(pgrep -P "$(tmux -S "$sock" display-message -p '#{pane_pid}')" -x dymoflaps)
     gpid=$(pgrep -P "$dpid" -x gnuplot)
     [ -n "$gpid" ] && kill -9 "$gpid"
     tmux -S "$sock" send-keys 'plot uB to k2.png' Enter 'echo two-done' Enter
