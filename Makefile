@@ -10,7 +10,7 @@ LDLIBS  := -fopenmp -lsqlite3 -llapacke -llapack -lblas -lm
 BUILD   ?= build
 
 CORE_SRC := $(wildcard src/core/*.c src/aero/*.c src/model/*.c src/sim/*.c src/analysis/*.c \
-              src/store/*.c src/plot/*.c)
+              src/store/*.c src/plot/*.c src/run/*.c)
 CLI_SRC  := $(wildcard src/cli/*.c)
 SQL_SRC  := $(wildcard src/store/*.sql)
 CORE_OBJ := $(CORE_SRC:%.c=$(BUILD)/%.o) $(SQL_SRC:src/store/%.sql=$(BUILD)/gen/%_sql.o)

@@ -7,6 +7,7 @@
 #include "dmf/analysis.h"
 #include "dmf/model.h"
 #include "dmf/param.h"
+#include "dmf/run.h"
 #include "dmf/sim.h"
 #include "dmf/store.h"
 #include "dmf/vars.h"
@@ -18,29 +19,19 @@
 enum { CMD_OK = 0, CMD_ERROR = 1, CMD_QUIT = 2 };
 
 typedef struct dmf_plot_state dmf_plot_state; /* cmd_plot.c */
+typedef struct dmf_command dmf_command;       /* below */
 
+/* The prompt's own state around the workspace (run.h) it drives. */
 typedef struct {
-    dmf_vehicle *vehicles;
-    int nvehicles, vehicle;       /* count, index in use */
-    dmf_case *cases;
-    int ncases, cas;
-    dmf_settings settings;
-    dmf_sim *sim;                 /* current run, NULL until needed */
-    int sim_stale;                /* vehicle or case changed since sim was built */
+    dmf_workspace ws;             /* vehicles, cases, settings, current run, database */
     int watch[DMF_ARGS_MAX], nwatch;
     long watch_every;
     int watch_header_due;
     dmf_linsys excited_sys;       /* system of the last `excite`, for `compare` */
     int excited;
-    dmf_store *store;             /* NULL until first needed, or when it cannot open */
-    char db_path[1024];           /* --db, DYMOFLAPS_DB, or ./dymoflaps.db */
-    int db_failed;                /* do not retry until `db open` */
-    char db_failed_why[1024];
-    int64_t run_id;               /* stored run of the current sim, 0: none yet */
-    size_t run_written;           /* trace samples already in the database */
-    int sim_detached;             /* current sim is a loaded run: not stored */
-    int aero_warned;              /* the aero model's warning was shown for this run */
     dmf_plot_state *plot;         /* gnuplot process, last plot, live plot */
+    const dmf_command *commands;  /* the command table (main.c hands it over, so that */
+    int ncommands;                /* the interpreter and help need not name commands.c) */
     int interactive;              /* prompt and readline */
     int quiet;                    /* -q: no banner, no progress bar */
     const char *file;             /* where the current line comes from */
@@ -57,7 +48,7 @@ typedef enum {
     COMP_VAR, COMP_MODE, COMP_SYSTEM, COMP_COMMAND, COMP_FILE, COMP_HELP, COMP_COMPARE
 } dmf_comp;
 
-typedef struct {
+struct dmf_command {
     const char *name;
     const char *const *subs;      /* sub-commands, NULL-terminated, or NULL */
     int min_args, max_args;       /* argument count after the name (-1: any) */
@@ -66,7 +57,7 @@ typedef struct {
     const char *summary;
     const char *details;          /* help COMMAND and the man page */
     dmf_comp comp[3];             /* for arguments 1, 2, and 3 onwards */
-} dmf_command;
+};
 
 extern const dmf_command dmf_commands[];
 extern const int dmf_ncommands;
@@ -76,7 +67,8 @@ const dmf_command *dmf_command_find(const char *name);
 int cli_error(dmf_session *S, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Session life cycle and line execution (interp.c). */
-void session_init(dmf_session *S);
+void session_init(dmf_session *S, const dmf_command *commands, int ncommands);
+const dmf_command *session_command(const dmf_session *S, const char *name); /* NULL: none */
 void session_free(dmf_session *S);
 int session_exec_line(dmf_session *S, const char *line);
 int session_run_stream(dmf_session *S, FILE *f, const char *name);
@@ -89,7 +81,7 @@ dmf_case *cur_case(dmf_session *S);
 dmf_param_target cur_target(dmf_session *S);
 dmf_sim *ensure_sim(dmf_session *S);      /* NULL with S->err set */
 void session_changed(dmf_session *S);     /* vehicle/case edited or switched */
-int valid_name(dmf_session *S, const char *kind, const char *name);
+dmf_store *session_store(dmf_session *S); /* NULL with S->err set */
 
 /* Command handlers. */
 int cmd_vehicle(dmf_session *S, int argc, char **argv);
@@ -113,13 +105,12 @@ int cmd_save(dmf_session *S, int argc, char **argv);
 int cmd_load(dmf_session *S, int argc, char **argv);
 int cmd_db(dmf_session *S, int argc, char **argv);
 int run_show(dmf_session *S, const char *idword);
+/* A run id word: a positive integer; -1 with S->err set otherwise. */
+int parse_run_id(dmf_session *S, const char *word, int64_t *id);
 int compare_runs(dmf_session *S, int argc, char **argv);
-dmf_store *session_store(dmf_session *S);
-void session_store_begin(dmf_session *S);
-void session_store_run(dmf_session *S, const char *status, const char *message, double wall);
+/* Advance the current run with the prompt's sinks (watch, live plot,
+ * progress) and report how it went. */
 int session_advance(dmf_session *S, long nsteps);
-int session_put_vehicle(dmf_session *S, const dmf_vehicle *v);
-int session_put_case(dmf_session *S, const dmf_case *c);
 
 /* Plots (cmd_plot.c). */
 int cmd_plot(dmf_session *S, int argc, char **argv);
@@ -139,6 +130,6 @@ int session_modes(dmf_session *S, dmf_linsys sys, dmf_mode *modes);
 int shell_run(dmf_session *S);
 
 /* Man-page tables (help.c). */
-int dump_man_table(const char *which);
+int dump_man_table(const dmf_command *commands, int ncommands, const char *which);
 
 #endif

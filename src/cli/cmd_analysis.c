@@ -107,14 +107,14 @@ int cmd_compare(dmf_session *S, int argc, char **argv)
         systems[0] = S->excited_sys;
         nsys = 1;
     }
-    if (!S->sim) return cli_error(S, "compare linear: nothing has run yet");
+    if (!S->ws.sim) return cli_error(S, "compare linear: nothing has run yet");
     if (to && nsys != 1) return cli_error(S, "compare linear ... to FILE: name the system (long or lat) or `excite` first");
     for (int k = 0; k < nsys; k++) {
         double err[DMF_LIN_N], t_at[DMF_LIN_N], *series = NULL;
         size_t width = 1 + 2 * DMF_LIN_N;
-        if (to && !(series = malloc(sizeof(double) * width * (S->sim->trace.n + 1))))
+        if (to && !(series = malloc(sizeof(double) * width * (S->ws.sim->trace.n + 1))))
             return cli_error(S, "out of memory");
-        if (dmf_compare_linear(S->sim, S->sim->cas.g, systems[k], err, t_at, series, S->err,
+        if (dmf_compare_linear(S->ws.sim, S->ws.sim->cas.g, systems[k], err, t_at, series, S->err,
                                sizeof S->err) != 0) {
             free(series);
             return CMD_ERROR;
@@ -130,7 +130,7 @@ int cmd_compare(dmf_session *S, int argc, char **argv)
                 tp[i] = titles[i];
             }
             int rc = session_plot_table(S, to, "t [s]", "(nonlinear - linear) / normalization", tp,
-                                        DMF_LIN_N, series, (long)S->sim->trace.n, (int)width);
+                                        DMF_LIN_N, series, (long)S->ws.sim->trace.n, (int)width);
             free(series);
             if (rc != CMD_OK) return rc;
         }

@@ -1,68 +1,16 @@
-/* cmd_objects.c - vehicles and cases (one generic list handler for both),
- * `set`, and `show` of parameters. */
+/* cmd_objects.c - `vehicle` and `case` (one handler for both lists of the
+ * workspace), `set`, and `show` of parameters. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
 
-/* A named list of vehicles or of cases. */
-typedef struct {
-    const char *kind;
-    dmf_scope scope;
-    size_t size;
-    void **items;
-    int *count, *current;
-    void (*defaults)(void *obj, const char *name);
-} object_list;
-
-static void vehicle_defaults(void *o, const char *n) { dmf_vehicle_defaults(o, n); }
-static void case_defaults(void *o, const char *n) { dmf_case_defaults(o, n); }
-
-static object_list vehicles_of(dmf_session *S)
+static int need(dmf_session *S, dmf_kind k, const char *name)
 {
-    object_list l = {"vehicle", DMF_SCOPE_VEHICLE, sizeof(dmf_vehicle), (void **)&S->vehicles,
-                     &S->nvehicles, &S->vehicle, vehicle_defaults};
-    return l;
-}
-
-static object_list cases_of(dmf_session *S)
-{
-    object_list l = {"case", DMF_SCOPE_CASE, sizeof(dmf_case), (void **)&S->cases, &S->ncases,
-                     &S->cas, case_defaults};
-    return l;
-}
-
-/* Both structs start with their name. */
-static char *item(const object_list *l, int i) { return (char *)*l->items + (size_t)i * l->size; }
-
-static int find(const object_list *l, const char *name)
-{
-    for (int i = 0; i < *l->count; i++)
-        if (strcmp(item(l, i), name) == 0) return i;
-    return -1;
-}
-
-static int need(dmf_session *S, const object_list *l, const char *name)
-{
-    int i = find(l, name);
-    if (i < 0) cli_error(S, "no %s named '%.60s' (`%s list` shows them)", l->kind, name, l->kind);
+    int i = dmf_ws_find(&S->ws, k, name);
+    if (i < 0) cli_error(S, "no %s named '%.60s' (`%s list` shows them)", dmf_kind_name(k), name,
+                         dmf_kind_name(k));
     return i;
-}
-
-/* Append a copy of src (or defaults when src is NULL) named `name`. */
-static int add(dmf_session *S, const object_list *l, const char *name, const void *src)
-{
-    if (!valid_name(S, l->kind, name)) return -1;
-    if (find(l, name) >= 0)
-        return cli_error(S, "a %s named '%s' exists already", l->kind, name), -1;
-    void *grown = realloc(*l->items, (size_t)(*l->count + 1) * l->size);
-    if (!grown) return cli_error(S, "out of memory"), -1;
-    *l->items = grown;
-    char *obj = item(l, *l->count);
-    if (src) memcpy(obj, src, l->size);
-    else l->defaults(obj, name);
-    snprintf(obj, DMF_NAME_MAX, "%s", name);
-    return (*l->count)++;
 }
 
 static void show_scope(dmf_session *S, dmf_scope scope, void *obj)
@@ -79,81 +27,52 @@ static void show_scope(dmf_session *S, dmf_scope scope, void *obj)
     }
 }
 
-static int object_cmd(dmf_session *S, object_list l, int argc, char **argv)
+static int object_cmd(dmf_session *S, dmf_kind k, int argc, char **argv)
 {
-    const char *sub = argv[1];
-    int nargs = argc - 2;
+    const char *sub = argv[1], *kind = dmf_kind_name(k);
+    dmf_scope scope = k == DMF_VEHICLES ? DMF_SCOPE_VEHICLE : DMF_SCOPE_CASE;
+    dmf_workspace *w = &S->ws;
+    int nargs = argc - 2, current = dmf_ws_current(w, k);
     if (strcmp(sub, "list") == 0) {
-        if (nargs != 0) return cli_error(S, "usage: %s list", l.kind);
-        for (int i = 0; i < *l.count; i++)
-            printf("%c %s\n", i == *l.current ? '*' : ' ', item(&l, i));
+        if (nargs != 0) return cli_error(S, "usage: %s list", kind);
+        for (int i = 0; i < dmf_ws_count(w, k); i++)
+            printf("%c %s\n", i == current ? '*' : ' ', (char *)dmf_ws_item(w, k, i));
         return CMD_OK;
     }
     if (strcmp(sub, "show") == 0) {
-        if (nargs > 1) return cli_error(S, "usage: %s show [NAME]", l.kind);
-        int i = nargs ? need(S, &l, argv[2]) : *l.current;
+        if (nargs > 1) return cli_error(S, "usage: %s show [NAME]", kind);
+        int i = nargs ? need(S, k, argv[2]) : current;
         if (i < 0) return CMD_ERROR;
-        printf("%s %s%s\n", l.kind, item(&l, i), i == *l.current ? " (in use)" : "");
-        show_scope(S, l.scope, item(&l, i));
+        printf("%s %s%s\n", kind, (char *)dmf_ws_item(w, k, i), i == current ? " (in use)" : "");
+        show_scope(S, scope, dmf_ws_item(w, k, i));
         return CMD_OK;
     }
     if (strcmp(sub, "new") == 0 || strcmp(sub, "use") == 0 || strcmp(sub, "delete") == 0) {
-        if (nargs != 1) return cli_error(S, "usage: %s %s NAME", l.kind, sub);
+        if (nargs != 1) return cli_error(S, "usage: %s %s NAME", kind, sub);
     } else if (nargs != 2) {
-        return cli_error(S, "usage: %s copy FROM NAME", l.kind);
+        return cli_error(S, "usage: %s copy FROM NAME", kind);
     }
     const char *name = argv[argc - 1];
     int i;
     if (strcmp(sub, "new") == 0) {
-        if ((i = add(S, &l, name, NULL)) < 0) return CMD_ERROR;
+        i = dmf_ws_add(w, k, name, NULL, S->err, sizeof S->err);
     } else if (strcmp(sub, "copy") == 0) {
-        int from = need(S, &l, argv[2]);
+        int from = need(S, k, argv[2]);
         if (from < 0) return CMD_ERROR;
-        char copy[sizeof(dmf_vehicle) > sizeof(dmf_case) ? sizeof(dmf_vehicle) : sizeof(dmf_case)];
-        memcpy(copy, item(&l, from), l.size); /* `add` may move the list */
-        if ((i = add(S, &l, name, copy)) < 0) return CMD_ERROR;
+        i = dmf_ws_add(w, k, name, dmf_ws_item(w, k, from), S->err, sizeof S->err);
     } else if (strcmp(sub, "use") == 0) {
-        if ((i = need(S, &l, name)) < 0) return CMD_ERROR;
+        i = need(S, k, name);
     } else { /* delete */
-        if ((i = need(S, &l, name)) < 0) return CMD_ERROR;
-        if (i == *l.current)
-            return cli_error(S, "%s '%s' is in use: `%s use` another one first", l.kind, name,
-                             l.kind);
-        memmove(item(&l, i), item(&l, i + 1), (size_t)(*l.count - i - 1) * l.size);
-        (*l.count)--;
-        if (*l.current > i) (*l.current)--;
-        return CMD_OK;
+        if ((i = need(S, k, name)) < 0) return CMD_ERROR;
+        return dmf_ws_delete(w, k, i, S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
     }
-    if (*l.current != i) session_changed(S);
-    *l.current = i;
+    if (i < 0) return CMD_ERROR;
+    dmf_ws_use(w, k, i);
     return CMD_OK;
 }
 
-/* Add obj to the list, or replace the one of the same name; make it current. */
-static int put(dmf_session *S, const object_list *l, const void *obj)
-{
-    int i = find(l, (const char *)obj);
-    if (i >= 0) memcpy(item(l, i), obj, l->size);
-    else if ((i = add(S, l, (const char *)obj, obj)) < 0) return CMD_ERROR;
-    *l->current = i;
-    session_changed(S);
-    return CMD_OK;
-}
-
-int session_put_vehicle(dmf_session *S, const dmf_vehicle *v)
-{
-    object_list l = vehicles_of(S);
-    return put(S, &l, v);
-}
-
-int session_put_case(dmf_session *S, const dmf_case *c)
-{
-    object_list l = cases_of(S);
-    return put(S, &l, c);
-}
-
-int cmd_vehicle(dmf_session *S, int argc, char **argv) { return object_cmd(S, vehicles_of(S), argc, argv); }
-int cmd_case(dmf_session *S, int argc, char **argv) { return object_cmd(S, cases_of(S), argc, argv); }
+int cmd_vehicle(dmf_session *S, int argc, char **argv) { return object_cmd(S, DMF_VEHICLES, argc, argv); }
+int cmd_case(dmf_session *S, int argc, char **argv) { return object_cmd(S, DMF_CASES, argc, argv); }
 
 static const dmf_param *need_param(dmf_session *S, const char *name)
 {
@@ -196,7 +115,7 @@ int show_params(dmf_session *S, int argc, char **argv)
             }
             if (all || argv[i][0] == 's') {
                 printf("settings\n");
-                show_scope(S, DMF_SCOPE_SETTINGS, &S->settings);
+                show_scope(S, DMF_SCOPE_SETTINGS, &S->ws.settings);
             }
             continue;
         }

@@ -430,7 +430,7 @@ static void axis_label(FILE *f, const char *axis, const int *vars, int n)
  * output is the plot (dumb). */
 static int terminal(dmf_session *S, const plot_spec *p, FILE *f, int *text_out)
 {
-    const dmf_settings *set = &S->settings;
+    const dmf_settings *set = &S->ws.settings;
     const char *term = term_names[set->plot_term];
     *text_out = 0;
     if (p->to[0]) term = !strcmp(ext_of(p->to), "txt") ? "dumb" : ext_of(p->to);
@@ -485,8 +485,8 @@ static int build_script(dmf_session *S, const plot_spec *p, FILE *f, long max_po
         for (int j = 0; j < p->ny; j++)
             snprintf(text + strlen(text), sizeof text - strlen(text), "%s%s", j ? ", " : "", p->y[j].text);
         sq(f, text);
-        fprintf(f, "\n%s logscale x\n%s logscale y\n", S->settings.plot_logx ? "set" : "unset",
-                S->settings.plot_logy ? "set" : "unset");
+        fprintf(f, "\n%s logscale x\n%s logscale y\n", S->ws.settings.plot_logx ? "set" : "unset",
+                S->ws.settings.plot_logy ? "set" : "unset");
         if (block_over_runs(S, f, p) != 0) return CMD_ERROR;
         fputs("plot ", f);
         for (int j = 0; j < p->ny; j++) {
@@ -517,8 +517,8 @@ static int build_script(dmf_session *S, const plot_spec *p, FILE *f, long max_po
             fputc('\n', f);
         }
     }
-    fprintf(f, "%s logscale x\n%s logscale y\n", S->settings.plot_logx ? "set" : "unset",
-            S->settings.plot_logy ? "set" : "unset");
+    fprintf(f, "%s logscale x\n%s logscale y\n", S->ws.settings.plot_logx ? "set" : "unset",
+            S->ws.settings.plot_logy ? "set" : "unset");
     int nsrc = p->nruns ? p->nruns : 1;
     char titles[PLOT_MAX_RUNS][160];
     for (int r = 0; r < nsrc; r++) {
@@ -536,11 +536,11 @@ static int build_script(dmf_session *S, const plot_spec *p, FILE *f, long max_po
                      info.cas.name, info.cas.dt);
             if (rows == 0) return cli_error(S, "plot: run %" PRId64 " has no samples", p->runs[r]);
         } else {
-            if (!S->sim || S->sim->trace.n == 0)
+            if (!S->ws.sim || S->ws.sim->trace.n == 0)
                 return cli_error(S, "plot: the current run has no recorded samples: `run` first "
                                     "(with store.every > 0)");
-            block_from_trace(f, name, p, S->sim, max_points);
-            snprintf(titles[r], sizeof titles[r], "%s", S->sim->cas.name);
+            block_from_trace(f, name, p, S->ws.sim, max_points);
+            snprintf(titles[r], sizeof titles[r], "%s", S->ws.sim->cas.name);
         }
     }
     fputs("plot ", f);
@@ -566,7 +566,7 @@ static int send(dmf_session *S, const char *script, size_t len, int text_out)
         dmf_gp_stop(ps->gp);
         ps->gp = NULL;
     }
-    if (!ps->gp && !(ps->gp = dmf_gp_start(S->settings.gnuplot, S->err, sizeof S->err))) return CMD_ERROR;
+    if (!ps->gp && !(ps->gp = dmf_gp_start(S->ws.settings.gnuplot, S->err, sizeof S->err))) return CMD_ERROR;
     fwrite(script, 1, len, dmf_gp_stream(ps->gp));
     int rc = dmf_gp_sync(ps->gp, text_out ? stdout : NULL, 60, S->err, sizeof S->err);
     fflush(stdout);

@@ -6,21 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 #include "cli.h"
-
-static volatile sig_atomic_t interrupted;
-
-static void on_sigint(int sig)
-{
-    (void)sig;
-    interrupted = 1;
-}
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "dmf/clock.h"
 
 /* Progress bar on stderr, drawn only once a run has taken a second. */
 typedef struct {
@@ -32,7 +18,7 @@ typedef struct {
 static int progress_sink(void *ctx, dmf_sim *sim)
 {
     progress *p = ctx;
-    double t = now_seconds();
+    double t = dmf_clock_seconds();
     if (t - p->start < 1.0 || t - p->last_draw < 0.1) return 0;
     p->last_draw = t;
     p->drawn = 1;
@@ -70,60 +56,46 @@ static int watch_sink(void *ctx, dmf_sim *sim)
     return 0;
 }
 
+static void print_warning(void *ctx, const char *line)
+{
+    (void)ctx;
+    fprintf(stderr, "warning: %s\n", line);
+}
+
 int session_advance(dmf_session *S, long nsteps)
 {
     dmf_sim *sim = ensure_sim(S);
     if (!sim) return CMD_ERROR;
     if (nsteps <= 0) return CMD_OK;
-    if (dmf_sim_reserve(sim, nsteps) != 0) return cli_error(S, "%s", sim->err);
-    session_store_begin(S);
-    progress prog = {now_seconds(), 0, sim->step, nsteps, 0};
+    if (dmf_sim_reserve(sim, nsteps) != 0) return cli_error(S, "%s", sim->err); /* before any output */
+    long before = sim->step;
+    progress prog = {dmf_clock_seconds(), 0, before, nsteps, 0};
     dmf_sink sinks[3];
     int nsinks = 0;
     nsinks += session_live_sink(S, &sinks[nsinks]);
     if (S->nwatch > 0) sinks[nsinks++] = (dmf_sink){S, S->watch_every, watch_sink};
     int show_progress = !S->quiet && isatty(STDERR_FILENO);
     if (show_progress) sinks[nsinks++] = (dmf_sink){&prog, 1024, progress_sink};
-
-    struct sigaction sa, old;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_sigint;
-    sigemptyset(&sa.sa_mask);
-    interrupted = 0;
-    sigaction(SIGINT, &sa, &old);
-    long before = sim->step;
     if (S->nwatch > 0 && before == 0) watch_sink(S, sim); /* the initial state */
-    dmf_run_status st = dmf_sim_advance(sim, nsteps, sinks, nsinks, &interrupted);
-    double wall = now_seconds() - prog.start;
-    sigaction(SIGINT, &old, NULL);
+    dmf_run_hooks hooks = {S, print_warning};
+    dmf_run_result res;
+    int rc = dmf_ws_advance(&S->ws, nsteps, sinks, nsinks, &hooks, &res);
     if (prog.drawn) fprintf(stderr, "\r%*s\r", 70, "");
+    if (rc != 0) return cli_error(S, "%s", res.message);
     /* The last step is always shown when it was not a multiple of `every`. */
-    if (S->nwatch > 0 && sim->step != before && S->watch_every > 0 &&
-        sim->step % S->watch_every != 0)
+    if (S->nwatch > 0 && res.steps > 0 && S->watch_every > 0 && sim->step % S->watch_every != 0)
         watch_sink(S, sim);
     session_live_final(S);
     fflush(stdout);
-    char warn[256];
-    if (sim->aero_type->warning && !S->aero_warned && sim->aero_type->warning(sim->aero, warn, sizeof warn)) {
-        fprintf(stderr, "warning: %s\n", warn);
-        S->aero_warned = 1; /* once per run */
-    }
-    static const char *const status_name[] = {"complete", "interrupted", "diverged", "interrupted"};
-    session_store_run(S, status_name[st], st == DMF_RUN_OK ? NULL : st == DMF_RUN_INTERRUPTED
-                      ? "interrupted by the user" : sim->err, wall);
-    switch (st) {
+    switch (res.status) {
     case DMF_RUN_OK: return CMD_OK;
     case DMF_RUN_INTERRUPTED:
         fprintf(stderr, "interrupted at t = %.6g s after %ld steps; the state is kept\n",
-                sim->now.t, sim->step - before);
+                sim->now.t, res.steps);
         return CMD_OK;
-    default: return cli_error(S, "%s", sim->err);
+    default: return cli_error(S, "%s", res.message);
     }
 }
-
-/* Steps to cover T: 200 s at 0.00065 s is 307 693 steps (the last one ends
- * just past T); the tolerance keeps 10 s at 0.001 s at 10 000 steps. */
-static long steps_for(double T, double dt) { return (long)ceil(T / dt - 1e-6); }
 
 int cmd_run(dmf_session *S, int argc, char **argv)
 {
@@ -144,15 +116,25 @@ int cmd_run(dmf_session *S, int argc, char **argv)
             return cli_error(S, "run: %s", why);
         if (T < 0) return cli_error(S, "run: TIME %s is negative; a time >= 0 s is expected", text);
         if (T / dt > 1e11) return cli_error(S, "run: %s is %.3g steps of %g s: too many", text, T / dt, dt);
-        nsteps = steps_for(T, dt);
+        nsteps = dmf_steps_for(T, dt);
     } else {
-        nsteps = steps_for(sim->cas.tend, dt) - sim->step;
+        nsteps = dmf_steps_for(sim->cas.tend, dt) - sim->step;
         if (nsteps <= 0) {
             printf("t = %.6g s is already at tend = %.6g s (`run TIME` goes further)\n",
                    sim->now.t, sim->cas.tend);
             return CMD_OK;
         }
     }
+    return session_advance(S, nsteps);
+}
+
+int cmd_rerun(dmf_session *S, int argc, char **argv)
+{
+    (void)argc;
+    int64_t id;
+    long nsteps;
+    if (parse_run_id(S, argv[1], &id) != 0) return CMD_ERROR;
+    if (dmf_ws_rerun_prepare(&S->ws, id, &nsteps, S->err, sizeof S->err) != 0) return CMD_ERROR;
     return session_advance(S, nsteps);
 }
 
@@ -172,11 +154,8 @@ int cmd_step(dmf_session *S, int argc, char **argv)
 int cmd_reset(dmf_session *S, int argc, char **argv)
 {
     (void)argc; (void)argv;
-    dmf_sim_free(S->sim);
-    S->sim = NULL;
-    S->sim_stale = 0;
     S->watch_header_due = S->nwatch > 0;
-    return ensure_sim(S) ? CMD_OK : CMD_ERROR;
+    return dmf_ws_reset(&S->ws, S->err, sizeof S->err) ? CMD_OK : CMD_ERROR;
 }
 
 /* Parse variable names into indices; "every N" ends the list for watch. */

@@ -7,26 +7,7 @@
 #include "cli.h"
 #include "dmf/store.h"
 
-/* Open the session's database if it is not open; NULL (with S->err set)
- * when it cannot be, in which case the session goes on without one. */
-dmf_store *session_store(dmf_session *S)
-{
-    if (S->store) return S->store;
-    if (S->db_failed) {
-        cli_error(S, "no database open (%s); `db open FILE` opens one", S->db_failed_why);
-        return NULL;
-    }
-    char err[1024];
-    if (dmf_store_open(&S->store, S->db_path, err, sizeof err) != 0) {
-        S->db_failed = 1;
-        snprintf(S->db_failed_why, sizeof S->db_failed_why, "%.900s", err);
-        cli_error(S, "%s", err);
-        return NULL;
-    }
-    return S->store;
-}
-
-static int parse_id(dmf_session *S, const char *word, int64_t *id)
+int parse_run_id(dmf_session *S, const char *word, int64_t *id)
 {
     char *end;
     long long v = strtoll(word, &end, 10);
@@ -34,32 +15,6 @@ static int parse_id(dmf_session *S, const char *word, int64_t *id)
         return cli_error(S, "'%.40s' is not a run id (a positive integer; `runs` lists them)", word), -1;
     *id = v;
     return 0;
-}
-
-/* Before an advance: the run's row, status 'running', committed before the
- * first step (so a killed process leaves a consistent 'running' run). */
-void session_store_begin(dmf_session *S)
-{
-    dmf_sim *sim = S->sim;
-    if (!sim || !S->settings.store_runs || S->sim_detached || S->run_id != 0) return;
-    dmf_store *st = session_store(S);
-    char err[1024];
-    if (!st) {
-        fprintf(stderr, "warning: run not stored: %s\n", S->err);
-        S->err[0] = '\0';
-    } else if (dmf_store_run_begin(st, sim, &S->settings, &S->run_id, err, sizeof err) != 0) {
-        fprintf(stderr, "warning: run not stored: %s\n", err);
-    }
-}
-
-/* After an advance: the new samples, state, metrics and status in one transaction. */
-void session_store_run(dmf_session *S, const char *status, const char *message, double wall)
-{
-    if (!S->sim || S->run_id == 0 || !S->store) return;
-    char err[1024];
-    if (dmf_store_run_update(S->store, S->run_id, S->sim, &S->run_written, status, message,
-                             wall, err, sizeof err) != 0)
-        fprintf(stderr, "warning: run %" PRId64 " not brought up to date: %s\n", S->run_id, err);
 }
 
 /* ---- printing query results as aligned tables ---------------------------- */
@@ -119,7 +74,7 @@ int cmd_runs(dmf_session *S, int argc, char **argv)
 int run_show(dmf_session *S, const char *idword)
 {
     int64_t id;
-    if (parse_id(S, idword, &id) != 0) return CMD_ERROR;
+    if (parse_run_id(S, idword, &id) != 0) return CMD_ERROR;
     const char *p[1] = {idword};
     dmf_store *st = session_store(S);
     if (!st) return CMD_ERROR;
@@ -147,7 +102,7 @@ int compare_runs(dmf_session *S, int argc, char **argv)
     size_t len = (size_t)snprintf(sql, sizeof sql, "SELECT k.scope || '.' || k.name AS parameter, k.unit");
     for (int i = 1; i < argc; i++) {
         int64_t id;
-        if (parse_id(S, argv[i], &id) != 0) return CMD_ERROR;
+        if (parse_run_id(S, argv[i], &id) != 0) return CMD_ERROR;
         dmf_stored_run r;
         if (dmf_store_load_run(st, id, &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
         len += (size_t)snprintf(sql + len, sizeof sql - len,
@@ -174,41 +129,12 @@ int compare_runs(dmf_session *S, int argc, char **argv)
     return query_table(S, sql, (const char *const *)argv + 1, argc - 1);
 }
 
-/* Make a stored run current: rebuilt from its snapshot, at its final state
- * (load) or run again from t = 0 for as many steps (rerun). */
-static int sim_from_run(dmf_session *S, const char *idword, dmf_stored_run *r)
+static int load_run(dmf_session *S, const char *idword)
 {
     int64_t id;
-    if (parse_id(S, idword, &id) != 0) return -1;
-    dmf_store *st = session_store(S);
-    if (!st) return -1;
-    if (dmf_store_load_run(st, id, r, S->err, sizeof S->err) != 0) return -1;
-    char err[256];
-    dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, r->settings.store_every, err, sizeof err);
-    if (!sim) return cli_error(S, "run %s: %s", idword, err), -1;
-    dmf_sim_free(S->sim);
-    S->sim = sim;
-    S->sim_stale = 0;
-    S->run_id = 0;
-    S->run_written = 0;
-    return 0;
-}
-
-int cmd_rerun(dmf_session *S, int argc, char **argv)
-{
-    (void)argc;
     dmf_stored_run r;
-    if (sim_from_run(S, argv[1], &r) != 0) return CMD_ERROR;
-    S->sim_detached = 0; /* a rerun starts at t = 0: it is stored as a new run */
-    return session_advance(S, r.steps);
-}
-
-int load_run(dmf_session *S, const char *idword)
-{
-    dmf_stored_run r;
-    if (sim_from_run(S, idword, &r) != 0) return CMD_ERROR;
-    dmf_sim_restore(S->sim, r.t, r.steps, r.U);
-    S->sim_detached = 1; /* continuing it is not stored: it does not start at t = 0 */
+    if (parse_run_id(S, idword, &id) != 0) return CMD_ERROR;
+    if (dmf_ws_load_run(&S->ws, id, &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
     printf("run %s (%s, %s) loaded at t = %.10g s after %ld steps\n", idword, r.cas.name,
            r.vehicle.name, r.t, r.steps);
     return CMD_OK;
@@ -220,7 +146,8 @@ int cmd_save(dmf_session *S, int argc, char **argv)
     int vehicle = strcmp(kind, "vehicle") == 0;
     dmf_store *st = session_store(S);
     if (!st) return CMD_ERROR;
-    if (argc == 3 && !valid_name(S, kind, argv[2])) return CMD_ERROR;
+    if (argc == 3 && !dmf_ws_valid_name(vehicle ? DMF_VEHICLES : DMF_CASES, argv[2], S->err, sizeof S->err))
+        return CMD_ERROR;
     dmf_vehicle v = *cur_vehicle(S);
     dmf_case c = *cur_case(S);
     char *name = vehicle ? v.name : c.name;
@@ -241,11 +168,11 @@ int cmd_load(dmf_session *S, int argc, char **argv)
     if (strcmp(argv[1], "vehicle") == 0) {
         dmf_vehicle v;
         if (dmf_store_load_vehicle(st, argv[2], &v, S->err, sizeof S->err) != 0) return CMD_ERROR;
-        return session_put_vehicle(S, &v);
+        return dmf_ws_put(&S->ws, DMF_VEHICLES, &v, S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
     }
     dmf_case c;
     if (dmf_store_load_case(st, argv[2], &c, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    return session_put_case(S, &c);
+    return dmf_ws_put(&S->ws, DMF_CASES, &c, S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
 }
 
 int cmd_db(dmf_session *S, int argc, char **argv)
@@ -253,24 +180,11 @@ int cmd_db(dmf_session *S, int argc, char **argv)
     const char *sub = argv[1];
     if (strcmp(sub, "open") == 0) {
         if (argc != 3) return cli_error(S, "usage: db open FILE");
-        dmf_store *st;
-        if (dmf_store_open(&st, argv[2], S->err, sizeof S->err) != 0) return CMD_ERROR;
-        dmf_store_close(S->store);
-        S->store = st;
-        S->db_failed = 0;
-        snprintf(S->db_path, sizeof S->db_path, "%s", argv[2]);
-        S->run_id = 0; /* the current run's record lives in the other file */
-        S->sim_detached = S->sim && S->sim->step > 0;
-        return CMD_OK;
+        return dmf_ws_open_db(&S->ws, argv[2], S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
     }
     if (strcmp(sub, "close") == 0) {
         if (argc != 2) return cli_error(S, "usage: db close");
-        dmf_store_close(S->store);
-        S->store = NULL;
-        S->db_failed = 1;
-        snprintf(S->db_failed_why, sizeof S->db_failed_why, "closed with `db close`");
-        S->run_id = 0;
-        S->sim_detached = S->sim && S->sim->step > 0;
+        dmf_ws_close_db(&S->ws);
         return CMD_OK;
     }
     if (strcmp(sub, "schema") == 0) {
@@ -291,13 +205,13 @@ int cmd_db(dmf_session *S, int argc, char **argv)
     int64_t id;
     if (strcmp(sub, "delete") == 0) {
         if (argc != 4 || strcmp(argv[2], "run") != 0) return cli_error(S, "usage: db delete run ID");
-        if (parse_id(S, argv[3], &id) != 0) return CMD_ERROR;
+        if (parse_run_id(S, argv[3], &id) != 0) return CMD_ERROR;
         if (dmf_store_delete_run(st, id, S->err, sizeof S->err) != 0) return CMD_ERROR;
-        if (id == S->run_id) { S->run_id = 0; S->sim_detached = 1; }
+        dmf_ws_run_deleted(&S->ws, id);
         return CMD_OK;
     }
     /* export */
     if (argc != 4) return cli_error(S, "usage: db export ID FILE.csv");
-    if (parse_id(S, argv[2], &id) != 0) return CMD_ERROR;
+    if (parse_run_id(S, argv[2], &id) != 0) return CMD_ERROR;
     return dmf_store_export_csv(st, id, argv[3], S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
 }

@@ -35,8 +35,8 @@ int cmd_help(dmf_session *S, int argc, char **argv)
     if (argc == 1) {
         printf("Commands (`help COMMAND` for one; also `help parameters|variables|steppers|"
                "aero|frames`):\n");
-        for (int i = 0; i < dmf_ncommands; i++)
-            printf("  %-8s %s\n", dmf_commands[i].name, dmf_commands[i].summary);
+        for (int i = 0; i < S->ncommands; i++)
+            printf("  %-8s %s\n", S->commands[i].name, S->commands[i].summary);
         return CMD_OK;
     }
     const char *topic = argv[1];
@@ -56,7 +56,7 @@ int cmd_help(dmf_session *S, int argc, char **argv)
     } else if (strcmp(topic, "frames") == 0) {
         fputs(frames_text, stdout);
     } else {
-        const dmf_command *c = dmf_command_find(topic);
+        const dmf_command *c = session_command(S, topic);
         if (!c) return cli_error(S, "help: no command or topic '%.40s' (`help` lists them)", topic);
         printf("usage: %s\n%s.\n%s\n", c->usage, c->summary, c->details);
     }
@@ -74,11 +74,11 @@ static void man_text(const char *s)
     }
 }
 
-int dump_man_table(const char *which)
+int dump_man_table(const dmf_command *commands, int ncommands, const char *which)
 {
     if (strcmp(which, "commands") == 0) {
-        for (int i = 0; i < dmf_ncommands; i++) {
-            const dmf_command *c = &dmf_commands[i];
+        for (int i = 0; i < ncommands; i++) {
+            const dmf_command *c = &commands[i];
             printf(".TP\n.B ");
             man_text(c->usage);
             printf("\n");

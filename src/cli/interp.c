@@ -16,92 +16,44 @@ int cli_error(dmf_session *S, const char *fmt, ...)
     return CMD_ERROR;
 }
 
-void session_init(dmf_session *S)
+void session_init(dmf_session *S, const dmf_command *commands, int ncommands)
 {
     memset(S, 0, sizeof *S);
-    S->vehicles = calloc(1, sizeof *S->vehicles);
-    S->cases = calloc(1, sizeof *S->cases);
-    if (!S->vehicles || !S->cases) {
+    S->commands = commands;
+    S->ncommands = ncommands;
+    const char *db = getenv("DYMOFLAPS_DB");
+    if (dmf_ws_init(&S->ws, db && *db ? db : "dymoflaps.db") != 0) {
         fputs("dymoflaps: out of memory\n", stderr);
         exit(1);
     }
-    dmf_vehicle_defaults(&S->vehicles[0], "default");
-    dmf_case_defaults(&S->cases[0], "default");
-    S->nvehicles = S->ncases = 1;
-    dmf_settings_defaults(&S->settings);
     S->watch_every = 1;
     S->file = "-c";
-    const char *db = getenv("DYMOFLAPS_DB");
-    snprintf(S->db_path, sizeof S->db_path, "%s", db && *db ? db : "dymoflaps.db");
 }
 
-void session_free(dmf_session *S)
+void session_free(dmf_session *S) { dmf_ws_free(&S->ws); }
+
+const dmf_command *session_command(const dmf_session *S, const char *name)
 {
-    dmf_sim_free(S->sim);
-    dmf_store_close(S->store);
-    session_plot_free(S);
-    free(S->vehicles);
-    free(S->cases);
+    for (int i = 0; i < S->ncommands; i++)
+        if (strcmp(S->commands[i].name, name) == 0) return &S->commands[i];
+    return NULL;
 }
 
-dmf_vehicle *cur_vehicle(dmf_session *S) { return &S->vehicles[S->vehicle]; }
-dmf_case *cur_case(dmf_session *S) { return &S->cases[S->cas]; }
-
-dmf_param_target cur_target(dmf_session *S)
-{
-    dmf_param_target t = {cur_vehicle(S), cur_case(S), &S->settings};
-    return t;
-}
-
-void session_changed(dmf_session *S) { S->sim_stale = 1; }
+dmf_vehicle *cur_vehicle(dmf_session *S) { return dmf_ws_vehicle(&S->ws); }
+dmf_case *cur_case(dmf_session *S) { return dmf_ws_case(&S->ws); }
+dmf_param_target cur_target(dmf_session *S) { return dmf_ws_target(&S->ws); }
+void session_changed(dmf_session *S) { dmf_ws_changed(&S->ws); }
 
 dmf_sim *ensure_sim(dmf_session *S)
 {
-    if (S->sim && !S->sim_stale) return S->sim;
-    if (S->sim && S->sim->step > 0) {
-        /* Keep a run in progress; say once that the edits wait for `reset`. */
-        if (S->sim_stale == 1)
-            fprintf(stderr, "note: parameters changed since this run started; "
-                            "`reset` applies them\n");
-        S->sim_stale = 2;
-        return S->sim;
-    }
-    char err[256];
-    dmf_sim *sim = dmf_sim_create(cur_vehicle(S), cur_case(S), S->settings.store_every, err,
-                                  sizeof err);
-    if (!sim) {
-        cli_error(S, "%s", err);
-        return NULL;
-    }
-    dmf_sim_free(S->sim);
-    S->sim = sim;
-    S->sim_stale = 0;
-    S->run_id = 0; /* a new run: stored afresh when it first advances */
-    S->aero_warned = 0;
-    S->run_written = 0;
-    S->sim_detached = 0;
+    int edits_wait;
+    dmf_sim *sim = dmf_ws_sim(&S->ws, &edits_wait, S->err, sizeof S->err);
+    if (edits_wait)
+        fprintf(stderr, "note: parameters changed since this run started; `reset` applies them\n");
     return sim;
 }
 
-int valid_name(dmf_session *S, const char *kind, const char *name)
-{
-    size_t n = strlen(name);
-    if (n == 0 || n >= DMF_NAME_MAX) {
-        cli_error(S, "%s name '%.40s%s' must have 1 to %d characters", kind, name,
-                  n > 40 ? "..." : "", DMF_NAME_MAX - 1);
-        return 0;
-    }
-    /* Any text but control characters: quotes, semicolons and UTF-8 are fine
-     * (the store binds names as parameters; they inject nothing). */
-    for (size_t i = 0; i < n; i++) {
-        unsigned char c = (unsigned char)name[i];
-        if (c < 0x20 || c == 0x7f) {
-            cli_error(S, "%s name: control character 0x%02x not allowed", kind, c);
-            return 0;
-        }
-    }
-    return 1;
-}
+dmf_store *session_store(dmf_session *S) { return dmf_ws_store(&S->ws, S->err, sizeof S->err); }
 
 /* Split a line into words: blanks separate; "double quotes" group (with
  * \" and \\ inside), 'single quotes' group literally; '#' outside quotes
@@ -149,7 +101,7 @@ int session_exec_line(dmf_session *S, const char *line)
     int argc = tokenize(S, buf, argv);
     if (argc <= 0) return argc < 0 ? CMD_ERROR : CMD_OK;
 
-    const dmf_command *c = dmf_command_find(argv[0]);
+    const dmf_command *c = session_command(S, argv[0]);
     if (!c) return cli_error(S, "unknown command '%.40s' (`help` lists the commands)", argv[0]);
     int nargs = argc - 1;
     if (nargs < c->min_args || (c->max_args >= 0 && nargs > c->max_args))

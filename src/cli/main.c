@@ -56,7 +56,7 @@ int main(int argc, char **argv)
             printf("dymoflaps %s\n", DMF_VERSION);
             return 0;
         } else if (strcmp(a, "--man-table") == 0 && i + 1 < argc) {
-            return dump_man_table(argv[++i]);
+            return dump_man_table(dmf_commands, dmf_ncommands, argv[++i]);
         } else if (strcmp(a, "-c") == 0) {
             if (i + 1 >= argc) {
                 fputs("dymoflaps: -c needs COMMANDS\n", stderr);
@@ -90,9 +90,9 @@ int main(int argc, char **argv)
     }
 
     dmf_session S;
-    session_init(&S);
+    session_init(&S, dmf_commands, dmf_ncommands);
     S.quiet = quiet;
-    if (db) snprintf(S.db_path, sizeof S.db_path, "%s", db);
+    if (db) snprintf(S.ws.db_path, sizeof S.ws.db_path, "%s", db);
     /* A full file (ulimit -f) must be a write error, not a fatal signal. */
     signal(SIGXFSZ, SIG_IGN);
     signal(SIGPIPE, SIG_IGN); /* a dead gnuplot is an error message, not our death */
@@ -116,6 +116,7 @@ int main(int argc, char **argv)
         }
     }
     fflush(stdout);
+    session_plot_free(&S);
     session_free(&S);
     return rc == CMD_ERROR ? 1 : 0;
 }

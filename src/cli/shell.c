@@ -53,10 +53,10 @@ static void collect(dmf_comp kind, const dmf_command *cmd, char **words, int nwo
         for (int i = 0; cmd->subs && cmd->subs[i]; i++) add_candidate(cmd->subs[i]);
         break;
     case COMP_VEHICLE:
-        for (int i = 0; i < S->nvehicles; i++) add_candidate(S->vehicles[i].name);
+        for (int i = 0; i < S->ws.nvehicles; i++) add_candidate(S->ws.vehicles[i].name);
         break;
     case COMP_CASE:
-        for (int i = 0; i < S->ncases; i++) add_candidate(S->cases[i].name);
+        for (int i = 0; i < S->ws.ncases; i++) add_candidate(S->ws.cases[i].name);
         break;
     case COMP_SHOW: {
         static const char *const topics[] = {"all", "vehicle", "case", "settings", "state",

@@ -37,7 +37,7 @@ int cmd_show(dmf_session *S, int argc, char **argv)
 {
     if (argc == 1) {
         printf("vehicle %s, case %s", cur_vehicle(S)->name, cur_case(S)->name);
-        if (S->sim) printf(", t = %.10g s after %ld steps", S->sim->now.t, S->sim->step);
+        if (S->ws.sim) printf(", t = %.10g s after %ld steps", S->ws.sim->now.t, S->ws.sim->step);
         printf("\n");
         return CMD_OK;
     }

@@ -1,0 +1,118 @@
+/* run.h - the run layer, between the prompt and the solvers: a workspace
+ * holds the session's vehicles, cases and settings, the current run and
+ * the database; one function advances the current run with the caller's
+ * sinks (watch, live plot, progress), stops it on Ctrl-C, and stores it.
+ * `run`, `step`, `rerun`, later trim and sweeps, tests and benchmarks use
+ * it without the prompt.  Nothing here prints: messages come back in
+ * buffers and in dmf_run_result. */
+#ifndef DMF_RUN_H
+#define DMF_RUN_H
+
+#include <signal.h>
+#include <stddef.h>
+#include <stdint.h>
+#include "dmf/model.h"
+#include "dmf/param.h"
+#include "dmf/sim.h"
+#include "dmf/store.h"
+
+typedef enum { DMF_VEHICLES, DMF_CASES } dmf_kind;
+
+typedef struct {
+    dmf_vehicle *vehicles;
+    int nvehicles, vehicle;       /* count, index in use */
+    dmf_case *cases;
+    int ncases, cas;
+    dmf_settings settings;
+    dmf_sim *sim;                 /* current run, NULL until needed */
+    int sim_stale;                /* vehicle or case changed since sim was built; 2: said so */
+    dmf_store *store;             /* NULL until first needed, or when it cannot open */
+    char db_path[1024];           /* --db, DYMOFLAPS_DB, or ./dymoflaps.db */
+    int db_failed;                /* do not retry until dmf_ws_open_db */
+    char db_failed_why[1024];
+    int64_t run_id;               /* stored run of the current sim, 0: none yet */
+    size_t run_written;           /* trace samples already in the database */
+    int sim_detached;             /* current sim is a loaded run: not stored */
+    int aero_warned;              /* the aero model's warning was given for this run */
+} dmf_workspace;
+
+/* A workspace with one default vehicle and case.  -1 only out of memory. */
+int dmf_ws_init(dmf_workspace *w, const char *db_path);
+void dmf_ws_free(dmf_workspace *w);
+
+/* ---- vehicles and cases (workspace.c) ---- */
+const char *dmf_kind_name(dmf_kind k);                 /* "vehicle", "case" */
+int dmf_ws_count(const dmf_workspace *w, dmf_kind k);
+int dmf_ws_current(const dmf_workspace *w, dmf_kind k);
+void *dmf_ws_item(const dmf_workspace *w, dmf_kind k, int i); /* starts with its name */
+int dmf_ws_find(const dmf_workspace *w, dmf_kind k, const char *name); /* index or -1 */
+/* 1 if name is a usable vehicle or case name, else 0 with why in err. */
+int dmf_ws_valid_name(dmf_kind k, const char *name, char *err, size_t n);
+/* Append a copy of src (defaults when NULL) named `name`; index, or -1. */
+int dmf_ws_add(dmf_workspace *w, dmf_kind k, const char *name, const void *src, char *err, size_t n);
+/* Add obj, or replace the one of its name; make it current. */
+int dmf_ws_put(dmf_workspace *w, dmf_kind k, const void *obj, char *err, size_t n);
+void dmf_ws_use(dmf_workspace *w, dmf_kind k, int i);
+int dmf_ws_delete(dmf_workspace *w, dmf_kind k, int i, char *err, size_t n);
+
+dmf_vehicle *dmf_ws_vehicle(const dmf_workspace *w);
+dmf_case *dmf_ws_case(const dmf_workspace *w);
+dmf_param_target dmf_ws_target(dmf_workspace *w);
+/* The current vehicle or case was edited or switched. */
+void dmf_ws_changed(dmf_workspace *w);
+
+/* The current run: rebuilt from the current vehicle and case when there is
+ * none, or when they changed and it has not taken a step.  A run in
+ * progress is kept; *edits_wait (may be NULL) is set to 1 the first time
+ * its edits wait for dmf_ws_reset.  NULL with err when it cannot be built. */
+dmf_sim *dmf_ws_sim(dmf_workspace *w, int *edits_wait, char *err, size_t n);
+/* A new run from the current vehicle and case at t = 0. */
+dmf_sim *dmf_ws_reset(dmf_workspace *w, char *err, size_t n);
+
+/* ---- the database (workspace.c) ---- */
+/* Open the workspace's database if it is not; NULL with err (the session
+ * goes on without one, and says so until dmf_ws_open_db). */
+dmf_store *dmf_ws_store(dmf_workspace *w, char *err, size_t n);
+int dmf_ws_open_db(dmf_workspace *w, const char *path, char *err, size_t n);
+void dmf_ws_close_db(dmf_workspace *w);
+/* A stored run was deleted: the current run is no longer stored if it was that one. */
+void dmf_ws_run_deleted(dmf_workspace *w, int64_t id);
+
+/* ---- running (run.c) ---- */
+#define DMF_RUN_WARNINGS 3
+
+typedef struct {
+    dmf_run_status status;
+    long steps;                   /* steps taken by this call */
+    double wall;                  /* s */
+    char message[512];            /* why it stopped, when status is not DMF_RUN_OK */
+    int nwarnings;                /* store or model warnings, one line each */
+    char warnings[DMF_RUN_WARNINGS][600];
+} dmf_run_result;
+
+/* Warnings (the run not stored, the model's advice) reach the caller as
+ * they arise, one line each, without a "warning:" prefix. */
+typedef struct {
+    void *ctx;
+    void (*warning)(void *ctx, const char *line);
+} dmf_run_hooks;
+
+/* Advance the current run by nsteps (building it first if needed) with the
+ * caller's sinks; SIGINT stops it between steps with the state kept
+ * (status DMF_RUN_INTERRUPTED).  With store.runs on the run is recorded
+ * before the first step and brought up to date after the last.  Returns
+ * 0, or -1 when the run could not start (res->message says why). */
+int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsinks,
+                   const dmf_run_hooks *hooks, dmf_run_result *res);
+
+/* Rebuild stored run `id` from its snapshot at t = 0 as the current run,
+ * to be advanced by *nsteps (its step count) and stored as a new run; or
+ * make its final state current (load: continuing it is not stored).  The
+ * workspace's vehicles and cases are not touched. */
+int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n);
+int dmf_ws_load_run(dmf_workspace *w, int64_t id, dmf_stored_run *out, char *err, size_t n);
+
+/* Steps to cover T seconds at dt (the last one ends at or just past T). */
+long dmf_steps_for(double T, double dt);
+
+#endif

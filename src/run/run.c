@@ -1,0 +1,142 @@
+/* run.c - advance the workspace's current run with the caller's sinks,
+ * stop on SIGINT, and keep the run in the database as it goes. */
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include "dmf/clock.h"
+#include "dmf/run.h"
+
+static volatile sig_atomic_t interrupted;
+
+static void on_sigint(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
+long dmf_steps_for(double T, double dt)
+{
+    /* 200 s at 0.00065 s is 307 693 steps (the last one ends just past T);
+     * the tolerance keeps 10 s at 0.001 s at 10 000 steps. */
+    return (long)ceil(T / dt - 1e-6);
+}
+
+/* A warning: to the caller's hook now (a long run should not hide it until
+ * it ends), and kept in the result. */
+static void warn(dmf_run_result *res, const dmf_run_hooks *hooks, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void warn(dmf_run_result *res, const dmf_run_hooks *hooks, const char *fmt, ...)
+{
+    char line[sizeof res->warnings[0]];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    if (res->nwarnings < DMF_RUN_WARNINGS)
+        memcpy(res->warnings[res->nwarnings++], line, sizeof line);
+    if (hooks && hooks->warning) hooks->warning(hooks->ctx, line);
+}
+
+/* Before an advance: the run's row, status 'running', committed before the
+ * first step (so a killed process leaves a consistent 'running' run). */
+static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hooks *hooks)
+{
+    if (!w->settings.store_runs || w->sim_detached || w->run_id != 0) return;
+    char err[1024];
+    dmf_store *st = dmf_ws_store(w, err, sizeof err);
+    if (!st || dmf_store_run_begin(st, w->sim, &w->settings, &w->run_id, err, sizeof err) != 0)
+        warn(res, hooks, "run not stored: %s", err);
+}
+
+/* After an advance: the new samples, state, metrics and status in one transaction. */
+static void store_update(dmf_workspace *w, dmf_run_result *res, const dmf_run_hooks *hooks)
+{
+    static const char *const status_name[] = {
+        [DMF_RUN_OK] = "complete", [DMF_RUN_INTERRUPTED] = "interrupted",
+        [DMF_RUN_DIVERGED] = "diverged", [DMF_RUN_ERROR] = "interrupted"};
+    if (w->run_id == 0 || !w->store) return;
+    char err[1024];
+    const char *message = res->status == DMF_RUN_OK ? NULL : res->message;
+    if (dmf_store_run_update(w->store, w->run_id, w->sim, &w->run_written, status_name[res->status],
+                             message, res->wall, err, sizeof err) != 0)
+        warn(res, hooks, "run %lld not brought up to date: %s", (long long)w->run_id, err);
+}
+
+int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsinks,
+                   const dmf_run_hooks *hooks, dmf_run_result *res)
+{
+    memset(res, 0, sizeof *res);
+    res->status = DMF_RUN_ERROR;
+    dmf_sim *sim = dmf_ws_sim(w, NULL, res->message, sizeof res->message);
+    if (!sim) return -1;
+    res->status = DMF_RUN_OK;
+    if (nsteps <= 0) return 0;
+    if (dmf_sim_reserve(sim, nsteps) != 0) {
+        snprintf(res->message, sizeof res->message, "%s", sim->err);
+        res->status = DMF_RUN_ERROR;
+        return -1;
+    }
+    store_begin(w, res, hooks);
+
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    interrupted = 0;
+    sigaction(SIGINT, &sa, &old);
+    long before = sim->step;
+    double start = dmf_clock_seconds();
+    res->status = dmf_sim_advance(sim, nsteps, sinks, nsinks, &interrupted);
+    res->wall = dmf_clock_seconds() - start;
+    sigaction(SIGINT, &old, NULL);
+    res->steps = sim->step - before;
+    if (res->status == DMF_RUN_INTERRUPTED) snprintf(res->message, sizeof res->message, "interrupted by the user");
+    else if (res->status != DMF_RUN_OK) snprintf(res->message, sizeof res->message, "%s", sim->err);
+
+    char why[256];
+    if (sim->aero_type->warning && !w->aero_warned && sim->aero_type->warning(sim->aero, why, sizeof why)) {
+        warn(res, hooks, "%s", why);
+        w->aero_warned = 1; /* once per run */
+    }
+    store_update(w, res, hooks);
+    return 0;
+}
+
+/* Make stored run `id` current, rebuilt from its snapshot at t = 0. */
+static int sim_from_run(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *err, size_t n)
+{
+    dmf_store *st = dmf_ws_store(w, err, n);
+    if (!st || dmf_store_load_run(st, id, r, err, n) != 0) return -1;
+    char why[256];
+    dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, r->settings.store_every, why, sizeof why);
+    if (!sim) {
+        snprintf(err, n, "run %lld: %s", (long long)id, why);
+        return -1;
+    }
+    dmf_sim_free(w->sim);
+    w->sim = sim;
+    w->sim_stale = 0;
+    w->run_id = 0;
+    w->run_written = 0;
+    w->aero_warned = 0;
+    return 0;
+}
+
+int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n)
+{
+    dmf_stored_run r;
+    if (sim_from_run(w, id, &r, err, n) != 0) return -1;
+    w->sim_detached = 0; /* a rerun starts at t = 0: it is stored as a new run */
+    *nsteps = r.steps;
+    return 0;
+}
+
+int dmf_ws_load_run(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *err, size_t n)
+{
+    if (sim_from_run(w, id, r, err, n) != 0) return -1;
+    dmf_sim_restore(w->sim, r->t, r->steps, r->U);
+    w->sim_detached = 1; /* continuing it is not stored: it does not start at t = 0 */
+    return 0;
+}

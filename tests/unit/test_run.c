@@ -1,0 +1,123 @@
+/* test_run.c - the run layer without the prompt: a workspace runs a case,
+ * stores it as it goes (status, steps, final state), reruns it from its
+ * snapshot bit for bit, and a sink that asks to stop leaves an
+ * 'interrupted' run with the state kept. */
+#include "testutil.h"
+#include "dmf/run.h"
+
+static void jetstar_workspace(dmf_workspace *w)
+{
+    assert_int_equal(dmf_ws_init(w, ":memory:"), 0);
+    test_load_script("data/jetstar.dmf", dmf_ws_vehicle(w), dmf_ws_case(w));
+    dmf_ws_changed(w);
+}
+
+static void test_advance_stores_the_run(void **state)
+{
+    (void)state;
+    dmf_workspace w;
+    jetstar_workspace(&w);
+    dmf_run_result res;
+    assert_int_equal(dmf_ws_advance(&w, 1000, NULL, 0, NULL, &res), 0);
+    assert_int_equal(res.status, DMF_RUN_OK);
+    assert_int_equal(res.steps, 1000);
+    assert_int_equal(res.nwarnings, 0);
+    assert_true(w.run_id > 0);
+    dmf_stored_run r;
+    char err[1024];
+    assert_int_equal(dmf_store_load_run(w.store, w.run_id, &r, err, sizeof err), 0);
+    assert_int_equal(r.steps, 1000);
+    assert_string_equal(r.status, "complete");
+    assert_memory_equal(r.U, w.sim->now.U, sizeof r.U); /* the exact final state */
+
+    /* Advancing again brings the same stored run up to date. */
+    int64_t id = w.run_id;
+    assert_int_equal(dmf_ws_advance(&w, 500, NULL, 0, NULL, &res), 0);
+    assert_true(w.run_id == id);
+    assert_int_equal(dmf_store_load_run(w.store, id, &r, err, sizeof err), 0);
+    assert_int_equal(r.steps, 1500);
+
+    /* A rerun from the snapshot is a new run, bit-identical. */
+    double U[DMF_NSTATE];
+    memcpy(U, w.sim->now.U, sizeof U);
+    long nsteps;
+    assert_int_equal(dmf_ws_rerun_prepare(&w, id, &nsteps, err, sizeof err), 0);
+    assert_int_equal(nsteps, 1500);
+    assert_int_equal(dmf_ws_advance(&w, nsteps, NULL, 0, NULL, &res), 0);
+    assert_true(w.run_id != id);
+    assert_memory_equal(w.sim->now.U, U, sizeof U);
+    dmf_ws_free(&w);
+}
+
+static int stop_at_300(void *ctx, dmf_sim *sim)
+{
+    (void)ctx;
+    return sim->step == 300;
+}
+
+static void test_interrupted_by_a_sink(void **state)
+{
+    (void)state;
+    dmf_workspace w;
+    jetstar_workspace(&w);
+    dmf_sink stop = {NULL, 1, stop_at_300};
+    dmf_run_result res;
+    assert_int_equal(dmf_ws_advance(&w, 1000, &stop, 1, NULL, &res), 0);
+    assert_int_equal(res.status, DMF_RUN_INTERRUPTED);
+    assert_int_equal(res.steps, 300);
+    dmf_stored_run r;
+    char err[1024];
+    assert_int_equal(dmf_store_load_run(w.store, w.run_id, &r, err, sizeof err), 0);
+    assert_string_equal(r.status, "interrupted");
+    assert_int_equal(r.steps, 300);
+    dmf_ws_free(&w);
+}
+
+/* No database: the run goes on and says why it is not stored. */
+static void test_unstored_run_warns(void **state)
+{
+    (void)state;
+    dmf_workspace w;
+    jetstar_workspace(&w);
+    snprintf(w.db_path, sizeof w.db_path, "/nonexistent-dir/x.db");
+    dmf_run_result res;
+    assert_int_equal(dmf_ws_advance(&w, 10, NULL, 0, NULL, &res), 0);
+    assert_int_equal(res.status, DMF_RUN_OK);
+    assert_int_equal(res.nwarnings, 1);
+    assert_non_null(strstr(res.warnings[0], "run not stored"));
+    assert_non_null(strstr(res.warnings[0], "/nonexistent-dir/x.db"));
+    assert_int_equal(w.sim->step, 10);
+    dmf_ws_free(&w);
+}
+
+/* Vehicles and cases: add, find, use, delete, and the rules on names. */
+static void test_objects(void **state)
+{
+    (void)state;
+    dmf_workspace w;
+    assert_int_equal(dmf_ws_init(&w, ":memory:"), 0);
+    char err[256];
+    int i = dmf_ws_add(&w, DMF_VEHICLES, "drone", NULL, err, sizeof err);
+    assert_int_equal(i, 1);
+    assert_int_equal(dmf_ws_add(&w, DMF_VEHICLES, "drone", NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "exists already"));
+    assert_int_equal(dmf_ws_add(&w, DMF_CASES, "", NULL, err, sizeof err), -1);
+    dmf_ws_use(&w, DMF_VEHICLES, i);
+    assert_string_equal(dmf_ws_vehicle(&w)->name, "drone");
+    assert_int_equal(dmf_ws_delete(&w, DMF_VEHICLES, i, err, sizeof err), -1); /* in use */
+    assert_int_equal(dmf_ws_delete(&w, DMF_VEHICLES, 0, err, sizeof err), 0);
+    assert_int_equal(dmf_ws_count(&w, DMF_VEHICLES), 1);
+    assert_string_equal(dmf_ws_vehicle(&w)->name, "drone");
+    dmf_ws_free(&w);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_advance_stores_the_run),
+        cmocka_unit_test(test_interrupted_by_a_sink),
+        cmocka_unit_test(test_unstored_run_warns),
+        cmocka_unit_test(test_objects),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
