@@ -39,24 +39,32 @@ static inline int bench_load_drone(dmf_vehicle *v, dmf_case *c)
     return 0;
 }
 
-/* Fly the 200 s of the seed's chapter 4 with (v, c); returns the wall time
- * in seconds (or a negative value after printing why) and the final state. */
+/* Fly the 200 s of the seed's chapter 4 with (v, c) through the run layer
+ * (nothing stored or recorded); returns the wall time in seconds (or a
+ * negative value after printing why) and the final state. */
 #include <math.h>
 #include <string.h>
-#include "dmf/sim.h"
+#include "dmf/run.h"
 static inline double bench_flight(const dmf_vehicle *v, const dmf_case *c, long *steps,
                                   double U[DMF_NSTATE])
 {
-    *steps = (long)ceil(200.0 / c->dt - 1e-6);
+    *steps = dmf_steps_for(200.0, c->dt);
+    dmf_workspace w;
     char err[256];
-    dmf_sim *sim = dmf_sim_create(v, c, 0, err, sizeof err);
-    if (!sim) { fprintf(stderr, "%s\n", err); return -1; }
-    double t0 = bench_now();
-    dmf_run_status st = dmf_sim_advance(sim, *steps, NULL, 0, NULL);
-    double wall = bench_now() - t0;
-    if (st != DMF_RUN_OK) { fprintf(stderr, "run failed: %s\n", sim->err); wall = -1; }
-    memcpy(U, sim->now.U, sizeof(double) * DMF_NSTATE);
-    dmf_sim_free(sim);
+    if (dmf_ws_init(&w, ":memory:") != 0 || dmf_ws_put(&w, DMF_VEHICLES, v, err, sizeof err) != 0 ||
+        dmf_ws_put(&w, DMF_CASES, c, err, sizeof err) != 0) {
+        fprintf(stderr, "bench: cannot set up the workspace\n");
+        return -1;
+    }
+    w.settings.store_runs = 0;
+    w.settings.store_every = 0;
+    dmf_run_result res;
+    double wall = -1;
+    if (dmf_ws_advance(&w, *steps, NULL, 0, NULL, &res) != 0 || res.status != DMF_RUN_OK)
+        fprintf(stderr, "run failed: %s\n", res.message);
+    else wall = res.wall;
+    if (w.sim) memcpy(U, w.sim->now.U, sizeof(double) * DMF_NSTATE);
+    dmf_ws_free(&w);
     return wall;
 }
 
