@@ -8,9 +8,9 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 #include "cli.h"
+#include "dmf/clock.h"
 #include "dmf/plot.h"
 
 #define PLOT_MAX_Y 16
@@ -63,13 +63,6 @@ void session_plot_free(dmf_session *S)
     dmf_gp_stop(S->plot->gp);
     free(S->plot);
     S->plot = NULL;
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* A gnuplot single-quoted string: '' stands for '. */
@@ -699,11 +692,11 @@ static int live_sink(void *ctx, dmf_sim *sim)
     dmf_session *S = ctx;
     dmf_plot_state *ps = S->plot;
     (void)sim;
-    double t = now_s();
+    double t = dmf_clock_seconds();
     double gap = ps->live_cost * 20 > 0.5 ? ps->live_cost * 20 : 0.5;
     if (t - ps->live_last < gap) return 0;
     int rc = plot_exec(S, &ps->live, LIVE_MAX_POINTS);
-    ps->live_last = now_s();
+    ps->live_last = dmf_clock_seconds();
     ps->live_cost = ps->live_last - t;
     if (rc != CMD_OK) {
         fprintf(stderr, "warning: live plot stopped: %s\n", S->err);

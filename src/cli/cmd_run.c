@@ -3,9 +3,9 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 #include "cli.h"
+#include "dmf/clock.h"
 
 static volatile sig_atomic_t interrupted;
 
@@ -13,13 +13,6 @@ static void on_sigint(int sig)
 {
     (void)sig;
     interrupted = 1;
-}
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* Progress bar on stderr, drawn only once a run has taken a second. */
@@ -32,7 +25,7 @@ typedef struct {
 static int progress_sink(void *ctx, dmf_sim *sim)
 {
     progress *p = ctx;
-    double t = now_seconds();
+    double t = dmf_clock_seconds();
     if (t - p->start < 1.0 || t - p->last_draw < 0.1) return 0;
     p->last_draw = t;
     p->drawn = 1;
@@ -77,7 +70,7 @@ int session_advance(dmf_session *S, long nsteps)
     if (nsteps <= 0) return CMD_OK;
     if (dmf_sim_reserve(sim, nsteps) != 0) return cli_error(S, "%s", sim->err);
     session_store_begin(S);
-    progress prog = {now_seconds(), 0, sim->step, nsteps, 0};
+    progress prog = {dmf_clock_seconds(), 0, sim->step, nsteps, 0};
     dmf_sink sinks[3];
     int nsinks = 0;
     nsinks += session_live_sink(S, &sinks[nsinks]);
@@ -94,7 +87,7 @@ int session_advance(dmf_session *S, long nsteps)
     long before = sim->step;
     if (S->nwatch > 0 && before == 0) watch_sink(S, sim); /* the initial state */
     dmf_run_status st = dmf_sim_advance(sim, nsteps, sinks, nsinks, &interrupted);
-    double wall = now_seconds() - prog.start;
+    double wall = dmf_clock_seconds() - prog.start;
     sigaction(SIGINT, &old, NULL);
     if (prog.drawn) fprintf(stderr, "\r%*s\r", 70, "");
     /* The last step is always shown when it was not a multiple of `every`. */

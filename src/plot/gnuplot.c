@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#include "dmf/clock.h"
 #include "dmf/plot.h"
 
 #define MARK "__dymoflaps_sync__"
@@ -117,13 +118,6 @@ int dmf_gp_alive(dmf_gnuplot *gp) { return gp && waitpid(gp->pid, NULL, WNOHANG)
 
 FILE *dmf_gp_stream(dmf_gnuplot *gp) { return gp->in; }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Append what arrives on fd to buf until a line equal to mark. */
 typedef struct {
     char *buf;
@@ -193,11 +187,11 @@ int dmf_gp_sync(dmf_gnuplot *gp, FILE *out, double timeout_s, char *err, size_t 
     }
     channel co = {0}, ce = {0};
     err[0] = '\0';
-    double deadline = now_s() + timeout_s;
+    double deadline = dmf_clock_seconds() + timeout_s;
     int rc = 0;
     while (!(co.done && ce.done)) {
         struct pollfd pf[2] = {{gp->out_fd, POLLIN, 0}, {gp->err_fd, POLLIN, 0}};
-        double left = deadline - now_s();
+        double left = deadline - dmf_clock_seconds();
         if (left <= 0) {
             snprintf(err, n, "gnuplot did not answer within %.0f s", timeout_s);
             rc = -1;
