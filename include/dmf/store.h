@@ -61,12 +61,84 @@ int dmf_store_load_run(dmf_store *st, int64_t run_id, dmf_stored_run *out, char 
 int dmf_store_delete_run(dmf_store *st, int64_t run_id, char *err, size_t errlen);
 int dmf_store_vacuum(dmf_store *st, char *err, size_t errlen);
 
-/* Run one of the program's own read-only queries, binding params[i] as
- * text to ?(i+1), and hand each row to cb (column texts, NULL for NULL). */
-typedef int (*dmf_row_fn)(void *ctx, int ncols, const char *const *values,
-                          const char *const *names);
-int dmf_store_query(dmf_store *st, const char *sql, const char *const *params, int nparams,
-                    dmf_row_fn cb, void *ctx, char *err, size_t errlen);
+/* ---- reading runs back (src/store/store_query.c) ------------------------
+ * Lists come in one malloc'ed array for the caller to free().  NULL in the
+ * database reads as NAN (REAL), -1 (INTEGER) or "" (TEXT). */
+
+/* A REAL as sqlite3 shows it (60.0, 0.001, 6.1e-06): how tables print. */
+void dmf_store_format_real(double v, char *buf, size_t n);
+
+typedef struct {
+    int64_t id;
+    char case_name[DMF_NAME_MAX], vehicle_name[DMF_NAME_MAX];
+    char stepper[32], aero[32], status[16], version[32];
+    double dt, t_end, wall_time;                  /* s */
+    int64_t steps, store_every;
+    char message[1024];
+    char started_at[32], finished_at[32];         /* UTC, ISO 8601 */
+} dmf_run_record;
+
+/* The runs, oldest first: of case_name (NULL or "": all), the last `last`
+ * ones (<= 0: all); wall_time rounded to 0.1 ms. */
+int dmf_store_list_runs(dmf_store *st, const char *case_name, int64_t last, dmf_run_record **runs,
+                        size_t *nruns, char *err, size_t errlen);
+/* One run's record; an unknown id is an error naming it. */
+int dmf_store_get_run(dmf_store *st, int64_t run_id, dmf_run_record *out, char *err, size_t errlen);
+/* The ids of the last n runs, oldest first (*count may be less than n). */
+int dmf_store_last_runs(dmf_store *st, int n, int64_t *ids, int *count, char *err, size_t errlen);
+
+/* A stored value: a number, a text (choices, 'auto') or NULL. */
+typedef enum { DMF_VALUE_NULL, DMF_VALUE_REAL, DMF_VALUE_TEXT } dmf_value_type;
+typedef struct {
+    dmf_value_type type;
+    double real;
+    char text[DMF_TEXT_MAX];
+} dmf_store_value;
+
+typedef struct {
+    char name[64];
+    double value;
+    char unit[32];
+} dmf_metric_row;
+
+/* A parameter of a run's snapshot, in its shown unit.  scope is "" for a
+ * metric of dmf_store_compare_metrics. */
+typedef struct {
+    char scope[16], name[64], unit[32];
+    dmf_store_value value;
+} dmf_param_row;
+
+/* A run's metrics by name; its parameters as snapshotted (vehicle, then
+ * session, then case; in table order within a scope). */
+int dmf_store_run_metrics(dmf_store *st, int64_t run_id, dmf_metric_row **rows, size_t *nrows,
+                          char *err, size_t errlen);
+int dmf_store_run_params(dmf_store *st, int64_t run_id, dmf_param_row **rows, size_t *nrows,
+                         char *err, size_t errlen);
+
+/* compare: one row per parameter (of the first two runs) whose values
+ * differ across the runs, or per metric (by name), with values[k] the value
+ * in runs[k] (NULL where it has none).  The values live in the same
+ * allocation as the rows: free(rows) frees both. */
+typedef struct {
+    char scope[16], name[64], unit[32];
+    dmf_store_value *values;
+} dmf_compare_row;
+int dmf_store_compare_params(dmf_store *st, const int64_t *runs, int nruns, dmf_compare_row **rows,
+                             size_t *nrows, char *err, size_t errlen);
+int dmf_store_compare_metrics(dmf_store *st, const int64_t *runs, int nruns, dmf_compare_row **rows,
+                              size_t *nrows, char *err, size_t errlen);
+
+/* Samples of a run for plots: rows of the variables vars[0..nvars-1] (their
+ * sample columns), in step order, every k-th row so that at most max_rows
+ * come back; *rows is malloc'ed, row-major. */
+int dmf_store_samples(dmf_store *st, int64_t run_id, const char *const *vars, int nvars,
+                      long max_rows, double **rows, long *nrows, char *err, size_t errlen);
+
+/* For `plot runs`: out[0] the run's numeric parameter `param` (in its unit),
+ * out[1 + k] its metric metrics[k]; NAN where missing. */
+int dmf_store_run_values(dmf_store *st, int64_t run_id, const char *param,
+                         const char *const *metrics, int nmetrics, double *out, char *err,
+                         size_t errlen);
 
 /* Write a run's samples as CSV with a header row "name[unit],...". */
 int dmf_store_export_csv(dmf_store *st, int64_t run_id, const char *path, char *err,

@@ -279,85 +279,50 @@ static long block_from_trace(FILE *f, const char *name, const plot_spec *p, cons
     return rows;
 }
 
-typedef struct {
-    FILE *f;
-    long rows;
-} block_ctx;
-
-static int block_row(void *ctx, int n, const char *const *v, const char *const *names)
+/* Write one row of doubles to a datablock (NaN where there is no value). */
+static void block_line(FILE *f, const double *v, int n)
 {
-    (void)names;
-    block_ctx *b = ctx;
-    for (int i = 0; i < n; i++) fprintf(b->f, "%s%s", i ? " " : "", v[i] ? v[i] : "NaN");
-    fputc('\n', b->f);
-    b->rows++;
-    return 0;
+    for (int i = 0; i < n; i++) {
+        if (isnan(v[i])) fprintf(f, "%sNaN", i ? " " : "");
+        else fprintf(f, "%s%.17g", i ? " " : "", v[i]);
+    }
+    fputc('\n', f);
 }
 
 static long block_from_store(dmf_session *S, FILE *f, const char *name, const plot_spec *p, int64_t run)
 {
     dmf_store *st = session_store(S);
     if (!st) return -1;
-    char sql[1024], idtext[32];
-    size_t len = (size_t)snprintf(sql, sizeof sql, "SELECT %s", dmf_vars[p->x].name);
-    for (int j = 0; j < p->ncols; j++) len += (size_t)snprintf(sql + len, sizeof sql - len, ", %s", dmf_vars[p->cols[j]].name);
-    /* Every k-th row, so that at most PLOT_MAX_POINTS come back. */
-    snprintf(sql + len, sizeof sql - len, " FROM (SELECT *, row_number() OVER (ORDER BY step) AS k_ "
-             "FROM samples WHERE run = ?1) WHERE (k_ - 1) %% (1 + (SELECT count(*) FROM samples "
-             "WHERE run = ?1) / %d) = 0 ORDER BY step", PLOT_MAX_POINTS);
-    snprintf(idtext, sizeof idtext, "%" PRId64, run);
-    const char *params[1] = {idtext};
+    const char *vars[65];
+    vars[0] = dmf_vars[p->x].name;
+    for (int j = 0; j < p->ncols; j++) vars[j + 1] = dmf_vars[p->cols[j]].name;
+    double *rows;
+    long nrows;
+    if (dmf_store_samples(st, run, vars, p->ncols + 1, PLOT_MAX_POINTS, &rows, &nrows, S->err,
+                          sizeof S->err) != 0)
+        return -1;
     fprintf(f, "$%s << EOD\n", name);
-    block_ctx b = {f, 0};
-    if (dmf_store_query(st, sql, params, 1, block_row, &b, S->err, sizeof S->err) != 0) return -1;
+    for (long r = 0; r < nrows; r++) block_line(f, rows + r * (p->ncols + 1), p->ncols + 1);
     fprintf(f, "EOD\n");
-    return b.rows;
+    free(rows);
+    return nrows;
 }
 
 /* `last N`: the ids of the N most recent runs, oldest first. */
-typedef struct {
-    int64_t *ids;
-    int n, max;
-} id_list;
-
-static int collect_id(void *ctx, int n, const char *const *v, const char *const *names)
-{
-    (void)n; (void)names;
-    id_list *l = ctx;
-    if (l->n < l->max && v[0]) l->ids[l->n++] = strtoll(v[0], NULL, 10);
-    return 0;
-}
-
 static int resolve_last(dmf_session *S, plot_spec *p)
 {
     if (!p->last) return 0;
     dmf_store *st = session_store(S);
     if (!st) return -1;
-    char lim[16];
-    snprintf(lim, sizeof lim, "%d", p->last);
-    const char *params[1] = {lim};
-    id_list l = {p->runs, 0, PLOT_MAX_RUNS};
-    if (dmf_store_query(st, "SELECT id FROM (SELECT id FROM runs ORDER BY id DESC LIMIT CAST(?1 AS INTEGER)) ORDER BY id",
-                        params, 1, collect_id, &l, S->err, sizeof S->err) != 0)
-        return -1;
-    if (l.n == 0) return cli_error(S, "plot: the database has no runs"), -1;
-    p->nruns = l.n;
+    if (dmf_store_last_runs(st, p->last, p->runs, &p->nruns, S->err, sizeof S->err) != 0) return -1;
+    if (p->nruns == 0) return cli_error(S, "plot: the database has no runs"), -1;
     return 0;
 }
 
 /* One row per run: the parameter, then the metrics; sorted by the parameter. */
 typedef struct {
     double v[65];
-    int n;
 } run_row;
-
-static int take_values(void *ctx, int n, const char *const *v, const char *const *names)
-{
-    (void)names;
-    run_row *r = ctx;
-    for (int i = 0; i < n && r->n < 65; i++) r->v[r->n++] = v[i] ? strtod(v[i], NULL) : NAN;
-    return 0;
-}
 
 static int by_first(const void *a, const void *b)
 {
@@ -369,28 +334,23 @@ static int block_over_runs(dmf_session *S, FILE *f, const plot_spec *p)
 {
     dmf_store *st = session_store(S);
     if (!st) return -1;
-    char sql[4096];
-    size_t len = (size_t)snprintf(sql, sizeof sql, "SELECT (SELECT coalesce(value, si) FROM run_params "
-                                  "WHERE run = ?1 AND name = ?2)");
-    for (int j = 0; j < p->ncols; j++)
-        len += (size_t)snprintf(sql + len, sizeof sql - len, ", (SELECT value FROM metrics WHERE run = ?1 "
-                                "AND name = 'final_%s')", dmf_vars[p->cols[j]].name);
+    char names[64][40];
+    const char *metrics[64];
+    for (int j = 0; j < p->ncols; j++) {
+        snprintf(names[j], sizeof names[j], "final_%s", dmf_vars[p->cols[j]].name);
+        metrics[j] = names[j];
+    }
     run_row rows[PLOT_MAX_RUNS];
     for (int r = 0; r < p->nruns; r++) {
-        char id[32];
-        snprintf(id, sizeof id, "%" PRId64, p->runs[r]);
-        const char *params[2] = {id, p->param->name};
         dmf_stored_run info;
         if (dmf_store_load_run(st, p->runs[r], &info, S->err, sizeof S->err) != 0) return -1;
-        rows[r].n = 0;
-        if (dmf_store_query(st, sql, params, 2, take_values, &rows[r], S->err, sizeof S->err) != 0) return -1;
+        if (dmf_store_run_values(st, p->runs[r], p->param->name, metrics, p->ncols, rows[r].v, S->err,
+                                 sizeof S->err) != 0)
+            return -1;
     }
     qsort(rows, (size_t)p->nruns, sizeof rows[0], by_first);
     fprintf(f, "$d0 << EOD\n");
-    for (int r = 0; r < p->nruns; r++) {
-        for (int i = 0; i < rows[r].n; i++) fprintf(f, "%s%.17g", i ? " " : "", rows[r].v[i]);
-        fputc('\n', f);
-    }
+    for (int r = 0; r < p->nruns; r++) block_line(f, rows[r].v, p->ncols + 1);
     fprintf(f, "EOD\n");
     return 0;
 }

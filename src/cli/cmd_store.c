@@ -62,79 +62,178 @@ void session_store_run(dmf_session *S, const char *status, const char *message, 
         fprintf(stderr, "warning: run %" PRId64 " not brought up to date: %s\n", S->run_id, err);
 }
 
-/* ---- printing query results as aligned tables ---------------------------- */
+/* ---- tables: a '#' header, rows indented, tab-separated, '-' for NULL ---- */
 
-typedef struct {
-    int header_done;
-    long rows;
-} table_ctx;
-
-static int print_row(void *ctx, int n, const char *const *v, const char *const *names)
+static void header(const char *const *names, int n)
 {
-    table_ctx *t = ctx;
-    if (!t->header_done) {
-        printf("#");
-        for (int i = 0; i < n; i++) printf("%s%s", i ? "\t" : " ", names[i]);
-        printf("\n");
-        t->header_done = 1;
-    }
-    for (int i = 0; i < n; i++) printf("%s%s", i ? "\t" : "  ", v[i] ? v[i] : "-");
+    printf("#");
+    for (int i = 0; i < n; i++) printf("%s%s", i ? "\t" : " ", names[i]);
     printf("\n");
-    t->rows++;
-    return 0;
 }
 
-static int query_table(dmf_session *S, const char *sql, const char *const *params, int n)
+static void none(size_t rows)
 {
-    dmf_store *st = session_store(S);
-    if (!st) return CMD_ERROR;
-    table_ctx t = {0};
-    if (dmf_store_query(st, sql, params, n, print_row, &t, S->err, sizeof S->err) != 0)
-        return CMD_ERROR;
-    if (t.rows == 0) printf("# (none)\n");
-    return CMD_OK;
+    if (rows == 0) printf("# (none)\n");
+}
+
+/* Cells of a row: *col counts them. */
+static void cell(int *col, const char *text)
+{
+    printf("%s%s", (*col)++ ? "\t" : "  ", text);
+}
+
+static void cell_opt(int *col, const char *text) { cell(col, text[0] ? text : "-"); }
+
+static void cell_real(int *col, double v)
+{
+    char buf[64] = "-";
+    if (!isnan(v)) dmf_store_format_real(v, buf, sizeof buf);
+    cell(col, buf);
+}
+
+static void cell_int(int *col, int64_t v)
+{
+    char buf[32] = "-";
+    if (v >= 0) snprintf(buf, sizeof buf, "%" PRId64, v);
+    cell(col, buf);
+}
+
+static void cell_value(int *col, const dmf_store_value *v)
+{
+    if (v->type == DMF_VALUE_REAL) cell_real(col, v->real);
+    else cell(col, v->type == DMF_VALUE_TEXT ? v->text : "-");
+}
+
+static void end_row(void) { printf("\n"); }
+
+/* The cells `runs` and `run show` both start with. */
+static void record_cells(int *c, const dmf_run_record *r)
+{
+    cell_int(c, r->id);
+    cell(c, r->case_name);
+    cell(c, r->vehicle_name);
+    cell(c, r->stepper);
+    cell(c, r->aero);
+    cell_real(c, r->dt);
+    cell_real(c, r->t_end);
+    cell_int(c, r->steps);
 }
 
 int cmd_runs(dmf_session *S, int argc, char **argv)
 {
-    const char *case_name = "", *last = "-1";
+    const char *case_name = "";
+    long last = -1;
     for (int i = 1; i < argc; i += 2) {
         if (i + 1 >= argc) return cli_error(S, "runs: '%s' needs a value; usage: runs [case NAME] [last N]", argv[i]);
         if (strcmp(argv[i], "case") == 0) case_name = argv[i + 1];
         else if (strcmp(argv[i], "last") == 0) {
             char *end;
-            long n = strtol(argv[i + 1], &end, 10);
-            if (*end || n < 1) return cli_error(S, "runs: last '%.40s' is not a positive count", argv[i + 1]);
-            last = argv[i + 1];
+            last = strtol(argv[i + 1], &end, 10);
+            if (*end || last < 1) return cli_error(S, "runs: last '%.40s' is not a positive count", argv[i + 1]);
         } else return cli_error(S, "runs: unknown '%.40s'; usage: runs [case NAME] [last N]", argv[i]);
     }
-    const char *p[2] = {case_name, last};
-    return query_table(S,
-        "SELECT * FROM (SELECT id, case_name AS \"case\", vehicle_name AS vehicle, stepper, aero, "
-        "dt AS \"dt[s]\", t_end AS \"t_end[s]\", steps, status, round(wall_time, 4) AS \"wall[s]\", "
-        "started_at FROM runs WHERE ?1 = '' OR case_name = ?1 ORDER BY id DESC "
-        "LIMIT CAST(?2 AS INTEGER)) ORDER BY id", p, 2);
+    dmf_store *st = session_store(S);
+    if (!st) return CMD_ERROR;
+    dmf_run_record *runs;
+    size_t n;
+    if (dmf_store_list_runs(st, case_name, last, &runs, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    static const char *const cols[] = {"id", "case", "vehicle", "stepper", "aero", "dt[s]", "t_end[s]",
+                                       "steps", "status", "wall[s]", "started_at"};
+    if (n) header(cols, 11);
+    for (size_t i = 0; i < n; i++) {
+        const dmf_run_record *r = &runs[i];
+        int c = 0;
+        record_cells(&c, r);
+        cell(&c, r->status);
+        cell_real(&c, r->wall_time);
+        cell(&c, r->started_at);
+        end_row();
+    }
+    none(n);
+    free(runs);
+    return CMD_OK;
+}
+
+static void print_record(const dmf_run_record *r)
+{
+    static const char *const cols[] = {"id", "case_name", "vehicle_name", "stepper", "aero", "dt[s]",
+                                       "t_end[s]", "steps", "store_every", "status", "message",
+                                       "wall[s]", "version", "started_at", "finished_at"};
+    header(cols, 15);
+    int c = 0;
+    record_cells(&c, r);
+    cell_int(&c, r->store_every);
+    cell(&c, r->status);
+    cell_opt(&c, r->message);
+    cell_real(&c, r->wall_time);
+    cell(&c, r->version);
+    cell(&c, r->started_at);
+    cell_opt(&c, r->finished_at);
+    end_row();
 }
 
 int run_show(dmf_session *S, const char *idword)
 {
     int64_t id;
     if (parse_id(S, idword, &id) != 0) return CMD_ERROR;
-    const char *p[1] = {idword};
     dmf_store *st = session_store(S);
     if (!st) return CMD_ERROR;
     dmf_stored_run r;
     if (dmf_store_load_run(st, id, &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    if (query_table(S, "SELECT id, case_name, vehicle_name, stepper, aero, dt AS \"dt[s]\", "
-                       "t_end AS \"t_end[s]\", steps, store_every, status, message, "
-                       "wall_time AS \"wall[s]\", version, started_at, finished_at "
-                       "FROM runs WHERE id = ?1", p, 1) != CMD_OK)
-        return CMD_ERROR;
-    if (query_table(S, "SELECT name AS metric, value, unit FROM metrics WHERE run = ?1 ORDER BY name",
-                    p, 1) != CMD_OK)
-        return CMD_ERROR;
-    return query_table(S, "SELECT scope, name AS parameter, coalesce(text, value) AS value, unit "
-                          "FROM run_params WHERE run = ?1 ORDER BY scope DESC, rowid", p, 1);
+    dmf_run_record rec;
+    if (dmf_store_get_run(st, id, &rec, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    print_record(&rec);
+    dmf_metric_row *m;
+    size_t nm;
+    if (dmf_store_run_metrics(st, id, &m, &nm, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    static const char *const mcols[] = {"metric", "value", "unit"};
+    if (nm) header(mcols, 3);
+    for (size_t i = 0; i < nm; i++) {
+        int c = 0;
+        cell(&c, m[i].name);
+        cell_real(&c, m[i].value);
+        cell(&c, m[i].unit);
+        end_row();
+    }
+    none(nm);
+    free(m);
+    dmf_param_row *p;
+    size_t np;
+    if (dmf_store_run_params(st, id, &p, &np, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    static const char *const pcols[] = {"scope", "parameter", "value", "unit"};
+    if (np) header(pcols, 4);
+    for (size_t i = 0; i < np; i++) {
+        int c = 0;
+        cell(&c, p[i].scope);
+        cell(&c, p[i].name);
+        cell_value(&c, &p[i].value);
+        cell(&c, p[i].unit);
+        end_row();
+    }
+    none(np);
+    free(p);
+    return CMD_OK;
+}
+
+/* One side-by-side table of compare: label column, unit, one per run. */
+static void compare_table(const char *label, char **words, int nruns, const dmf_compare_row *rows,
+                          size_t n)
+{
+    if (n) {
+        printf("# %s\tunit", label);
+        for (int k = 0; k < nruns; k++) printf("\trun %s", words[k]);
+        printf("\n");
+    }
+    for (size_t i = 0; i < n; i++) {
+        char name[128];
+        snprintf(name, sizeof name, "%s%s%s", rows[i].scope, rows[i].scope[0] ? "." : "", rows[i].name);
+        int c = 0;
+        cell(&c, name);
+        cell(&c, rows[i].unit);
+        for (int k = 0; k < nruns; k++) cell_value(&c, &rows[i].values[k]);
+        end_row();
+    }
+    none(n);
 }
 
 /* compare ID ID...: parameters that differ, then all metrics, side by side. */
@@ -143,35 +242,24 @@ int compare_runs(dmf_session *S, int argc, char **argv)
     if (argc < 3) return cli_error(S, "compare: at least two run ids; usage: compare ID ID...");
     dmf_store *st = session_store(S);
     if (!st) return CMD_ERROR;
-    char sql[4096];
-    size_t len = (size_t)snprintf(sql, sizeof sql, "SELECT k.scope || '.' || k.name AS parameter, k.unit");
-    for (int i = 1; i < argc; i++) {
-        int64_t id;
-        if (parse_id(S, argv[i], &id) != 0) return CMD_ERROR;
+    int64_t ids[DMF_ARGS_MAX];
+    int nruns = argc - 1;
+    for (int i = 0; i < nruns; i++) {
+        if (parse_id(S, argv[i + 1], &ids[i]) != 0) return CMD_ERROR;
         dmf_stored_run r;
-        if (dmf_store_load_run(st, id, &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
-        len += (size_t)snprintf(sql + len, sizeof sql - len,
-            ", (SELECT coalesce(text, value) FROM run_params p WHERE p.run = ?%d AND p.scope = k.scope "
-            "AND p.name = k.name) AS \"run %s\"", i, argv[i]);
+        if (dmf_store_load_run(st, ids[i], &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
     }
-    snprintf(sql + len, sizeof sql - len,
-             " FROM (SELECT DISTINCT scope, name, unit FROM run_params WHERE run IN (?1, ?2)) k");
-    /* Keep only rows whose values differ: wrap and filter. */
-    char diff[8192];
-    size_t dl = (size_t)snprintf(diff, sizeof diff, "SELECT * FROM (%s) WHERE ", sql);
-    for (int i = 2; i < argc; i++)
-        dl += (size_t)snprintf(diff + dl, sizeof diff - dl, "%s\"run %s\" IS NOT \"run %s\"",
-                               i > 2 ? " OR " : "", argv[1], argv[i]);
+    dmf_compare_row *rows;
+    size_t n;
+    if (dmf_store_compare_params(st, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;
     printf("# parameters that differ\n");
-    if (query_table(S, diff, (const char *const *)argv + 1, argc - 1) != CMD_OK) return CMD_ERROR;
-    len = (size_t)snprintf(sql, sizeof sql, "SELECT k.name AS metric, k.unit");
-    for (int i = 1; i < argc; i++)
-        len += (size_t)snprintf(sql + len, sizeof sql - len,
-            ", (SELECT value FROM metrics m WHERE m.run = ?%d AND m.name = k.name) AS \"run %s\"", i, argv[i]);
-    snprintf(sql + len, sizeof sql - len,
-             " FROM (SELECT DISTINCT name, unit FROM metrics WHERE run IN (?1, ?2)) k ORDER BY k.name");
+    compare_table("parameter", argv + 1, nruns, rows, n);
+    free(rows);
+    if (dmf_store_compare_metrics(st, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;
     printf("# metrics\n");
-    return query_table(S, sql, (const char *const *)argv + 1, argc - 1);
+    compare_table("metric", argv + 1, nruns, rows, n);
+    free(rows);
+    return CMD_OK;
 }
 
 /* Make a stored run current: rebuilt from its snapshot, at its final state

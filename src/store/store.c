@@ -2,7 +2,6 @@
  * only; WAL journal and a busy timeout so that two processes can write;
  * each write is one short transaction, so a killed process leaves either
  * nothing or a consistent run. */
-#include <errno.h>
 #include <math.h>
 #include <sqlite3.h>
 #include <stdio.h>
@@ -11,17 +10,13 @@
 #include "dmf/param.h"
 #include "dmf/store.h"
 #include "dmf/vars.h"
+#include "store_internal.h"
 
 #define BUSY_TIMEOUT_MS 10000
 
-struct dmf_store {
-    sqlite3 *db;
-    char path[1024];
-};
-
 const char *dmf_store_path(const dmf_store *st) { return st->path; }
 
-static int fail(dmf_store *st, char *err, size_t n, const char *what)
+int store_fail(dmf_store *st, char *err, size_t n, const char *what)
 {
     int sys = sqlite3_system_errno(st->db); /* e.g. EFBIG, ENOSPC, EACCES */
     snprintf(err, n, "database %s: %s: %s%s%s", st->path, what, sqlite3_errmsg(st->db),
@@ -44,11 +39,11 @@ static int user_version(dmf_store *st, int *v, char *err, size_t n)
 {
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(st->db, "PRAGMA user_version", -1, &s, NULL) != SQLITE_OK)
-        return fail(st, err, n, "cannot read it");
+        return store_fail(st, err, n, "cannot read it");
     int rc = sqlite3_step(s);
     *v = rc == SQLITE_ROW ? sqlite3_column_int(s, 0) : 0;
     sqlite3_finalize(s);
-    return rc == SQLITE_ROW ? 0 : fail(st, err, n, "cannot read it");
+    return rc == SQLITE_ROW ? 0 : store_fail(st, err, n, "cannot read it");
 }
 
 /* Forward migrations: migrations[k] takes version k to k + 1.  An empty
@@ -64,7 +59,7 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
     /* One connection per thread of ours: no need for SQLite's mutexes. */
     int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
     if (sqlite3_open_v2(path, &st->db, flags, NULL) != SQLITE_OK) {
-        fail(st, err, n, "cannot open");
+        store_fail(st, err, n, "cannot open");
         dmf_store_close(st);
         return -1;
     }
@@ -112,9 +107,9 @@ void dmf_store_close(dmf_store *st)
     free(st);
 }
 
-static int prepare(dmf_store *st, const char *sql, sqlite3_stmt **s, char *err, size_t n)
+int store_prepare(dmf_store *st, const char *sql, sqlite3_stmt **s, char *err, size_t n)
 {
-    if (sqlite3_prepare_v2(st->db, sql, -1, s, NULL) != SQLITE_OK) return fail(st, err, n, "query failed");
+    if (sqlite3_prepare_v2(st->db, sql, -1, s, NULL) != SQLITE_OK) return store_fail(st, err, n, "query failed");
     return 0;
 }
 
@@ -123,7 +118,7 @@ static int step_done(dmf_store *st, sqlite3_stmt *s, char *err, size_t n, const 
 {
     int rc = sqlite3_step(s);
     sqlite3_finalize(s);
-    return rc == SQLITE_DONE ? 0 : fail(st, err, n, what);
+    return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, what);
 }
 
 static long count(dmf_store *st, const char *table)
@@ -145,7 +140,7 @@ int dmf_store_get_info(dmf_store *st, dmf_store_info *info, char *err, size_t n)
     info->runs = count(st, "runs");
     info->samples = count(st, "samples");
     if (info->vehicles < 0 || info->runs < 0 || info->samples < 0)
-        return fail(st, err, n, "cannot count its rows");
+        return store_fail(st, err, n, "cannot count its rows");
     return 0;
 }
 
@@ -168,7 +163,7 @@ static int insert_params(dmf_store *st, const char *sql, int64_t owner, int with
                          dmf_scope scope, dmf_param_target t, char *err, size_t n)
 {
     sqlite3_stmt *s;
-    if (prepare(st, sql, &s, err, n) != 0) return -1;
+    if (store_prepare(st, sql, &s, err, n) != 0) return -1;
     for (int i = 0; i < dmf_nparams; i++) {
         const dmf_param *p = &dmf_params[i];
         if (p->scope != scope) continue;
@@ -202,7 +197,7 @@ static int insert_params(dmf_store *st, const char *sql, int64_t owner, int with
         }
         if (sqlite3_step(s) != SQLITE_DONE) {
             sqlite3_finalize(s);
-            return fail(st, err, n, "cannot write parameters");
+            return store_fail(st, err, n, "cannot write parameters");
         }
     }
     sqlite3_finalize(s);
@@ -229,7 +224,7 @@ static int load_params(dmf_store *st, sqlite3_stmt *s, dmf_param_target t, char 
             return -1;
         }
     }
-    return rc == SQLITE_DONE ? 0 : fail(st, err, n, "cannot read parameters");
+    return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read parameters");
 }
 
 static int save_object(dmf_store *st, const char *table, const char *ptable, const char *owner_col,
@@ -239,11 +234,11 @@ static int save_object(dmf_store *st, const char *table, const char *ptable, con
     if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
     sqlite3_stmt *s;
     snprintf(sql, sizeof sql, "DELETE FROM %s WHERE name = ?1", table);
-    if (prepare(st, sql, &s, err, n) != 0) goto rollback;
+    if (store_prepare(st, sql, &s, err, n) != 0) goto rollback;
     sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
     if (step_done(st, s, err, n, "cannot replace") != 0) goto rollback;
     snprintf(sql, sizeof sql, "INSERT INTO %s (name) VALUES (?1)", table);
-    if (prepare(st, sql, &s, err, n) != 0) goto rollback;
+    if (store_prepare(st, sql, &s, err, n) != 0) goto rollback;
     sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
     if (step_done(st, s, err, n, "cannot save") != 0) goto rollback;
     int64_t id = sqlite3_last_insert_rowid(st->db);
@@ -264,7 +259,7 @@ static int load_object(dmf_store *st, const char *table, const char *ptable, con
     snprintf(sql, sizeof sql, "SELECT p.name, p.text, p.si FROM %s p JOIN %s o ON o.id = p.%s "
              "WHERE o.name = ?1", ptable, table, owner_col);
     sqlite3_stmt *s;
-    if (prepare(st, sql, &s, err, n) != 0) return -1;
+    if (store_prepare(st, sql, &s, err, n) != 0) return -1;
     sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
     int rc = load_params(st, s, t, err, n);
     sqlite3_finalize(s);
@@ -302,7 +297,7 @@ static int load_named(dmf_store *st, const char *kind, const char *table, const 
                       const char *owner_col, const char *name, dmf_param_target t, char *err, size_t n)
 {
     int e = exists(st, table, name);
-    if (e < 0) return fail(st, err, n, "cannot read it");
+    if (e < 0) return store_fail(st, err, n, "cannot read it");
     if (e == 0) {
         snprintf(err, n, "database %s has no %s named '%.60s'", st->path, kind, name);
         return -1;
@@ -339,7 +334,7 @@ int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *s
 {
     if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
     sqlite3_stmt *s;
-    if (prepare(st, "INSERT INTO runs (case_name, vehicle_name, stepper, aero, dt, t_end, steps, "
+    if (store_prepare(st, "INSERT INTO runs (case_name, vehicle_name, stepper, aero, dt, t_end, steps, "
                 "store_every, status, version) VALUES (?1, ?2, ?3, ?4, ?5, 0, 0, ?6, 'running', ?7)",
                 &s, err, n) != 0)
         goto rollback;
@@ -376,7 +371,7 @@ static int write_samples(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
     for (int i = 0; i < dmf_nvars; i++) len += (size_t)snprintf(sql + len, sizeof sql - len, ", ?");
     snprintf(sql + len, sizeof sql - len, ")");
     sqlite3_stmt *s;
-    if (prepare(st, sql, &s, err, n) != 0) return -1;
+    if (store_prepare(st, sql, &s, err, n) != 0) return -1;
     double var[64];
     for (size_t k = from; k < sim->trace.n; k++) {
         const dmf_sample *smp = &sim->trace.s[k];
@@ -387,7 +382,7 @@ static int write_samples(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
         for (int i = 0; i < dmf_nvars; i++) sqlite3_bind_double(s, 3 + i, var[i]);
         if (sqlite3_step(s) != SQLITE_DONE) {
             sqlite3_finalize(s);
-            return fail(st, err, n, "cannot write samples");
+            return store_fail(st, err, n, "cannot write samples");
         }
     }
     sqlite3_finalize(s);
@@ -397,21 +392,21 @@ static int write_samples(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
 static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *sim, char *err, size_t n)
 {
     sqlite3_stmt *s;
-    if (prepare(st, "INSERT OR REPLACE INTO run_state (run, i, value) VALUES (?1, ?2, ?3)", &s, err, n) != 0)
+    if (store_prepare(st, "INSERT OR REPLACE INTO run_state (run, i, value) VALUES (?1, ?2, ?3)", &s, err, n) != 0)
         return -1;
     for (int i = 0; i < DMF_NSTATE; i++) {
         sqlite3_reset(s);
         sqlite3_bind_int64(s, 1, run);
         sqlite3_bind_int(s, 2, i);
         sqlite3_bind_double(s, 3, sim->now.U[i]);
-        if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return fail(st, err, n, "cannot write state"); }
+        if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return store_fail(st, err, n, "cannot write state"); }
     }
     sqlite3_finalize(s);
     /* The final value of every variable: final_<name>, in its unit. */
     double var[64];
     dmf_sample now = sim->now;
     dmf_vars_eval(&now, &sim->vehicle, var);
-    if (prepare(st, "INSERT OR REPLACE INTO metrics (run, name, value, unit) VALUES (?1, ?2, ?3, ?4)",
+    if (store_prepare(st, "INSERT OR REPLACE INTO metrics (run, name, value, unit) VALUES (?1, ?2, ?3, ?4)",
                 &s, err, n) != 0)
         return -1;
     for (int k = 0; k < dmf_nvars; k++) {
@@ -422,7 +417,7 @@ static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *si
         sqlite3_bind_text(s, 2, name, -1, SQLITE_TRANSIENT);
         sqlite3_bind_double(s, 3, var[k]);
         sqlite3_bind_text(s, 4, dmf_vars[k].unit, -1, SQLITE_STATIC);
-        if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return fail(st, err, n, "cannot write metrics"); }
+        if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return store_fail(st, err, n, "cannot write metrics"); }
     }
     sqlite3_finalize(s);
     return 0;
@@ -435,7 +430,7 @@ int dmf_store_run_update(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
     if (write_samples(st, run, sim, *written, err, n) != 0) goto rollback;
     if (write_state_and_metrics(st, run, sim, err, n) != 0) goto rollback;
     sqlite3_stmt *s;
-    if (prepare(st, "UPDATE runs SET t_end = ?2, steps = ?3, status = ?4, message = ?5, "
+    if (store_prepare(st, "UPDATE runs SET t_end = ?2, steps = ?3, status = ?4, message = ?5, "
                 "wall_time = coalesce(wall_time, 0) + ?6, "
                 "finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1", &s, err, n) != 0)
         goto rollback;
@@ -458,14 +453,14 @@ rollback:
 int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *err, size_t n)
 {
     sqlite3_stmt *s;
-    if (prepare(st, "SELECT case_name, vehicle_name, t_end, steps, status FROM runs WHERE id = ?1",
+    if (store_prepare(st, "SELECT case_name, vehicle_name, t_end, steps, status FROM runs WHERE id = ?1",
                 &s, err, n) != 0)
         return -1;
     sqlite3_bind_int64(s, 1, run);
     int rc = sqlite3_step(s);
     if (rc != SQLITE_ROW) {
         sqlite3_finalize(s);
-        if (rc != SQLITE_DONE) return fail(st, err, n, "cannot read runs");
+        if (rc != SQLITE_DONE) return store_fail(st, err, n, "cannot read runs");
         snprintf(err, n, "database %s has no run %lld (`runs` lists them)", st->path, (long long)run);
         return -1;
     }
@@ -476,26 +471,26 @@ int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *er
     out->steps = (long)sqlite3_column_int64(s, 3);
     snprintf(out->status, sizeof out->status, "%s", (const char *)sqlite3_column_text(s, 4));
     sqlite3_finalize(s);
-    if (prepare(st, "SELECT name, text, si FROM run_params WHERE run = ?1", &s, err, n) != 0) return -1;
+    if (store_prepare(st, "SELECT name, text, si FROM run_params WHERE run = ?1", &s, err, n) != 0) return -1;
     sqlite3_bind_int64(s, 1, run);
     rc = load_params(st, s, target_for(&out->vehicle, &out->cas, &out->settings), err, n);
     sqlite3_finalize(s);
     if (rc != 0) return -1;
     dmf_case_initial_state(&out->cas, out->U);
-    if (prepare(st, "SELECT i, value FROM run_state WHERE run = ?1", &s, err, n) != 0) return -1;
+    if (store_prepare(st, "SELECT i, value FROM run_state WHERE run = ?1", &s, err, n) != 0) return -1;
     sqlite3_bind_int64(s, 1, run);
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
         int i = sqlite3_column_int(s, 0);
         if (i >= 0 && i < DMF_NSTATE) out->U[i] = sqlite3_column_double(s, 1);
     }
     sqlite3_finalize(s);
-    return rc == SQLITE_DONE ? 0 : fail(st, err, n, "cannot read the run's state");
+    return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read the run's state");
 }
 
 int dmf_store_delete_run(dmf_store *st, int64_t run, char *err, size_t n)
 {
     sqlite3_stmt *s;
-    if (prepare(st, "DELETE FROM runs WHERE id = ?1", &s, err, n) != 0) return -1;
+    if (store_prepare(st, "DELETE FROM runs WHERE id = ?1", &s, err, n) != 0) return -1;
     sqlite3_bind_int64(s, 1, run);
     if (step_done(st, s, err, n, "cannot delete") != 0) return -1;
     if (sqlite3_changes(st->db) == 0) {
@@ -506,62 +501,3 @@ int dmf_store_delete_run(dmf_store *st, int64_t run, char *err, size_t n)
 }
 
 int dmf_store_vacuum(dmf_store *st, char *err, size_t n) { return exec(st, "VACUUM", err, n); }
-
-int dmf_store_query(dmf_store *st, const char *sql, const char *const *params, int nparams,
-                    dmf_row_fn cb, void *ctx, char *err, size_t n)
-{
-    sqlite3_stmt *s;
-    if (prepare(st, sql, &s, err, n) != 0) return -1;
-    for (int i = 0; i < nparams; i++) sqlite3_bind_text(s, i + 1, params[i], -1, SQLITE_TRANSIENT);
-    int ncols = sqlite3_column_count(s), rc;
-    const char *values[64], *names[64];
-    if (ncols > 64) ncols = 64;
-    for (int i = 0; i < ncols; i++) names[i] = sqlite3_column_name(s, i);
-    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
-        for (int i = 0; i < ncols; i++) values[i] = (const char *)sqlite3_column_text(s, i);
-        if (cb(ctx, ncols, values, names) != 0) break;
-    }
-    sqlite3_finalize(s);
-    return rc == SQLITE_DONE || rc == SQLITE_ROW ? 0 : fail(st, err, n, "query failed");
-}
-
-int dmf_store_export_csv(dmf_store *st, int64_t run, const char *path, char *err, size_t n)
-{
-    sqlite3_stmt *s;
-    if (prepare(st, "SELECT count(*) FROM runs WHERE id = ?1", &s, err, n) != 0) return -1;
-    sqlite3_bind_int64(s, 1, run);
-    int found = sqlite3_step(s) == SQLITE_ROW && sqlite3_column_int(s, 0) > 0;
-    sqlite3_finalize(s);
-    if (!found) {
-        snprintf(err, n, "database %s has no run %lld", st->path, (long long)run);
-        return -1;
-    }
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        snprintf(err, n, "cannot write '%s': %s", path, strerror(errno));
-        return -1;
-    }
-    char sql[1024];
-    size_t len = (size_t)snprintf(sql, sizeof sql, "SELECT step");
-    for (int i = 0; i < dmf_nvars; i++) len += (size_t)snprintf(sql + len, sizeof sql - len, ", %s", dmf_vars[i].name);
-    snprintf(sql + len, sizeof sql - len, " FROM samples WHERE run = ?1 ORDER BY step");
-    fprintf(f, "step");
-    for (int i = 0; i < dmf_nvars; i++)
-        fprintf(f, ",%s[%s]", dmf_vars[i].name, dmf_vars[i].unit[0] ? dmf_vars[i].unit : "-");
-    fprintf(f, "\n");
-    if (prepare(st, sql, &s, err, n) != 0) { fclose(f); return -1; }
-    sqlite3_bind_int64(s, 1, run);
-    int rc;
-    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
-        fprintf(f, "%lld", (long long)sqlite3_column_int64(s, 0));
-        for (int i = 0; i < dmf_nvars; i++) fprintf(f, ",%.17g", sqlite3_column_double(s, i + 1));
-        fprintf(f, "\n");
-    }
-    sqlite3_finalize(s);
-    int werr = ferror(f);
-    if (fclose(f) != 0 || werr) {
-        snprintf(err, n, "cannot write '%s': %s", path, strerror(errno));
-        return -1;
-    }
-    return rc == SQLITE_DONE ? 0 : fail(st, err, n, "cannot read samples");
-}
