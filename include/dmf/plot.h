@@ -1,7 +1,8 @@
-/* plot.h - a gnuplot process driven through pipes.  The caller writes a
- * script; dmf_gp_sync() then waits until gnuplot has run it and returns
- * what gnuplot printed: text output (the dumb terminal) and its first
- * error message, if any.  No temporary files. */
+/* plot.h - plots as specifications written as gnuplot scripts, and a
+ * gnuplot process driven through pipes.  The caller writes a script;
+ * dmf_gp_sync() then waits until gnuplot has run it and returns what
+ * gnuplot printed: text output (the dumb terminal) and its first error
+ * message, if any.  No temporary files. */
 #ifndef DMF_PLOT_H
 #define DMF_PLOT_H
 
@@ -27,5 +28,59 @@ int dmf_gp_sync(dmf_gnuplot *gp, FILE *out, double timeout_s, char *err, size_t 
 
 /* Is exe runnable (on PATH or as a path)? */
 int dmf_gp_find(const char *exe, char *path, size_t pathlen);
+
+/* ---- a plot as data: the script it makes (src/plot/plot_script.c) ------- */
+
+/* The terminals of the setting plot.term, NULL-terminated; "auto" first. */
+extern const char *const dmf_plot_terms[];
+
+#define DMF_PLOT_MAX_SERIES 256
+
+typedef struct {
+    int data;               /* datablock $d<data>: index into the data given */
+    char using[512];        /* y of `using 1:...`: a column number, or "(expression)" */
+    char title[320];
+    int points;             /* with linespoints rather than lines */
+} dmf_plot_series;
+
+/* Rows of doubles (NAN: no value), column 1 the x of every series. */
+typedef struct {
+    const double *v;        /* row-major */
+    long nrows;
+    int ncols;
+    long stride;            /* doubles from one row to the next; 0: ncols */
+} dmf_plot_data;
+
+typedef struct {
+    char script[1024];      /* the script's own file, "" none: a first comment says how to run it */
+    /* The terminal: "" none (a standalone script without output file), png,
+     * svg, pdf (width x height pixels; pdf at 100 per inch), dumb (characters),
+     * window (the first of qt, wxt, x11 this gnuplot has) or another terminal. */
+    char term[16];
+    long width, height;
+    char output[1024];      /* "" the terminal itself */
+    char title[256];
+    int equal_axes;         /* one unit is as long on both axes */
+    char xlabel[1024], ylabel[1024];
+    int logx, logy;
+    dmf_plot_series series[DMF_PLOT_MAX_SERIES];
+    int nseries;
+} dmf_plot_spec;
+
+/* Write the whole script: terminal, labels, the data as inline datablocks
+ * ($d0, $d1, ...; no temporary files), and the plot command. */
+void dmf_plot_write_script(FILE *f, const dmf_plot_spec *spec, const dmf_plot_data *data, int ndata);
+
+/* ---- series expressions (src/plot/plot_expr.c) -------------------------- */
+
+/* The data column of a name in an expression: >= 2, -1 when it is no name
+ * of the data, -2 when the data has no room for another column. */
+typedef int (*dmf_plot_column_fn)(void *ctx, const char *name);
+
+/* Turn an expression of names, numbers, operators and gnuplot's functions
+ * ("z + 9.81/2*t**2", '^' for '**') into a `using` part "(column(3) + ...)".
+ * Returns how many names it uses, or -1 with a message in err. */
+int dmf_plot_expression(const char *text, dmf_plot_column_fn column, void *ctx, char *using,
+                        size_t usinglen, char *err, size_t errlen);
 
 #endif

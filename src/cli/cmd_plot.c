@@ -1,9 +1,7 @@
 /* cmd_plot.c - `plot`, `replot` and live plots: variables of the current run
  * or of stored runs, sent to gnuplot as inline datablocks. */
-#include <ctype.h>
 #include <errno.h>
 #include <inttypes.h>
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
@@ -39,13 +37,13 @@ typedef struct {
     int nruns;                   /* 0: the current run */
     char to[1024];               /* output file, "" for the terminal */
     char script[1024];           /* write a standalone gnuplot script instead */
-} plot_spec;
+} plot_request;                  /* a plot as the words asked for it */
 
 struct dmf_plot_state {
     dmf_gnuplot *gp;
-    plot_spec last;
+    plot_request last;
     int have_last;
-    plot_spec live;
+    plot_request live;
     int live_on;
     long live_every;
     double live_last, live_cost;
@@ -65,24 +63,11 @@ void session_plot_free(dmf_session *S)
     S->plot = NULL;
 }
 
-/* A gnuplot single-quoted string: '' stands for '. */
-static void sq(FILE *f, const char *s)
-{
-    fputc('\'', f);
-    for (; *s; s++) {
-        if (*s == '\'') fputc('\'', f);
-        fputc(*s, f);
-    }
-    fputc('\'', f);
-}
-
 static const char *ext_of(const char *path)
 {
     const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
     return dot && (!slash || dot > slash) ? dot + 1 : "";
 }
-
-static const char *const term_names[] = {"auto", "dumb", "png", "svg", "pdf", "qt", "wxt", "x11"};
 
 /* ---- parsing ---------------------------------------------------------- */
 
@@ -93,14 +78,14 @@ static int is_keyword(const char *w)
 }
 
 /* A name in a series: a variable, or in `plot runs` a metric final_<variable>. */
-static int lookup(const plot_spec *p, const char *name)
+static int lookup(const plot_request *p, const char *name)
 {
     if (!p->over_runs) return dmf_var_find(name);
     return strncmp(name, "final_", 6) == 0 ? dmf_var_find(name + 6) : -1;
 }
 
 /* The data column (2, 3, ...) of variable k, added if new. */
-static int column_of(plot_spec *p, int k)
+static int column_of(plot_request *p, int k)
 {
     for (int i = 0; i < p->ncols; i++)
         if (p->cols[i] == k) return i + 2;
@@ -108,19 +93,18 @@ static int column_of(plot_spec *p, int k)
     return 2 + p->ncols++;
 }
 
-static int gnuplot_function(const char *name, size_t n)
+/* An expression's name as a data column (see dmf_plot_column_fn). */
+static int expr_column(void *ctx, const char *name)
 {
-    static const char *const fn[] = {"abs", "sqrt", "exp", "log", "log10", "sin", "cos", "tan",
-                                     "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh",
-                                     "floor", "ceil", "sgn", "pi", NULL};
-    for (int i = 0; fn[i]; i++)
-        if (strlen(fn[i]) == n && !strncmp(fn[i], name, n)) return 1;
-    return 0;
+    plot_request *p = ctx;
+    int k = lookup(p, name);
+    if (k < 0) return -1;
+    return p->ncols == 64 ? -2 : column_of(p, k);
 }
 
 /* One Y: a variable name, or an expression of variables, numbers,
  * operators and gnuplot's functions. */
-static int add_series(dmf_session *S, plot_spec *p, const char *text)
+static int add_series(dmf_session *S, plot_request *p, const char *text)
 {
     if (p->ny == PLOT_MAX_Y) return cli_error(S, "plot: at most %d series", PLOT_MAX_Y);
     plot_series *s = &p->y[p->ny];
@@ -136,54 +120,17 @@ static int add_series(dmf_session *S, plot_spec *p, const char *text)
         return cli_error(S, p->over_runs ? "plot runs: unknown metric '%.60s' (final_ and a variable name)"
                                          : "plot: unknown variable '%.60s' (`help variables` lists them)", text);
     s->var = -1;
-    size_t len = (size_t)snprintf(s->using, sizeof s->using, "(");
-    int nvars = 0;
-    for (const char *c = text; *c;) {
-        if (isalpha((unsigned char)*c) || *c == '_') {
-            const char *start = c;
-            while (isalnum((unsigned char)*c) || *c == '_') c++;
-            size_t n = (size_t)(c - start);
-            char name[64];
-            snprintf(name, sizeof name, "%.*s", (int)(n < 63 ? n : 63), start);
-            if ((k = lookup(p, name)) >= 0) {
-                if (p->ncols == 64) return cli_error(S, "plot: too many variables");
-                len += (size_t)snprintf(s->using + len, sizeof s->using - len, "column(%d)", column_of(p, k));
-                nvars++;
-            } else if (gnuplot_function(start, n)) {
-                len += (size_t)snprintf(s->using + len, sizeof s->using - len, "%s", name);
-            } else {
-                return cli_error(S, "plot: '%.40s' in '%.80s' is neither a variable nor a function "
-                                 "(abs sqrt exp log log10 sin cos tan asin acos atan atan2 sinh "
-                                 "cosh tanh floor ceil sgn pi)", name, text);
-            }
-        } else if (isdigit((unsigned char)*c) || *c == '.') {
-            const char *start = c;
-            while (isdigit((unsigned char)*c) || *c == '.') c++;
-            if ((*c == 'e' || *c == 'E') && (isdigit((unsigned char)c[1]) ||
-                ((c[1] == '+' || c[1] == '-') && isdigit((unsigned char)c[2])))) {
-                c += 2;
-                while (isdigit((unsigned char)*c)) c++;
-            }
-            len += (size_t)snprintf(s->using + len, sizeof s->using - len, "%.*s", (int)(c - start), start);
-        } else if (strchr("+-*/%()^ ", *c) || (*c == '*' && c[1] == '*')) {
-            s->using[len++] = *c == '^' ? '*' : *c; /* keep ** and operators */
-            if (*c == '^') s->using[len++] = '*';
-            s->using[len] = '\0';
-            c++;
-        } else {
-            return cli_error(S, "plot: character '%c' not allowed in the expression '%.80s'", *c, text);
-        }
-        if (len >= sizeof s->using - 16) return cli_error(S, "plot: expression '%.40s...' too long", text);
-    }
+    char why[512];
+    int nvars = dmf_plot_expression(text, expr_column, p, s->using, sizeof s->using, why, sizeof why);
+    if (nvars < 0) return cli_error(S, "plot: %s", why);
     if (nvars == 0) return cli_error(S, "plot: '%.80s' names no %s", text, p->over_runs ? "metric" : "variable");
-    snprintf(s->using + len, sizeof s->using - len, ")");
     p->ny++;
     return 0;
 }
 
 /* "Y[,Y...]": commas separate series (they may stand alone or stick to
  * names); an expression is one word ("z+4.905*t**2", or quoted). */
-static int parse_vars(dmf_session *S, int *argi, int argc, char **argv, plot_spec *p)
+static int parse_vars(dmf_session *S, int *argi, int argc, char **argv, plot_request *p)
 {
     for (; *argi < argc && !is_keyword(argv[*argi]); (*argi)++) {
         char buf[DMF_LINE_MAX];
@@ -195,7 +142,7 @@ static int parse_vars(dmf_session *S, int *argi, int argc, char **argv, plot_spe
     return 0;
 }
 
-static int parse_spec(dmf_session *S, int argc, char **argv, int first, plot_spec *p, long *every)
+static int parse_request(dmf_session *S, int argc, char **argv, int first, plot_request *p, long *every)
 {
     memset(p, 0, sizeof *p);
     p->x = dmf_var_find("t");
@@ -259,37 +206,45 @@ static int parse_spec(dmf_session *S, int argc, char **argv, int first, plot_spe
 
 /* ---- data ------------------------------------------------------------- */
 
-/* Write one datablock ($NAME) with columns X Y1 Y2 ... ; returns rows. */
-static long block_from_trace(FILE *f, const char *name, const plot_spec *p, const dmf_sim *sim,
-                             long max_points)
+/* The datablocks of one plot, and the arrays to free after it. */
+typedef struct {
+    dmf_plot_data d[PLOT_MAX_RUNS];
+    double *owned[PLOT_MAX_RUNS];
+    int n;
+} plot_data;
+
+static void add_data(plot_data *pd, double *v, long nrows, int ncols, long stride)
 {
-    size_t n = sim->trace.n, stride = 1;
+    pd->d[pd->n] = (dmf_plot_data){v, nrows, ncols, stride};
+    pd->owned[pd->n++] = v;
+}
+
+static void free_data(plot_data *pd)
+{
+    for (int i = 0; i < pd->n; i++) free(pd->owned[i]);
+    pd->n = 0;
+}
+
+/* Columns X Y1 Y2 ... of the current run's trace, every k-th sample so that
+ * at most max_points. */
+static int data_from_trace(dmf_session *S, const plot_request *p, long max_points, plot_data *pd)
+{
+    const dmf_sim *sim = S->sim;
+    size_t n = sim->trace.n, stride = 1, w = (size_t)p->ncols + 1;
     if (max_points > 0 && n > (size_t)max_points) stride = (n + (size_t)max_points - 1) / (size_t)max_points;
-    fprintf(f, "$%s << EOD\n", name);
-    double var[64];
-    long rows = 0;
-    for (size_t k = 0; k < n; k += stride) {
+    size_t rows = (n + stride - 1) / stride;
+    double *v = malloc(sizeof *v * w * rows), var[64];
+    if (!v) return cli_error(S, "out of memory"), -1;
+    for (size_t k = 0, r = 0; k < n; k += stride, r++) {
         dmf_vars_eval(&sim->trace.s[k], &sim->vehicle, var);
-        fprintf(f, "%.17g", var[p->x]);
-        for (int j = 0; j < p->ncols; j++) fprintf(f, " %.17g", var[p->cols[j]]);
-        fputc('\n', f);
-        rows++;
+        v[r * w] = var[p->x];
+        for (int j = 0; j < p->ncols; j++) v[r * w + 1 + (size_t)j] = var[p->cols[j]];
     }
-    fprintf(f, "EOD\n");
-    return rows;
+    add_data(pd, v, (long)rows, (int)w, 0);
+    return 0;
 }
 
-/* Write one row of doubles to a datablock (NaN where there is no value). */
-static void block_line(FILE *f, const double *v, int n)
-{
-    for (int i = 0; i < n; i++) {
-        if (isnan(v[i])) fprintf(f, "%sNaN", i ? " " : "");
-        else fprintf(f, "%s%.17g", i ? " " : "", v[i]);
-    }
-    fputc('\n', f);
-}
-
-static long block_from_store(dmf_session *S, FILE *f, const char *name, const plot_spec *p, int64_t run)
+static long data_from_store(dmf_session *S, const plot_request *p, int64_t run, plot_data *pd)
 {
     dmf_store *st = session_store(S);
     if (!st) return -1;
@@ -301,15 +256,12 @@ static long block_from_store(dmf_session *S, FILE *f, const char *name, const pl
     if (dmf_store_samples(st, run, vars, p->ncols + 1, PLOT_MAX_POINTS, &rows, &nrows, S->err,
                           sizeof S->err) != 0)
         return -1;
-    fprintf(f, "$%s << EOD\n", name);
-    for (long r = 0; r < nrows; r++) block_line(f, rows + r * (p->ncols + 1), p->ncols + 1);
-    fprintf(f, "EOD\n");
-    free(rows);
+    add_data(pd, rows, nrows, p->ncols + 1, 0);
     return nrows;
 }
 
 /* `last N`: the ids of the N most recent runs, oldest first. */
-static int resolve_last(dmf_session *S, plot_spec *p)
+static int resolve_last(dmf_session *S, plot_request *p)
 {
     if (!p->last) return 0;
     dmf_store *st = session_store(S);
@@ -330,7 +282,7 @@ static int by_first(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static int block_over_runs(dmf_session *S, FILE *f, const plot_spec *p)
+static int data_over_runs(dmf_session *S, const plot_request *p, plot_data *pd)
 {
     dmf_store *st = session_store(S);
     if (!st) return -1;
@@ -340,7 +292,9 @@ static int block_over_runs(dmf_session *S, FILE *f, const plot_spec *p)
         snprintf(names[j], sizeof names[j], "final_%s", dmf_vars[p->cols[j]].name);
         metrics[j] = names[j];
     }
-    run_row rows[PLOT_MAX_RUNS];
+    run_row *rows = malloc(sizeof *rows * (size_t)p->nruns);
+    if (!rows) return cli_error(S, "out of memory"), -1;
+    add_data(pd, rows->v, p->nruns, p->ncols + 1, 65);
     for (int r = 0; r < p->nruns; r++) {
         dmf_stored_run info;
         if (dmf_store_load_run(st, p->runs[r], &info, S->err, sizeof S->err) != 0) return -1;
@@ -349,141 +303,117 @@ static int block_over_runs(dmf_session *S, FILE *f, const plot_spec *p)
             return -1;
     }
     qsort(rows, (size_t)p->nruns, sizeof rows[0], by_first);
-    fprintf(f, "$d0 << EOD\n");
-    for (int r = 0; r < p->nruns; r++) block_line(f, rows[r].v, p->ncols + 1);
-    fprintf(f, "EOD\n");
     return 0;
 }
 
-/* ---- the script ------------------------------------------------------- */
+/* ---- the specification ------------------------------------------------ */
 
-static void axis_label(FILE *f, const char *axis, const int *vars, int n)
+/* "a [u], b [v]", or "a, b [u]" when the units agree. */
+static void axis_label(char *text, size_t size, const int *vars, int n)
 {
-    char text[1024] = "";
     int same_unit = 1;
+    text[0] = '\0';
     for (int j = 1; j < n; j++) same_unit &= !strcmp(dmf_vars[vars[j]].unit, dmf_vars[vars[0]].unit);
     for (int j = 0; j < n; j++) {
         const dmf_var *v = &dmf_vars[vars[j]];
         size_t len = strlen(text);
         if (same_unit)
-            snprintf(text + len, sizeof text - len, "%s%s", j ? ", " : "", v->name);
+            snprintf(text + len, size - len, "%s%s", j ? ", " : "", v->name);
         else
-            snprintf(text + len, sizeof text - len, "%s%s [%s]", j ? ", " : "", v->name, v->unit[0] ? v->unit : "-");
+            snprintf(text + len, size - len, "%s%s [%s]", j ? ", " : "", v->name, v->unit[0] ? v->unit : "-");
     }
     if (same_unit) {
         size_t len = strlen(text);
-        snprintf(text + len, sizeof text - len, " [%s]", dmf_vars[vars[0]].unit[0] ? dmf_vars[vars[0]].unit : "-");
+        snprintf(text + len, size - len, " [%s]", dmf_vars[vars[0]].unit[0] ? dmf_vars[vars[0]].unit : "-");
     }
-    fprintf(f, "set %slabel ", axis);
-    sq(f, text);
-    fputc('\n', f);
 }
 
-/* The terminal line for this plot; sets *text_out when gnuplot's standard
- * output is the plot (dumb). */
-static int terminal(dmf_session *S, const plot_spec *p, FILE *f, int *text_out)
+/* The series' own texts, as the label of expressions. */
+static void texts_label(char *text, size_t size, const plot_request *p)
+{
+    text[0] = '\0';
+    for (int j = 0; j < p->ny; j++)
+        snprintf(text + strlen(text), size - strlen(text), "%s%s", j ? ", " : "", p->y[j].text);
+}
+
+/* The terminal from plot.term and `to` (""); sets *text_out when gnuplot's
+ * standard output is the plot (dumb). */
+static int terminal(dmf_session *S, const char *to, dmf_plot_spec *spec, int *text_out)
 {
     const dmf_settings *set = &S->settings;
-    const char *term = term_names[set->plot_term];
+    const char *term = dmf_plot_terms[set->plot_term];
     *text_out = 0;
-    if (p->to[0]) term = !strcmp(ext_of(p->to), "txt") ? "dumb" : ext_of(p->to);
+    if (to[0]) term = !strcmp(ext_of(to), "txt") ? "dumb" : ext_of(to);
     else if (!strcmp(term, "png") || !strcmp(term, "svg") || !strcmp(term, "pdf"))
         return cli_error(S, "plot: plot.term %s writes a file: add `to FILE.%s`", term, term);
-    if (!strcmp(term, "auto")) term = getenv("DISPLAY") && *getenv("DISPLAY") ? "auto-window" : "dumb";
-    long w = set->plot_width, h = set->plot_height;
-    if (!strcmp(term, "png")) fprintf(f, "set terminal pngcairo size %ld,%ld noenhanced\n", w, h);
-    else if (!strcmp(term, "svg")) fprintf(f, "set terminal svg size %ld,%ld noenhanced\n", w, h);
-    else if (!strcmp(term, "pdf")) fprintf(f, "set terminal pdfcairo size %gin,%gin noenhanced\n", w / 100.0, h / 100.0);
-    else if (!strcmp(term, "dumb")) {
-        int cols = 79, rows = 24;
+    if (!strcmp(term, "auto")) term = getenv("DISPLAY") && *getenv("DISPLAY") ? "window" : "dumb";
+    spec->width = set->plot_width;
+    spec->height = set->plot_height;
+    if (!strcmp(term, "dumb")) {
+        spec->width = 79;
+        spec->height = 24;
         struct winsize ws;
-        if (!p->to[0] && isatty(STDOUT_FILENO) && ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20) {
-            cols = ws.ws_col - 1;
-            rows = ws.ws_row > 10 ? ws.ws_row - 2 : rows;
+        if (!to[0] && isatty(STDOUT_FILENO) && ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20) {
+            spec->width = ws.ws_col - 1;
+            spec->height = ws.ws_row > 10 ? ws.ws_row - 2 : spec->height;
         }
-        fprintf(f, "set terminal dumb size %d,%d noenhanced\n", cols, rows);
-        *text_out = !p->to[0];
-    } else if (!strcmp(term, "auto-window")) {
-        /* The first interactive terminal this gnuplot has. */
-        fputs("set terminal (strstrt(GPVAL_TERMINALS, ' qt ') ? 'qt' : "
-              "strstrt(GPVAL_TERMINALS, ' wxt ') ? 'wxt' : strstrt(GPVAL_TERMINALS, ' x11 ') ? 'x11' : 'dumb')\n", f);
-        fputs("set termoption noenhanced\n", f);
-    } else {
-        fprintf(f, "set terminal %s noenhanced\n", term);
+        *text_out = !to[0];
     }
-    if (p->to[0]) {
-        fputs("set output ", f);
-        sq(f, p->to);
-        fputc('\n', f);
-    }
+    snprintf(spec->term, sizeof spec->term, "%s", term);
+    snprintf(spec->output, sizeof spec->output, "%s", to);
     return 0;
 }
 
-/* Build the whole script into f.  Returns 0, or CMD_ERROR before anything
- * reaches gnuplot (unknown run, empty data). */
-static int build_script(dmf_session *S, const plot_spec *p, FILE *f, long max_points)
+static dmf_plot_series *add_series_to(dmf_plot_spec *spec, int data, const char *using, int points)
 {
-    fputs("reset\nset grid\nset key outside below\n", f);
-    plot_spec resolved = *p;
+    dmf_plot_series *s = &spec->series[spec->nseries++];
+    s->data = data;
+    snprintf(s->using, sizeof s->using, "%s", using);
+    s->points = points;
+    return s;
+}
+
+/* Labels, series and data of a plot.  Returns 0, or CMD_ERROR before
+ * anything reaches gnuplot (unknown run, empty data). */
+static int fill(dmf_session *S, const plot_request *p, dmf_plot_spec *spec, plot_data *pd, long max_points)
+{
+    plot_request resolved = *p;
     if (resolve_last(S, &resolved) != 0) return CMD_ERROR;
     p = &resolved;
+    spec->logx = S->settings.plot_logx;
+    spec->logy = S->settings.plot_logy;
     if (p->over_runs) {
-        fprintf(f, "set xlabel ");
-        char xl[160];
-        snprintf(xl, sizeof xl, "%s%s%s%s", p->param->name, p->param->unit[0] ? " [" : "", p->param->unit,
-                 p->param->unit[0] ? "]" : "");
-        sq(f, xl);
-        fputs("\nset ylabel ", f);
-        char text[1024] = "";
+        const dmf_param *x = p->param;
+        snprintf(spec->xlabel, sizeof spec->xlabel, "%s%s%s%s", x->name, x->unit[0] ? " [" : "", x->unit,
+                 x->unit[0] ? "]" : "");
+        texts_label(spec->ylabel, sizeof spec->ylabel, p);
+        if (data_over_runs(S, p, pd) != 0) return CMD_ERROR;
         for (int j = 0; j < p->ny; j++)
-            snprintf(text + strlen(text), sizeof text - strlen(text), "%s%s", j ? ", " : "", p->y[j].text);
-        sq(f, text);
-        fprintf(f, "\n%s logscale x\n%s logscale y\n", S->settings.plot_logx ? "set" : "unset",
-                S->settings.plot_logy ? "set" : "unset");
-        if (block_over_runs(S, f, p) != 0) return CMD_ERROR;
-        fputs("plot ", f);
-        for (int j = 0; j < p->ny; j++) {
-            char title[320];
-            snprintf(title, sizeof title, "%s over %d runs", p->y[j].text, p->nruns);
-            fprintf(f, "%s$d0 using 1:%s with linespoints title ", j ? ", " : "", p->y[j].using);
-            sq(f, title);
-        }
-        fputc('\n', f);
-        if (p->to[0]) fputs("unset output\n", f);
+            snprintf(add_series_to(spec, 0, p->y[j].using, 1)->title, sizeof spec->series[0].title,
+                     "%s over %d runs", p->y[j].text, p->nruns);
         return CMD_OK;
     }
     if (p->traj) {
-        fputs("set size ratio -1\nset title 'trajectory in the inertial x-z plane (equal axes)'\n", f);
-        fputs("set xlabel 'x [m] (inertial)'\nset ylabel 'z [m] (inertial, up)'\n", f);
+        spec->equal_axes = 1;
+        snprintf(spec->title, sizeof spec->title, "trajectory in the inertial x-z plane (equal axes)");
+        snprintf(spec->xlabel, sizeof spec->xlabel, "x [m] (inertial)");
+        snprintf(spec->ylabel, sizeof spec->ylabel, "z [m] (inertial, up)");
     } else {
-        axis_label(f, "x", &p->x, 1);
+        axis_label(spec->xlabel, sizeof spec->xlabel, &p->x, 1);
         int vars[PLOT_MAX_Y], plain = 1;
         for (int j = 0; j < p->ny; j++) plain &= (vars[j] = p->y[j].var) >= 0;
-        if (plain) {
-            axis_label(f, "y", vars, p->ny);
-        } else { /* expressions: their text is the label */
-            char text[1024] = "";
-            for (int j = 0; j < p->ny; j++)
-                snprintf(text + strlen(text), sizeof text - strlen(text), "%s%s", j ? ", " : "", p->y[j].text);
-            fputs("set ylabel ", f);
-            sq(f, text);
-            fputc('\n', f);
-        }
+        if (plain) axis_label(spec->ylabel, sizeof spec->ylabel, vars, p->ny);
+        else texts_label(spec->ylabel, sizeof spec->ylabel, p);
     }
-    fprintf(f, "%s logscale x\n%s logscale y\n", S->settings.plot_logx ? "set" : "unset",
-            S->settings.plot_logy ? "set" : "unset");
     int nsrc = p->nruns ? p->nruns : 1;
     char titles[PLOT_MAX_RUNS][160];
     for (int r = 0; r < nsrc; r++) {
-        char name[32];
-        snprintf(name, sizeof name, "d%d", r);
-        long rows;
         if (p->nruns) {
             dmf_store *st = session_store(S);
             if (!st) return CMD_ERROR;
             dmf_stored_run info;
             if (dmf_store_load_run(st, p->runs[r], &info, S->err, sizeof S->err) != 0) return CMD_ERROR;
-            rows = block_from_store(S, f, name, p, p->runs[r]);
+            long rows = data_from_store(S, p, p->runs[r], pd);
             if (rows < 0) return CMD_ERROR;
             snprintf(titles[r], sizeof titles[r], "run %" PRId64 " (%s, dt = %g s)", p->runs[r],
                      info.cas.name, info.cas.dt);
@@ -492,21 +422,17 @@ static int build_script(dmf_session *S, const plot_spec *p, FILE *f, long max_po
             if (!S->sim || S->sim->trace.n == 0)
                 return cli_error(S, "plot: the current run has no recorded samples: `run` first "
                                     "(with store.every > 0)");
-            block_from_trace(f, name, p, S->sim, max_points);
+            if (data_from_trace(S, p, max_points, pd) != 0) return CMD_ERROR;
             snprintf(titles[r], sizeof titles[r], "%s", S->sim->cas.name);
         }
     }
-    fputs("plot ", f);
     for (int r = 0; r < nsrc; r++)
         for (int j = 0; j < p->ny; j++) {
             char title[256];
             snprintf(title, sizeof title, "%s%s%.160s", p->traj ? "" : p->y[j].text,
                      p->traj ? "" : ", ", titles[r]);
-            fprintf(f, "%s$d%d using 1:%s with lines title ", r || j ? ", " : "", r, p->y[j].using);
-            sq(f, title);
+            snprintf(add_series_to(spec, r, p->y[j].using, 0)->title, sizeof spec->series[0].title, "%s", title);
         }
-    fputc('\n', f);
-    if (p->to[0]) fputs("unset output\n", f);
     return CMD_OK;
 }
 
@@ -531,37 +457,49 @@ static int send(dmf_session *S, const char *script, size_t len, int text_out)
     return CMD_OK;
 }
 
-static int plot_exec(dmf_session *S, const plot_spec *p, long max_points)
+/* Write the script of spec and data, then send it to gnuplot, or with
+ * script_path write it to that file. */
+static int render(dmf_session *S, const dmf_plot_spec *spec, const dmf_plot_data *data, int ndata,
+                  int text_out, const char *script_path)
 {
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
     if (!f) return cli_error(S, "out of memory");
-    int text_out = 0;
-    int rc = p->script[0] ? CMD_OK : terminal(S, p, f, &text_out);
-    if (rc == CMD_OK && p->script[0]) {
-        /* A standalone script: its own terminal line, data and plot. */
-        plot_spec q = *p;
-        fprintf(f, "# written by dymoflaps %s; run with: gnuplot -p %s\n", DMF_VERSION, p->script);
-        if (q.to[0]) rc = terminal(S, &q, f, &text_out);
-    }
-    if (rc == CMD_OK) rc = build_script(S, p, f, max_points);
+    dmf_plot_write_script(f, spec, data, ndata);
     fclose(f);
-    if (rc == CMD_OK && p->script[0]) {
-        FILE *out = fopen(p->script, "w");
+    int rc = CMD_OK;
+    if (script_path) {
+        FILE *out = fopen(script_path, "w");
         int bad = !out;
         if (out) {
             bad |= fwrite(buf, 1, len, out) != len;
             bad |= fclose(out) != 0;
         }
-        if (bad) rc = cli_error(S, "plot: cannot write '%s': %s", p->script, strerror(errno));
-    } else if (rc == CMD_OK) {
+        if (bad) rc = cli_error(S, "plot: cannot write '%s': %s", script_path, strerror(errno));
+    } else {
         rc = send(S, buf, len, text_out);
-        struct stat sb;
-        /* A plot gnuplot refused leaves an empty file: do not leave it behind. */
-        if (rc != CMD_OK && p->to[0] && stat(p->to, &sb) == 0 && sb.st_size == 0) unlink(p->to);
     }
     free(buf);
+    return rc;
+}
+
+static int plot_exec(dmf_session *S, const plot_request *p, long max_points)
+{
+    dmf_plot_spec *spec = calloc(1, sizeof *spec);
+    if (!spec) return cli_error(S, "out of memory");
+    plot_data pd = {0};
+    int text_out = 0, rc = CMD_OK;
+    /* A standalone script has a terminal line only when it writes a file. */
+    snprintf(spec->script, sizeof spec->script, "%s", p->script);
+    if (!p->script[0] || p->to[0]) rc = terminal(S, p->to, spec, &text_out);
+    if (rc == CMD_OK) rc = fill(S, p, spec, &pd, max_points);
+    if (rc == CMD_OK) rc = render(S, spec, pd.d, pd.n, text_out, p->script[0] ? p->script : NULL);
+    struct stat sb;
+    /* A plot gnuplot refused leaves an empty file: do not leave it behind. */
+    if (rc != CMD_OK && !p->script[0] && p->to[0] && stat(p->to, &sb) == 0 && sb.st_size == 0) unlink(p->to);
+    free_data(&pd);
+    free(spec);
     return rc;
 }
 
@@ -569,41 +507,28 @@ int session_plot_table(dmf_session *S, const char *to, const char *xlabel, const
                        const char *const *titles, int nseries, const double *rows, long nrows,
                        int width)
 {
-    plot_spec p;
-    memset(&p, 0, sizeof p);
-    snprintf(p.to, sizeof p.to, "%s", to ? to : "");
     if (to && strcmp(ext_of(to), "png") && strcmp(ext_of(to), "svg") && strcmp(ext_of(to), "pdf") &&
         strcmp(ext_of(to), "txt"))
         return cli_error(S, "to '%.60s': the file name must end in .png, .svg, .pdf or .txt", to);
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    if (!f) return cli_error(S, "out of memory");
+    if (nseries > DMF_PLOT_MAX_SERIES) return cli_error(S, "plot: at most %d series", DMF_PLOT_MAX_SERIES);
+    dmf_plot_spec *spec = calloc(1, sizeof *spec);
+    if (!spec) return cli_error(S, "out of memory");
     int text_out = 0;
-    if (terminal(S, &p, f, &text_out) != CMD_OK) {
-        fclose(f);
-        free(buf);
+    if (terminal(S, to ? to : "", spec, &text_out) != CMD_OK) {
+        free(spec);
         return CMD_ERROR;
     }
-    fputs("reset\nset grid\nset key outside below\nset xlabel ", f);
-    sq(f, xlabel);
-    fputs("\nset ylabel ", f);
-    sq(f, ylabel);
-    fputs("\n$d0 << EOD\n", f);
-    long stride = nrows > PLOT_MAX_POINTS ? (nrows + PLOT_MAX_POINTS - 1) / PLOT_MAX_POINTS : 1;
-    for (long r = 0; r < nrows; r += stride) {
-        for (int i = 0; i <= nseries; i++) fprintf(f, "%s%.17g", i ? " " : "", rows[r * width + i]);
-        fputc('\n', f);
-    }
-    fputs("EOD\nplot ", f);
+    snprintf(spec->xlabel, sizeof spec->xlabel, "%s", xlabel);
+    snprintf(spec->ylabel, sizeof spec->ylabel, "%s", ylabel);
     for (int i = 0; i < nseries; i++) {
-        fprintf(f, "%s$d0 using 1:%d with lines title ", i ? ", " : "", i + 2);
-        sq(f, titles[i]);
+        char using[16];
+        snprintf(using, sizeof using, "%d", i + 2);
+        snprintf(add_series_to(spec, 0, using, 0)->title, sizeof spec->series[0].title, "%s", titles[i]);
     }
-    fputs(p.to[0] ? "\nunset output\n" : "\n", f);
-    fclose(f);
-    int rc = send(S, buf, len, text_out);
-    free(buf);
+    long stride = nrows > PLOT_MAX_POINTS ? (nrows + PLOT_MAX_POINTS - 1) / PLOT_MAX_POINTS : 1;
+    dmf_plot_data d = {rows, (nrows + stride - 1) / stride, nseries + 1, stride * width};
+    int rc = render(S, spec, &d, 1, text_out, NULL);
+    free(spec);
     return rc;
 }
 
@@ -617,8 +542,8 @@ int cmd_plot(dmf_session *S, int argc, char **argv)
             return CMD_OK;
         }
         long every = 1000;
-        plot_spec p;
-        if (parse_spec(S, argc, argv, 2, &p, &every) != 0) return CMD_ERROR;
+        plot_request p;
+        if (parse_request(S, argc, argv, 2, &p, &every) != 0) return CMD_ERROR;
         if (p.nruns || p.to[0] || p.script[0]) return cli_error(S, "plot live: shows the current run only, in the terminal or a window");
         ps->live = p;
         ps->live_on = 1;
@@ -627,8 +552,8 @@ int cmd_plot(dmf_session *S, int argc, char **argv)
         ps->live_cost = 0;
         return CMD_OK;
     }
-    plot_spec p;
-    if (parse_spec(S, argc, argv, 1, &p, NULL) != 0) return CMD_ERROR;
+    plot_request p;
+    if (parse_request(S, argc, argv, 1, &p, NULL) != 0) return CMD_ERROR;
     int rc = plot_exec(S, &p, PLOT_MAX_POINTS);
     if (rc == CMD_OK) {
         ps->last = p;

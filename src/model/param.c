@@ -26,8 +26,12 @@ static const char *default_gnuplot(int i) { return i == 0 ? "gnuplot" : NULL; }
 
 static const char *dmf_plot_term_name(int i)
 {
-    static const char *const names[] = {"auto", "dumb", "png", "svg", "pdf", "qt", "wxt", "x11"};
-    return i >= 0 && i < (int)(sizeof names / sizeof names[0]) ? names[i] : NULL;
+    /* The plot layer's list (dmf/plot.h), declared here to keep this file's
+     * includes as they are. */
+    extern const char *const dmf_plot_terms[];
+    for (int k = 0; dmf_plot_terms[k]; k++)
+        if (k == i) return dmf_plot_terms[k];
+    return NULL;
 }
 
 #define V(field) DMF_SCOPE_VEHICLE, offsetof(dmf_vehicle, field)
