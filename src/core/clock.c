@@ -1,4 +1,4 @@
-/* clock.c - the monotonic clock. */
+/* clock.c - the monotonic clock (not moved by changes of the system time). */
 #include <time.h>
 #include "dmf/clock.h"
 
