@@ -153,9 +153,20 @@ int store_prepare(dmf_store *st, const char *sql, sqlite3_stmt **s, char *err, s
     return 0;
 }
 
-/* Step a statement that returns no rows, then finalize it. */
-static int step_done(dmf_store *st, sqlite3_stmt *s, char *err, size_t n, const char *what)
+/* A statement one of whose binds failed (bound: the OR of their results)
+ * is finalized, not run: -1 with the cause; else 0. */
+static int bind_failed(dmf_store *st, sqlite3_stmt *s, int bound, char *err, size_t n)
 {
+    if (bound == SQLITE_OK) return 0;
+    sqlite3_finalize(s);
+    snprintf(err, n, "database %s: cannot bind a value: %s", st->path, sqlite3_errstr(bound));
+    return -1;
+}
+
+/* Step a statement that returns no rows, then finalize it. */
+static int step_done(dmf_store *st, sqlite3_stmt *s, int bound, char *err, size_t n, const char *what)
+{
+    if (bind_failed(st, s, bound, err, n) != 0) return -1;
     int rc = sqlite3_step(s);
     sqlite3_finalize(s);
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, what);
@@ -204,37 +215,39 @@ static int insert_params(dmf_store *st, const char *sql, int64_t owner, int with
 {
     sqlite3_stmt *s;
     if (store_prepare(st, sql, &s, err, n) != 0) return -1;
+    int b = SQLITE_OK;
     for (int i = 0; i < dmf_param_count(); i++) {
         const dmf_param *p = dmf_param_at(i);
         if (p->scope != scope) continue;
         int k = 1;
         sqlite3_reset(s);
-        sqlite3_bind_int64(s, k++, owner);
-        if (with_scope) sqlite3_bind_text(s, k++, scope_name(scope), -1, SQLITE_STATIC);
-        sqlite3_bind_text(s, k++, p->name, -1, SQLITE_STATIC);
+        b |= sqlite3_bind_int64(s, k++, owner);
+        if (with_scope) b |= sqlite3_bind_text(s, k++, scope_name(scope), -1, SQLITE_STATIC);
+        b |= sqlite3_bind_text(s, k++, p->name, -1, SQLITE_STATIC);
         double shown = dmf_param_get(p, t), si = dmf_param_get_si(p, t);
         if (p->type == DMF_P_CHOICE || p->type == DMF_P_TEXT) {
-            sqlite3_bind_null(s, k++);
-            sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
-            sqlite3_bind_text(s, k++, p->type == DMF_P_TEXT ? dmf_param_text(p, t) : p->choices[(int)shown],
+            b |= sqlite3_bind_null(s, k++);
+            b |= sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
+            b |= sqlite3_bind_text(s, k++, p->type == DMF_P_TEXT ? dmf_param_text(p, t) : p->choices[(int)shown],
                               -1, SQLITE_TRANSIENT);
-            sqlite3_bind_null(s, k++);
+            b |= sqlite3_bind_null(s, k++);
         } else if (isnan(shown)) { /* auto */
-            sqlite3_bind_null(s, k++);
-            sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
-            sqlite3_bind_text(s, k++, "auto", -1, SQLITE_STATIC);
-            sqlite3_bind_null(s, k++);
+            b |= sqlite3_bind_null(s, k++);
+            b |= sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
+            b |= sqlite3_bind_text(s, k++, "auto", -1, SQLITE_STATIC);
+            b |= sqlite3_bind_null(s, k++);
         } else if (p->type == DMF_P_INT) {
-            sqlite3_bind_int64(s, k++, (sqlite3_int64)shown);
-            sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
-            sqlite3_bind_null(s, k++);
-            sqlite3_bind_double(s, k++, si);
+            b |= sqlite3_bind_int64(s, k++, (sqlite3_int64)shown);
+            b |= sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
+            b |= sqlite3_bind_null(s, k++);
+            b |= sqlite3_bind_double(s, k++, si);
         } else {
-            sqlite3_bind_double(s, k++, shown);
-            sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
-            sqlite3_bind_null(s, k++);
-            sqlite3_bind_double(s, k++, si);
+            b |= sqlite3_bind_double(s, k++, shown);
+            b |= sqlite3_bind_text(s, k++, p->unit, -1, SQLITE_STATIC);
+            b |= sqlite3_bind_null(s, k++);
+            b |= sqlite3_bind_double(s, k++, si);
         }
+        if (bind_failed(st, s, b, err, n) != 0) return -1;
         if (sqlite3_step(s) != SQLITE_DONE) {
             sqlite3_finalize(s);
             return store_fail(st, err, n, "cannot write parameters");
@@ -273,14 +286,15 @@ static int save_object(dmf_store *st, const char *table, const char *ptable, con
     char sql[512];
     if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
     sqlite3_stmt *s;
+    int b;
     snprintf(sql, sizeof sql, "DELETE FROM %s WHERE name = ?1", table);
     if (store_prepare(st, sql, &s, err, n) != 0) goto rollback;
-    sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
-    if (step_done(st, s, err, n, "cannot replace") != 0) goto rollback;
+    b = sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
+    if (step_done(st, s, b, err, n, "cannot replace") != 0) goto rollback;
     snprintf(sql, sizeof sql, "INSERT INTO %s (name) VALUES (?1)", table);
     if (store_prepare(st, sql, &s, err, n) != 0) goto rollback;
-    sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
-    if (step_done(st, s, err, n, "cannot save") != 0) goto rollback;
+    b = sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
+    if (step_done(st, s, b, err, n, "cannot save") != 0) goto rollback;
     int64_t id = sqlite3_last_insert_rowid(st->db);
     snprintf(sql, sizeof sql, "INSERT INTO %s (%s, name, value, unit, text, si) "
              "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", ptable, owner_col);
@@ -300,7 +314,7 @@ static int load_object(dmf_store *st, const char *table, const char *ptable, con
              "WHERE o.name = ?1", ptable, table, owner_col);
     sqlite3_stmt *s;
     if (store_prepare(st, sql, &s, err, n) != 0) return -1;
-    sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
+    if (bind_failed(st, s, sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT), err, n) != 0) return -1;
     int rc = load_params(st, s, t, err, n);
     sqlite3_finalize(s);
     return rc;
@@ -312,7 +326,10 @@ static int exists(dmf_store *st, const char *table, const char *name)
     snprintf(sql, sizeof sql, "SELECT 1 FROM %s WHERE name = ?1", table);
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK) return -1;
-    sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
+    if (sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT) != SQLITE_OK) {
+        sqlite3_finalize(s);
+        return -1;
+    }
     int rc = sqlite3_step(s);
     sqlite3_finalize(s);
     return rc == SQLITE_ROW ? 1 : rc == SQLITE_DONE ? 0 : -1;
@@ -378,14 +395,14 @@ int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *s
                 "store_every, status, version) VALUES (?1, ?2, ?3, ?4, ?5, 0, 0, ?6, 'running', ?7)",
                 &s, err, n) != 0)
         goto rollback;
-    sqlite3_bind_text(s, 1, sim->cas.name, -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(s, 2, sim->vehicle.name, -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(s, 3, sim->stepper->name, -1, SQLITE_STATIC);
-    sqlite3_bind_text(s, 4, sim->aero_type->name, -1, SQLITE_STATIC);
-    sqlite3_bind_double(s, 5, sim->cas.dt);
-    sqlite3_bind_int64(s, 6, sim->record_every);
-    sqlite3_bind_text(s, 7, DMF_VERSION, -1, SQLITE_STATIC);
-    if (step_done(st, s, err, n, "cannot record the run") != 0) goto rollback;
+    int b = sqlite3_bind_text(s, 1, sim->cas.name, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_text(s, 2, sim->vehicle.name, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_text(s, 3, sim->stepper->name, -1, SQLITE_STATIC);
+    b |= sqlite3_bind_text(s, 4, sim->aero_type->name, -1, SQLITE_STATIC);
+    b |= sqlite3_bind_double(s, 5, sim->cas.dt);
+    b |= sqlite3_bind_int64(s, 6, sim->record_every);
+    b |= sqlite3_bind_text(s, 7, DMF_VERSION, -1, SQLITE_STATIC);
+    if (step_done(st, s, b, err, n, "cannot record the run") != 0) goto rollback;
     *run_id = sqlite3_last_insert_rowid(st->db);
     dmf_vehicle v = sim->vehicle;
     dmf_case c = sim->cas;
@@ -417,13 +434,15 @@ static int write_samples(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
     sqlite3_free(sql);
     if (rc != 0) return -1;
     double var[DMF_NVARS];
+    int b = SQLITE_OK;
     for (size_t k = from; k < sim->trace.n; k++) {
         const dmf_sample *smp = &sim->trace.s[k];
         dmf_vars_eval(smp, &sim->vehicle, var);
         sqlite3_reset(s);
-        sqlite3_bind_int64(s, 1, run);
-        sqlite3_bind_int64(s, 2, llround(smp->t / sim->cas.dt));
-        for (int i = 0; i < DMF_NVARS; i++) sqlite3_bind_double(s, 3 + i, var[i]);
+        b |= sqlite3_bind_int64(s, 1, run);
+        b |= sqlite3_bind_int64(s, 2, llround(smp->t / sim->cas.dt));
+        for (int i = 0; i < DMF_NVARS; i++) b |= sqlite3_bind_double(s, 3 + i, var[i]);
+        if (bind_failed(st, s, b, err, n) != 0) return -1;
         if (sqlite3_step(s) != SQLITE_DONE) {
             sqlite3_finalize(s);
             return store_fail(st, err, n, "cannot write samples");
@@ -438,11 +457,13 @@ static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *si
     sqlite3_stmt *s;
     if (store_prepare(st, "INSERT OR REPLACE INTO run_state (run, i, value) VALUES (?1, ?2, ?3)", &s, err, n) != 0)
         return -1;
+    int b = SQLITE_OK;
     for (int i = 0; i < DMF_NSTATE; i++) {
         sqlite3_reset(s);
-        sqlite3_bind_int64(s, 1, run);
-        sqlite3_bind_int(s, 2, i);
-        sqlite3_bind_double(s, 3, sim->now.U[i]);
+        b |= sqlite3_bind_int64(s, 1, run);
+        b |= sqlite3_bind_int(s, 2, i);
+        b |= sqlite3_bind_double(s, 3, sim->now.U[i]);
+        if (bind_failed(st, s, b, err, n) != 0) return -1;
         if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return store_fail(st, err, n, "cannot write state"); }
     }
     sqlite3_finalize(s);
@@ -457,10 +478,11 @@ static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *si
         char name[32];
         snprintf(name, sizeof name, "final_%s", dmf_var_at(k)->name);
         sqlite3_reset(s);
-        sqlite3_bind_int64(s, 1, run);
-        sqlite3_bind_text(s, 2, name, -1, SQLITE_TRANSIENT);
-        sqlite3_bind_double(s, 3, var[k]);
-        sqlite3_bind_text(s, 4, dmf_var_at(k)->unit, -1, SQLITE_STATIC);
+        b |= sqlite3_bind_int64(s, 1, run);
+        b |= sqlite3_bind_text(s, 2, name, -1, SQLITE_TRANSIENT);
+        b |= sqlite3_bind_double(s, 3, var[k]);
+        b |= sqlite3_bind_text(s, 4, dmf_var_at(k)->unit, -1, SQLITE_STATIC);
+        if (bind_failed(st, s, b, err, n) != 0) return -1;
         if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return store_fail(st, err, n, "cannot write metrics"); }
     }
     sqlite3_finalize(s);
@@ -478,14 +500,14 @@ int dmf_store_run_update(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
                 "wall_time = coalesce(wall_time, 0) + ?6, "
                 "finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1", &s, err, n) != 0)
         goto rollback;
-    sqlite3_bind_int64(s, 1, run);
-    sqlite3_bind_double(s, 2, sim->now.t);
-    sqlite3_bind_int64(s, 3, sim->step);
-    sqlite3_bind_text(s, 4, status, -1, SQLITE_STATIC);
-    if (message) sqlite3_bind_text(s, 5, message, -1, SQLITE_TRANSIENT);
-    else sqlite3_bind_null(s, 5);
-    sqlite3_bind_double(s, 6, wall);
-    if (step_done(st, s, err, n, "cannot update the run") != 0) goto rollback;
+    int b = sqlite3_bind_int64(s, 1, run);
+    b |= sqlite3_bind_double(s, 2, sim->now.t);
+    b |= sqlite3_bind_int64(s, 3, sim->step);
+    b |= sqlite3_bind_text(s, 4, status, -1, SQLITE_STATIC);
+    if (message) b |= sqlite3_bind_text(s, 5, message, -1, SQLITE_TRANSIENT);
+    else b |= sqlite3_bind_null(s, 5);
+    b |= sqlite3_bind_double(s, 6, wall);
+    if (step_done(st, s, b, err, n, "cannot update the run") != 0) goto rollback;
     if (exec(st, "COMMIT", err, n) != 0) goto rollback;
     *written = sim->trace.n;
     return 0;
@@ -500,7 +522,7 @@ int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *er
     if (store_prepare(st, "SELECT case_name, vehicle_name, t_end, steps, status FROM runs WHERE id = ?1",
                 &s, err, n) != 0)
         return -1;
-    sqlite3_bind_int64(s, 1, run);
+    if (bind_failed(st, s, sqlite3_bind_int64(s, 1, run), err, n) != 0) return -1;
     int rc = sqlite3_step(s);
     if (rc != SQLITE_ROW) {
         sqlite3_finalize(s);
@@ -516,13 +538,13 @@ int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *er
     snprintf(out->status, sizeof out->status, "%s", (const char *)sqlite3_column_text(s, 4));
     sqlite3_finalize(s);
     if (store_prepare(st, "SELECT name, text, si FROM run_params WHERE run = ?1", &s, err, n) != 0) return -1;
-    sqlite3_bind_int64(s, 1, run);
+    if (bind_failed(st, s, sqlite3_bind_int64(s, 1, run), err, n) != 0) return -1;
     rc = load_params(st, s, target_for(&out->vehicle, &out->cas, &out->settings), err, n);
     sqlite3_finalize(s);
     if (rc != 0) return -1;
     dmf_case_initial_state(&out->cas, out->U);
     if (store_prepare(st, "SELECT i, value FROM run_state WHERE run = ?1", &s, err, n) != 0) return -1;
-    sqlite3_bind_int64(s, 1, run);
+    if (bind_failed(st, s, sqlite3_bind_int64(s, 1, run), err, n) != 0) return -1;
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
         int i = sqlite3_column_int(s, 0);
         if (i >= 0 && i < DMF_NSTATE) out->U[i] = sqlite3_column_double(s, 1);
@@ -535,8 +557,8 @@ int dmf_store_delete_run(dmf_store *st, int64_t run, char *err, size_t n)
 {
     sqlite3_stmt *s;
     if (store_prepare(st, "DELETE FROM runs WHERE id = ?1", &s, err, n) != 0) return -1;
-    sqlite3_bind_int64(s, 1, run);
-    if (step_done(st, s, err, n, "cannot delete") != 0) return -1;
+    int b = sqlite3_bind_int64(s, 1, run);
+    if (step_done(st, s, b, err, n, "cannot delete") != 0) return -1;
     if (sqlite3_changes(st->db) == 0) {
         snprintf(err, n, "database %s has no run %lld", st->path, (long long)run);
         return -1;
