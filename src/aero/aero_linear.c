@@ -11,6 +11,7 @@
  * acceleration.  Z = Z' + Zwdot wdot and m (wdot + p v - q u) = Z + m g_z
  * are solved for wdot algebraically, so there is no lag and no iteration. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include "dmf/aero.h"
 
@@ -53,9 +54,11 @@ typedef struct {
 
 static void *linear_create(const dmf_vehicle *v, const dmf_case *c, char *err, size_t n)
 {
-    (void)err; (void)n;
     linear_model *m = malloc(sizeof *m);
-    if (!m) return NULL;
+    if (!m) {
+        snprintf(err, n, "out of memory");
+        return NULL;
+    }
     dmf_linear_aero_init(&m->lin, v, c->g);
     m->g = c->g;
     return m;
