@@ -153,13 +153,19 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
     const double dt = sim->cas.dt;
     double next[DMF_NSTATE];
     dmf_run_status status = DMF_RUN_OK;
+    /* A step that does not complete leaves the stepper as it was (as GSL's
+     * evolve keeps y0): a multistep scheme has already pushed f_n into its
+     * history, and a continued run must not count that derivative twice. */
+    dmf_stepper_state before;
     for (long k = 0; k < nsteps; k++) {
         if (dmf_sim_current_loads(sim) != 0) { status = DMF_RUN_ERROR; break; }
         if (sim->step % (sim->record_every > 0 ? sim->record_every : 1) == 0) record(sim);
+        before = sim->st;
         if (sim->stepper->step(sim->stepper, &sim->st, sim_rhs, sim, sim->now.t, dt,
                                sim->now.U, sim->dU, next) != 0) {
             snprintf(sim->err, sizeof sim->err, "aero model %s failed at a trial state "
                      "near t = %.6g s", sim->aero_type->name, sim->now.t);
+            sim->st = before;
             status = DMF_RUN_ERROR;
             break;
         }
@@ -171,6 +177,7 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
                      "time step (dt = %g s), or see `modes` for an unstable vehicle",
                      sim->now.t + dt, sim->step + 1,
                      isfinite(next[0] + next[3] + next[6]) ? "unbounded" : "non-finite", dt);
+            sim->st = before;
             status = DMF_RUN_DIVERGED;
             break;
         }
@@ -179,6 +186,7 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
             const char *why = sim->aero_type->error ? sim->aero_type->error(sim->aero) : NULL;
             snprintf(sim->err, sizeof sim->err, "aero model %s failed to advance at t = %.6g s%s%.180s",
                      sim->aero_type->name, t_next, why ? ": " : "", why ? why : "");
+            sim->st = before;
             status = DMF_RUN_ERROR;
             break;
         }
