@@ -106,21 +106,31 @@ static void test_euler(void **state)
 }
 
 /* AB3, AB4 (RK4 start) and RK4 are exact on a parabola: the error is
- * roundoff, far below AB2's g dt^2 / 2 (4.9e-8 m at dt = 1e-4). */
+ * roundoff, far below AB2's g dt^2 / 2 (4.9e-8 m at dt = 1e-4).  So is
+ * every stepper of the registry of order 3 or more (its start-up, RK4 where
+ * the model allows trial states, is exact here too). */
 static void test_exact_schemes(void **state)
 {
     (void)state;
-    static const char *const names[] = {"ab3", "ab4", "rk4"};
-    for (int k = 0; k < 3; k++)
+    int nexact = 0;
+    for (int k = 0; dmf_steppers[k]; k++) {
+        if (dmf_steppers[k]->order < 3) continue;
+        const char *const name = dmf_steppers[k]->name;
+        nexact++;
         for (int i = 0; i < NDT; i++) {
             long n = lround(TEND / dts[i]);
-            double ex = 0, ez = z_error(names[k], dts[i], n, &ex);
+            double ex = 0, ez = z_error(name, dts[i], n, &ex);
             if (!(fabs(ez) <= roundoff(n) && ex <= roundoff(n)))
-                fail_msg("%s dt %g: z error %.3g, x error %.3g, roundoff bound %.3g", names[k],
+                fail_msg("%s dt %g: z error %.3g, x error %.3g, roundoff bound %.3g", name,
                          dts[i], ez, ex, roundoff(n));
-            double e1 = z_error(names[k], dts[i], 1, NULL);
+            double e1 = z_error(name, dts[i], 1, NULL);
             assert_true(fabs(e1) <= roundoff(1));
         }
+    }
+    /* ab3, ab4 and rk4 are among them */
+    assert_true(nexact >= 3);
+    assert_true(dmf_stepper_find("ab3")->order >= 3 && dmf_stepper_find("ab4")->order >= 3 &&
+                dmf_stepper_find("rk4")->order >= 3);
 }
 
 /* A body that neither rotates nor feels a moment keeps its attitude: the

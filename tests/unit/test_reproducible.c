@@ -22,9 +22,6 @@ static int setup(void **state)
     return 0;
 }
 
-static const char *const STEPPERS[] = {"euler", "ab2", "ab3", "ab4", "rk4"};
-#define NSTEPPERS 5
-
 static dmf_sim *run(const char *stepper, long n1, long n2, long record_every)
 {
     dmf_case c = C;
@@ -46,12 +43,14 @@ static void assert_moved(const dmf_sim *sim)
 }
 
 /* Same vehicle, case, stepper and dt twice: identical final state, time
- * and loads, for every stepper.  2000 steps (20 s). */
+ * and loads, for every stepper of the registry dmf_steppers[].  2000 steps
+ * (20 s). */
 static void test_same_inputs_same_bits(void **state)
 {
     (void)state;
-    for (int k = 0; k < NSTEPPERS; k++) {
-        dmf_sim *a = run(STEPPERS[k], 2000, 0, 0), *b = run(STEPPERS[k], 2000, 0, 0);
+    for (int k = 0; dmf_steppers[k]; k++) {
+        const char *name = dmf_steppers[k]->name;
+        dmf_sim *a = run(name, 2000, 0, 0), *b = run(name, 2000, 0, 0);
         assert_moved(a);
         assert_memory_equal(a->now.U, b->now.U, sizeof a->now.U);
         assert_true(a->now.t == b->now.t && a->step == b->step);
@@ -70,14 +69,15 @@ static void test_split_run_same_bits(void **state)
     (void)state;
     static const long splits[] = {1, 2, 3, 4, 777};
     const long total = 1500;
-    for (int k = 0; k < NSTEPPERS; k++) {
-        dmf_sim *whole = run(STEPPERS[k], total, 0, 1);
+    for (int k = 0; dmf_steppers[k]; k++) {
+        const char *name = dmf_steppers[k]->name;
+        dmf_sim *whole = run(name, total, 0, 1);
         assert_moved(whole);
         assert_int_equal(whole->trace.n, total + 1); /* t = 0 .. total dt */
         for (size_t s = 0; s < sizeof splits / sizeof splits[0]; s++) {
-            dmf_sim *part = run(STEPPERS[k], splits[s], total - splits[s], 1);
+            dmf_sim *part = run(name, splits[s], total - splits[s], 1);
             if (memcmp(whole->now.U, part->now.U, sizeof whole->now.U) != 0)
-                fail_msg("%s split at %ld: final state differs (p %.17g vs %.17g)", STEPPERS[k],
+                fail_msg("%s split at %ld: final state differs (p %.17g vs %.17g)", name,
                          splits[s], whole->now.U[DMF_P], part->now.U[DMF_P]);
             assert_true(whole->now.t == part->now.t);
             assert_int_equal(part->trace.n, whole->trace.n);
@@ -86,7 +86,7 @@ static void test_split_run_same_bits(void **state)
         }
         /* many pieces: 1500 single steps */
         dmf_case c = C;
-        c.stepper = test_stepper_index(STEPPERS[k]);
+        c.stepper = k;
         dmf_sim *steps = test_sim(&V, &c, 0);
         for (long i = 0; i < total; i++) test_advance(steps, 1);
         assert_memory_equal(whole->now.U, steps->now.U, sizeof whole->now.U);

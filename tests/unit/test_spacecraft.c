@@ -277,6 +277,37 @@ static double stepper_error(const char *name, int trial_ok, const dmf_vehicle *v
     return cabs(y[DMF_P] + I * y[DMF_Q] - analytic(k_of(v), n * dt)) / hypot(WX0, WY0);
 }
 
+/* Every stepper of the registry converges at its declared order: on the
+ * torque-free spin (through the stepper interface, trial states allowed,
+ * so ab3 and ab4 start with RK4 and keep their full order) over 10 s,
+ * each halving of dt from 0.1 to 0.0125 s divides the error at t = 10 s
+ * by 2^order.  Measured, the observed order p = log2(e(dt) / e(dt/2))
+ * departs from the declared one by the next-order term, O(kappa) relative
+ * with kappa = |k| dt <= 0.05: at most 0.045 (euler at dt = 0.1), so 0.06
+ * is allowed, far from order +- 1.  The smallest error (rk4, 6e-11) is
+ * over 300 times the worst-case roundoff of 800 steps (800 eps). */
+static void test_registry_orders(void **state)
+{
+    (void)state;
+    dmf_vehicle v;
+    cylinder_vehicle(&v, PROLATE);
+    int n = 0;
+    for (int m = 0; dmf_steppers[m]; m++, n++) {
+        const dmf_stepper_type *st = dmf_steppers[m];
+        double dt = 0.1, e = stepper_error(st->name, 1, &v, dt, 10);
+        for (int i = 0; i < 3; i++, dt /= 2) {
+            double e2 = stepper_error(st->name, 1, &v, dt / 2, 10), p = log2(e / e2);
+            print_message("# %s: dt %g -> %g, error %.3g -> %.3g, order %.4f (declared %d)\n",
+                          st->name, dt, dt / 2, e, e2, p, st->order);
+            if (!(fabs(p - st->order) <= 0.06))
+                fail_msg("%s: dt %g -> %g: observed order %.4f, declared %d", st->name, dt,
+                         dt / 2, p, st->order);
+            e = e2;
+        }
+    }
+    assert_true(n >= 5); /* euler, ab2, ab3, ab4, rk4 at least */
+}
+
 static void test_no_trial_startup(void **state)
 {
     (void)state;
@@ -369,6 +400,7 @@ int main(void)
         cmocka_unit_test(test_discrete_closed_form),
         cmocka_unit_test(test_k_sign),
         cmocka_unit_test(test_no_trial_startup),
+        cmocka_unit_test(test_registry_orders),
         cmocka_unit_test(test_general_body_invariants),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
