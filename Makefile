@@ -8,6 +8,10 @@ DMF_CFLAGS := -std=c11 -fopenmp -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wal
            -Iinclude -DDMF_VERSION='"$(VERSION)"' -DDMF_DATADIR='"$(PREFIX)/share/dymoflaps"'
 LDLIBS  := -fopenmp -lsqlite3 -llapacke -llapack -lblas -lm
 BUILD   ?= build
+# Each object's header dependencies, written by the compiler next to it
+# (-MMD: the headers it includes; -MP: a phony rule each, so that a removed
+# header does not break the build).
+DEPFLAGS = -MMD -MP -MF $(basename $@).d -MT $@
 
 CORE_SRC := $(wildcard src/core/*.c src/aero/*.c src/model/*.c src/sim/*.c src/analysis/*.c \
               src/store/*.c src/plot/*.c)
@@ -29,9 +33,9 @@ all: $(BIN)
 deps:
 	@scripts/deps.sh
 
-$(BUILD)/%.o: %.c $(wildcard include/dmf/*.h src/*/*.h)
+$(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(DMF_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 # The schema and its migrations ship as src/store/*.sql, embedded as C
 # strings: src/store/NAME.sql becomes dmf_NAME_sql.
@@ -43,7 +47,7 @@ $(BUILD)/gen/%_sql.c: src/store/%.sql scripts/embed.sh
 .PRECIOUS: $(BUILD)/gen/%_sql.c
 
 $(BUILD)/gen/%_sql.o: $(BUILD)/gen/%_sql.c
-	$(CC) $(CFLAGS) $(DMF_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 $(LIB): $(CORE_OBJ)
 	@rm -f $@
@@ -53,13 +57,15 @@ $(BIN): $(CLI_OBJ) $(LIB)
 	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(LDFLAGS) $(CLI_OBJ) $(LIB) -lreadline $(LDLIBS) -o $@
 	@[ "$(BUILD)" != build ] || ln -sf build/dymoflaps dymoflaps
 
-$(BUILD)/tests/%: tests/unit/%.c $(wildcard tests/unit/*.h) $(LIB)
+$(BUILD)/tests/%: tests/unit/%.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(LDFLAGS) -Itests/unit $< $(LIB) -lcmocka $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) $(LDFLAGS) -Itests/unit $< $(LIB) -lcmocka $(LDLIBS) -o $@
 
-$(BUILD)/bench/%: tests/bench/%.c tests/bench/benchutil.h $(LIB)
+$(BUILD)/bench/%: tests/bench/%.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(DMF_CFLAGS) -O3 -march=native $< $(LIB) $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) -O3 -march=native $< $(LIB) $(LDLIBS) -o $@
+
+-include $(wildcard $(BUILD)/src/*/*.d $(BUILD)/gen/*.d $(BUILD)/tests/*.d $(BUILD)/bench/*.d)
 
 run: deps $(BIN)
 	./$(BIN)
