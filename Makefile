@@ -23,10 +23,20 @@ LIB      := $(BUILD)/libdmf.a
 BIN      := $(BUILD)/dymoflaps
 UNIT_SRC := $(wildcard tests/unit/test_*.c)
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%)
+SH_TESTS := $(wildcard tests/cli/*.sh tests/validation/*.sh tests/store/*.sh tests/plot/*.sh)
+# The slowest first, so that `make -j2 check` runs the others beside them.
+SLOW_TESTS := tests/validation/uvlm.sh $(BUILD)/tests/test_uvlm_unsteady tests/cli/test_interactive.sh
+ALL_TESTS := $(SLOW_TESTS) $(filter-out $(SLOW_TESTS),$(UNIT_BIN) $(SH_TESTS)) man/dymoflaps.1
+# T=...: the tests to run instead of all of them, named by path
+# (tests/cli/test_run.sh, build/tests/test_quat, tests/unit/test_quat.c) or
+# by unit-test name (test_quat); `man` is the man-page check.
+test_id = $(if $(filter man,$1),man/dymoflaps.1,$(if $(filter tests/unit/%.c,$1),$(1:tests/unit/%.c=$(BUILD)/tests/%),$(if $(findstring /,$1),$1,$(BUILD)/tests/$1)))
+TESTS    := $(if $(T),$(foreach t,$(T),$(call test_id,$t)),$(ALL_TESTS))
+LOGDIR   := $(BUILD)/test-logs
 BENCH_SRC := $(wildcard tests/bench/*.c)
 BENCH_BIN := $(BENCH_SRC:tests/bench/%.c=$(BUILD)/bench/%)
 
-.PHONY: all deps run check test sanitize bench install clean man man-check
+.PHONY: all deps run check test sanitize bench install clean man man-check FORCE
 
 all: $(BIN)
 
@@ -70,13 +80,22 @@ $(BUILD)/bench/%: tests/bench/%.c $(LIB)
 run: deps $(BIN)
 	./$(BIN)
 
-# Every test: unit (cmocka), command-line (the real binary on scripts),
-# man-page lint; ends with one line "N passed, N failed".
+# Every test (or those of T=...): unit (cmocka), command-line (the real
+# binary on scripts), man-page lint; ends with one line
+# "N passed, N failed".  Each test is a target of its own, its output in
+# $(LOGDIR)/TEST.log: `make -j2 check` runs two at a time.
 check: deps
 	@$(MAKE) --no-print-directory test
 
-test: $(BIN) $(UNIT_BIN)
-	@BUILD=$(BUILD) tests/run_all.sh $(UNIT_BIN)
+# The unit-test binaries named here too, or make deletes them afterwards as
+# intermediate files of the log rule.
+test: $(filter $(UNIT_BIN),$(TESTS)) $(TESTS:%=$(LOGDIR)/%.log)
+	@BUILD=$(BUILD) tests/run_all.sh --summary $(LOGDIR) $(TESTS)
+
+$(LOGDIR)/%.log: % $(BIN) FORCE
+	@BUILD=$(BUILD) tests/run_all.sh --one $< $@
+
+$(foreach t,$(TESTS),$(if $(filter $(ALL_TESTS),$t),,$(error T=$(T): no test $t; the tests are $(ALL_TESTS))))
 
 sanitize: deps
 	@$(MAKE) --no-print-directory BUILD=build-san \

@@ -4,7 +4,15 @@ command -v gnuplot >/dev/null || { not_ok "gnuplot installed (scripts/deps.sh in
 cd "$TMPD" || exit 1
 J="$TOP/data/jetstar.dmf"
 unset DISPLAY
-npids() { pgrep -c -x gnuplot 2>/dev/null || true; }
+# This test's gnuplot processes: they inherit HOME=$TMPD (tests/lib.sh), so
+# tests running at the same time (make -j2 check) do not count.
+npids() {
+    n=0
+    for p in $(pgrep -x gnuplot); do
+        tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "HOME=$TMPD" && n=$((n + 1))
+    done
+    echo $n
+}
 before=$(npids)
 
 # PNG: signature and the requested size.
@@ -91,7 +99,7 @@ if command -v tmux >/dev/null; then
     tmux -S "$sock" new-session -d -x 150 -y 40 "cd '$TMPD' && '$DMF' --db '$TMPD/p.db' -q '$J' -i -c 'run 1'; sleep 5"
     tmux -S "$sock" send-keys 'plot uB to k1.png' Enter 'echo one-done' Enter
     i=0; while [ $i -lt 50 ] && ! tmux -S "$sock" capture-pane -p | grep -q '^one-done'; do sleep 0.1; i=$((i + 1)); done
-    dpid=$(pgrep -n -x dymoflaps)
+    dpid=$(pgrep -P "$(tmux -S "$sock" display-message -p '#{pane_pid}')" -x dymoflaps)
     gpid=$(pgrep -P "$dpid" -x gnuplot)
     [ -n "$gpid" ] && kill -9 "$gpid"
     tmux -S "$sock" send-keys 'plot uB to k2.png' Enter 'echo two-done' Enter
