@@ -23,7 +23,8 @@ LIB      := $(BUILD)/libdmf.a
 BIN      := $(BUILD)/dymoflaps
 UNIT_SRC := $(wildcard tests/unit/test_*.c)
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%)
-SH_TESTS := $(wildcard tests/cli/*.sh tests/validation/*.sh tests/store/*.sh tests/plot/*.sh)
+SH_TESTS := $(wildcard tests/cli/*.sh tests/validation/*.sh tests/store/*.sh tests/plot/*.sh) \
+            scripts/check-layers.sh
 # The slowest first, so that `make -j2 check` runs the others beside them.
 SLOW_TESTS := tests/validation/uvlm.sh $(BUILD)/tests/test_uvlm_unsteady tests/cli/test_interactive.sh
 ALL_TESTS := $(SLOW_TESTS) $(filter-out $(SLOW_TESTS),$(UNIT_BIN) $(SH_TESTS)) man/dymoflaps.1
@@ -81,7 +82,7 @@ run: deps $(BIN)
 	./$(BIN)
 
 # Every test (or those of T=...): unit (cmocka), command-line (the real
-# binary on scripts), man-page lint; ends with one line
+# binary on scripts), the layer check, man-page lint; ends with one line
 # "N passed, N failed".  Each test is a target of its own, its output in
 # $(LOGDIR)/TEST.log: `make -j2 check` runs two at a time.
 check: deps
