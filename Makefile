@@ -4,10 +4,14 @@ PREFIX  ?= /usr/local
 VERSION := 0.1.0
 CFLAGS  ?= -O2 -g
 # Always added, even when CFLAGS is given on the command line (sanitize).
-DMF_CFLAGS := -std=c11 -fopenmp -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror \
+DMF_CFLAGS := -std=c11 -fopenmp -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Wmissing-prototypes -Werror \
            -Iinclude -DDMF_VERSION='"$(VERSION)"' -DDMF_DATADIR='"$(PREFIX)/share/dymoflaps"'
 LDLIBS  := -fopenmp -lsqlite3 -llapacke -llapack -lblas -lm
 BUILD   ?= build
+# Each object's header dependencies, written by the compiler next to it
+# (-MMD: the headers it includes; -MP: a phony rule each, so that a removed
+# header does not break the build).
+DEPFLAGS = -MMD -MP -MF $(basename $@).d -MT $@
 
 CORE_SRC := $(wildcard src/core/*.c src/aero/*.c src/model/*.c src/sim/*.c src/analysis/*.c \
               src/store/*.c src/plot/*.c src/run/*.c)
@@ -19,19 +23,30 @@ LIB      := $(BUILD)/libdmf.a
 BIN      := $(BUILD)/dymoflaps
 UNIT_SRC := $(wildcard tests/unit/test_*.c)
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%)
+SH_TESTS := $(wildcard tests/cli/*.sh tests/validation/*.sh tests/store/*.sh tests/plot/*.sh) \
+            scripts/check-layers.sh
+# The slowest first, so that `make -j2 check` runs the others beside them.
+SLOW_TESTS := tests/validation/uvlm.sh $(BUILD)/tests/test_uvlm_unsteady tests/cli/test_interactive.sh
+ALL_TESTS := $(SLOW_TESTS) $(filter-out $(SLOW_TESTS),$(UNIT_BIN) $(SH_TESTS)) man/dymoflaps.1
+# T=...: the tests to run instead of all of them, named by path
+# (tests/cli/test_run.sh, build/tests/test_quat, tests/unit/test_quat.c) or
+# by unit-test name (test_quat); `man` is the man-page check.
+test_id = $(if $(filter man,$1),man/dymoflaps.1,$(if $(filter tests/unit/%.c,$1),$(1:tests/unit/%.c=$(BUILD)/tests/%),$(if $(findstring /,$1),$1,$(BUILD)/tests/$1)))
+TESTS    := $(if $(T),$(foreach t,$(T),$(call test_id,$t)),$(ALL_TESTS))
+LOGDIR   := $(BUILD)/test-logs
 BENCH_SRC := $(wildcard tests/bench/*.c)
 BENCH_BIN := $(BENCH_SRC:tests/bench/%.c=$(BUILD)/bench/%)
 
-.PHONY: all deps run check test sanitize bench install clean man man-check
+.PHONY: all deps run check test sanitize bench install clean man man-check FORCE
 
 all: $(BIN)
 
 deps:
 	@scripts/deps.sh
 
-$(BUILD)/%.o: %.c $(wildcard include/dmf/*.h src/*/*.h)
+$(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(DMF_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 # The schema and its migrations ship as src/store/*.sql, embedded as C
 # strings: src/store/NAME.sql becomes dmf_NAME_sql.
@@ -43,7 +58,7 @@ $(BUILD)/gen/%_sql.c: src/store/%.sql scripts/embed.sh
 .PRECIOUS: $(BUILD)/gen/%_sql.c
 
 $(BUILD)/gen/%_sql.o: $(BUILD)/gen/%_sql.c
-	$(CC) $(CFLAGS) $(DMF_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 $(LIB): $(CORE_OBJ)
 	@rm -f $@
@@ -53,24 +68,35 @@ $(BIN): $(CLI_OBJ) $(LIB)
 	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(LDFLAGS) $(CLI_OBJ) $(LIB) -lreadline $(LDLIBS) -o $@
 	@[ "$(BUILD)" != build ] || ln -sf build/dymoflaps dymoflaps
 
-$(BUILD)/tests/%: tests/unit/%.c $(wildcard tests/unit/*.h) $(LIB)
+$(BUILD)/tests/%: tests/unit/%.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(LDFLAGS) -Itests/unit $< $(LIB) -lcmocka $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) $(LDFLAGS) -Itests/unit $< $(LIB) -lcmocka $(LDLIBS) -o $@
 
-$(BUILD)/bench/%: tests/bench/%.c tests/bench/benchutil.h $(LIB)
+$(BUILD)/bench/%: tests/bench/%.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(DMF_CFLAGS) -O3 -march=native $< $(LIB) $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) -O3 -march=native $< $(LIB) $(LDLIBS) -o $@
+
+-include $(wildcard $(BUILD)/src/*/*.d $(BUILD)/gen/*.d $(BUILD)/tests/*.d $(BUILD)/bench/*.d)
 
 run: deps $(BIN)
 	./$(BIN)
 
-# Every test: unit (cmocka), command-line (the real binary on scripts),
-# man-page lint; ends with one line "N passed, N failed".
+# Every test (or those of T=...): unit (cmocka), command-line (the real
+# binary on scripts), the layer check, man-page lint; ends with one line
+# "N passed, N failed".  Each test is a target of its own, its output in
+# $(LOGDIR)/TEST.log: `make -j2 check` runs two at a time.
 check: deps
 	@$(MAKE) --no-print-directory test
 
-test: $(BIN) $(UNIT_BIN)
-	@BUILD=$(BUILD) tests/run_all.sh $(UNIT_BIN)
+# The unit-test binaries named here too, or make deletes them afterwards as
+# intermediate files of the log rule.
+test: $(filter $(UNIT_BIN),$(TESTS)) $(TESTS:%=$(LOGDIR)/%.log)
+	@BUILD=$(BUILD) tests/run_all.sh --summary $(LOGDIR) $(TESTS)
+
+$(LOGDIR)/%.log: % $(BIN) FORCE
+	@BUILD=$(BUILD) tests/run_all.sh --one $< $@
+
+$(foreach t,$(TESTS),$(if $(filter $(ALL_TESTS),$t),,$(error T=$(T): no test $t; the tests are $(ALL_TESTS))))
 
 sanitize: deps
 	@$(MAKE) --no-print-directory BUILD=build-san \

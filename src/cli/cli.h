@@ -88,6 +88,7 @@ int cmd_vehicle(dmf_session *S, int argc, char **argv);
 int cmd_case(dmf_session *S, int argc, char **argv);
 int cmd_set(dmf_session *S, int argc, char **argv);
 int cmd_show(dmf_session *S, int argc, char **argv);
+int show_params(dmf_session *S, int argc, char **argv); /* cmd_objects.c: `show` of parameters */
 int cmd_run(dmf_session *S, int argc, char **argv);
 int cmd_step(dmf_session *S, int argc, char **argv);
 int cmd_reset(dmf_session *S, int argc, char **argv);

@@ -5,7 +5,6 @@
 
 #define DEG (180 / M_PI)
 
-int show_params(dmf_session *S, int argc, char **argv);
 
 static void show_state(const dmf_sim *s)
 {

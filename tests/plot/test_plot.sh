@@ -4,7 +4,15 @@ command -v gnuplot >/dev/null || { not_ok "gnuplot installed (scripts/deps.sh in
 cd "$TMPD" || exit 1
 J="$TOP/data/jetstar.dmf"
 unset DISPLAY
-npids() { pgrep -c -x gnuplot 2>/dev/null || true; }
+# This test's gnuplot processes: they inherit HOME=$TMPD (tests/lib.sh), so
+# tests running at the same time (make -j2 check) do not count.
+npids() {
+    n=0
+    for p in $(pgrep -x gnuplot); do
+        tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "HOME=$TMPD" && n=$((n + 1))
+    done
+    echo $n
+}
 before=$(npids)
 
 # PNG: signature and the requested size.
