@@ -428,10 +428,9 @@ static int fill(dmf_session *S, const plot_request *p, dmf_plot_spec *spec, plot
     }
     for (int r = 0; r < nsrc; r++)
         for (int j = 0; j < p->ny; j++) {
-            char title[256];
-            snprintf(title, sizeof title, "%s%s%.160s", p->traj ? "" : p->y[j].text,
-                     p->traj ? "" : ", ", titles[r]);
-            snprintf(add_series_to(spec, r, p->y[j].using, 0)->title, sizeof spec->series[0].title, "%s", title);
+            /* 150 + 2 + 160 characters fit a series title (320). */
+            snprintf(add_series_to(spec, r, p->y[j].using, 0)->title, sizeof spec->series[0].title,
+                     "%.150s%s%.160s", p->traj ? "" : p->y[j].text, p->traj ? "" : ", ", titles[r]);
         }
     return CMD_OK;
 }

@@ -13,15 +13,36 @@
 #include "store_internal.h"
 
 #define BUSY_TIMEOUT_MS 10000
+#define DMF_XSTR(x) #x
+#define DMF_STR(x) DMF_XSTR(x)
 
 const char *dmf_store_path(const dmf_store *st) { return st->path; }
 
-int store_fail(dmf_store *st, char *err, size_t n, const char *what)
+int store_fail(dmf_store *st, char *err, size_t n, const char *fmt, ...)
 {
     int sys = sqlite3_system_errno(st->db); /* e.g. EFBIG, ENOSPC, EACCES */
+    char what[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
     snprintf(err, n, "database %s: %s: %s%s%s", st->path, what, sqlite3_errmsg(st->db),
              sys ? ": " : "", sys ? strerror(sys) : "");
     return -1;
+}
+
+/* Prepare SQL made from a format (sqlite3's own printf: %w quotes an
+ * identifier); no fixed buffer to overflow.  -1 with the cause. */
+static int prepare_f(dmf_store *st, sqlite3_stmt **s, char *err, size_t n, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    char *sql = sqlite3_vmprintf(fmt, ap);
+    va_end(ap);
+    if (!sql) return snprintf(err, n, "out of memory"), -1;
+    int rc = store_prepare(st, sql, s, err, n);
+    sqlite3_free(sql);
+    return rc;
 }
 
 static int exec(dmf_store *st, const char *sql, char *err, size_t n)
@@ -126,9 +147,9 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
         if (version == 0 && exec(st, dmf_schema_sql, err, n) != 0) goto rollback;
         for (; version > 0 && version < DMF_SCHEMA_VERSION; version++)
             if (exec(st, migrations[version], err, n) != 0) goto rollback;
-        char sql[64];
-        snprintf(sql, sizeof sql, "PRAGMA user_version = %d", DMF_SCHEMA_VERSION);
-        if (exec(st, sql, err, n) != 0 || exec(st, "COMMIT", err, n) != 0) goto rollback;
+        if (exec(st, "PRAGMA user_version = " DMF_STR(DMF_SCHEMA_VERSION), err, n) != 0 ||
+            exec(st, "COMMIT", err, n) != 0)
+            goto rollback;
     }
     if (add_missing_columns(st, err, n) != 0) goto bad;
     *out = st;
@@ -174,10 +195,9 @@ static int step_done(dmf_store *st, sqlite3_stmt *s, int bound, char *err, size_
 
 static long count(dmf_store *st, const char *table)
 {
-    char sql[128];
-    snprintf(sql, sizeof sql, "SELECT count(*) FROM %s", table);
     sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK) return -1;
+    char err[256];
+    if (prepare_f(st, &s, err, sizeof err, "SELECT count(*) FROM \"%w\"", table) != 0) return -1;
     long c = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : -1;
     sqlite3_finalize(s);
     return c;
@@ -283,22 +303,21 @@ static int load_params(dmf_store *st, sqlite3_stmt *s, dmf_param_target t, char 
 static int save_object(dmf_store *st, const char *table, const char *ptable, const char *owner_col,
                        const char *name, dmf_scope scope, dmf_param_target t, char *err, size_t n)
 {
-    char sql[512];
     if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
     sqlite3_stmt *s;
     int b;
-    snprintf(sql, sizeof sql, "DELETE FROM %s WHERE name = ?1", table);
-    if (store_prepare(st, sql, &s, err, n) != 0) goto rollback;
+    if (prepare_f(st, &s, err, n, "DELETE FROM %s WHERE name = ?1", table) != 0) goto rollback;
     b = sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
     if (step_done(st, s, b, err, n, "cannot replace") != 0) goto rollback;
-    snprintf(sql, sizeof sql, "INSERT INTO %s (name) VALUES (?1)", table);
-    if (store_prepare(st, sql, &s, err, n) != 0) goto rollback;
+    if (prepare_f(st, &s, err, n, "INSERT INTO %s (name) VALUES (?1)", table) != 0) goto rollback;
     b = sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
     if (step_done(st, s, b, err, n, "cannot save") != 0) goto rollback;
     int64_t id = sqlite3_last_insert_rowid(st->db);
-    snprintf(sql, sizeof sql, "INSERT INTO %s (%s, name, value, unit, text, si) "
-             "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", ptable, owner_col);
-    if (insert_params(st, sql, id, 0, scope, t, err, n) != 0) goto rollback;
+    char *sql = sqlite3_mprintf("INSERT INTO %s (%s, name, value, unit, text, si) "
+                                "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", ptable, owner_col);
+    int rc = sql ? insert_params(st, sql, id, 0, scope, t, err, n) : (snprintf(err, n, "out of memory"), -1);
+    sqlite3_free(sql);
+    if (rc != 0) goto rollback;
     if (exec(st, "COMMIT", err, n) != 0) goto rollback;
     return 0;
 rollback:
@@ -309,11 +328,10 @@ rollback:
 static int load_object(dmf_store *st, const char *table, const char *ptable, const char *owner_col,
                        const char *name, dmf_param_target t, char *err, size_t n)
 {
-    char sql[512];
-    snprintf(sql, sizeof sql, "SELECT p.name, p.text, p.si FROM %s p JOIN %s o ON o.id = p.%s "
-             "WHERE o.name = ?1", ptable, table, owner_col);
     sqlite3_stmt *s;
-    if (store_prepare(st, sql, &s, err, n) != 0) return -1;
+    if (prepare_f(st, &s, err, n, "SELECT p.name, p.text, p.si FROM %s p JOIN %s o ON o.id = p.%s "
+                  "WHERE o.name = ?1", ptable, table, owner_col) != 0)
+        return -1;
     if (bind_failed(st, s, sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT), err, n) != 0) return -1;
     int rc = load_params(st, s, t, err, n);
     sqlite3_finalize(s);
@@ -322,10 +340,9 @@ static int load_object(dmf_store *st, const char *table, const char *ptable, con
 
 static int exists(dmf_store *st, const char *table, const char *name)
 {
-    char sql[128];
-    snprintf(sql, sizeof sql, "SELECT 1 FROM %s WHERE name = ?1", table);
     sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK) return -1;
+    char err[256];
+    if (prepare_f(st, &s, err, sizeof err, "SELECT 1 FROM %s WHERE name = ?1", table) != 0) return -1;
     if (sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT) != SQLITE_OK) {
         sqlite3_finalize(s);
         return -1;

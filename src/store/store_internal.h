@@ -12,8 +12,10 @@ struct dmf_store {
     char path[1024];
 };
 
-/* One line "database PATH: WHAT: SQLite's message[: errno text]"; returns -1. */
-int store_fail(dmf_store *st, char *err, size_t n, const char *what);
+/* One line "database PATH: WHAT: SQLite's message[: errno text]", WHAT
+ * from a printf format; returns -1. */
+int store_fail(dmf_store *st, char *err, size_t n, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
 /* Prepare sql; -1 with "query failed" and SQLite's message. */
 int store_prepare(dmf_store *st, const char *sql, sqlite3_stmt **s, char *err, size_t n);
 
