@@ -110,7 +110,7 @@ struct dmf_uvlm {
     int maxlat;           /* lattice points */
     double *lx, *ly, *lz, *lgs, *lgc, *ll2s, *ll2c, *lcirc; /* lattice and ring circulations */
     double *cx, *cy, *cz, *ux, *uy, *uz; /* evaluation points and velocities (>= n and wake pts) */
-    double *rhs, *gam_t, *phi_t, *dphi_t, *wtr, *strip_t;
+    double *gam_t, *phi_t, *dphi_t, *wtr, *strip_t;
     double *vkx, *vky, *vkz; /* kinematic velocity at collocation points, plate frame */
     double *vpx, *vpy, *vpz; /* wake-induced velocity, plate frame */
     double *Sx, *Sy, *Sz; /* shedding line at the evaluation time */
@@ -238,20 +238,16 @@ static void move(const dmf_uvlm *s, double t, const dmf_uvlm_motion *m, pose *P)
     mmm(P->R, Ry, P->Q);
 }
 
-/* ---- the lattice of one evaluation ----
- * rows: point rows pr[0..R] (pointers to x, y, z arrays of np1 values),
- * ring circulations cr[0..R-1] (ny values), first: the ring "before" row 0
- * (NULL: none). */
+/* ---- the lattice of one evaluation ---- */
 /* Fill gs, gc (and the squared lengths) of the lattice in s->l* with npr
  * point rows already in lx/ly/lz and ring circulations in lcirc (nrings =
- * npr - 1 rows of ny) plus the circulation of the ring before row 0 (prev,
- * may be NULL). */
-static void strengths(dmf_uvlm *s, int npr, const double *prev, int cored)
+ * npr - 1 rows of ny); row 0 starts a lattice, no ring before it. */
+static void strengths(dmf_uvlm *s, int npr, int cored)
 {
     const int ny = s->ny, np1 = s->np1, nrings = npr - 1;
     for (int r = 0; r < npr; r++) {
         const double *cur = r < nrings ? s->lcirc + (size_t)r * ny : NULL;
-        const double *bef = r > 0 ? s->lcirc + (size_t)(r - 1) * ny : prev;
+        const double *bef = r > 0 ? s->lcirc + (size_t)(r - 1) * ny : NULL;
         double *gs = s->lgs + (size_t)r * np1;
         for (int j = 0; j < ny; j++) gs[j] = (cur ? cur[j] : 0) - (bef ? bef[j] : 0);
         gs[ny] = 0;
@@ -456,7 +452,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
          * and the segment on the shedding line must cancel the wing's
          * trailing segment exactly (the core is for wake-on-wake only) */
         const int cored = 0;
-        strengths(s, npr, NULL, cored);
+        strengths(s, npr, cored);
         dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, cored ? s->ll2s : NULL,
                               cored ? s->ll2c : NULL, npr, s->np1,
                               cored ? s->cfg.core * s->cfg.core : 0};
@@ -592,7 +588,7 @@ static void wake_velocities(dmf_uvlm *s)
     if (npr == 0) npr = 1; /* Wp[0] only: the shedding line closes the wing */
     if (npr == 1) put_wake_row(s, nx, 0, 0);
     int tot = nx + npr;
-    strengths(s, tot, NULL, 1);
+    strengths(s, tot, 1);
     dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, s->ll2s, s->ll2c, tot, np1,
                           s->cfg.core * s->cfg.core};
     int npts = (s->nr + 1) * np1;
@@ -711,7 +707,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
                       &s->dphi, &s->wx, &s->wy, &s->wz, &s->wg, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
                       &s->vwz, &s->strip_c, &s->lx, &s->ly, &s->lz, &s->lgs, &s->lgc,
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
-                      &s->uz, &s->rhs, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
+                      &s->uz, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
                       &s->vkx, &s->vky, &s->vkz, &s->vpx, &s->vpy, &s->vpz, &s->Sx, &s->Sy,
                       &s->Sz};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(*arr[i]);
@@ -786,7 +782,7 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
     AL(s->lgc, s->maxlat); AL(s->ll2s, s->maxlat); AL(s->ll2c, s->maxlat);
     AL(s->lcirc, (size_t)(s->nx + N + 3) * ny);
     AL(s->cx, neval); AL(s->cy, neval); AL(s->cz, neval); AL(s->ux, neval); AL(s->uy, neval); AL(s->uz, neval);
-    AL(s->rhs, n); AL(s->gam_t, n); AL(s->phi_t, n); AL(s->dphi_t, n); AL(s->wtr, n); AL(s->strip_t, ny);
+    AL(s->gam_t, n); AL(s->phi_t, n); AL(s->dphi_t, n); AL(s->wtr, n); AL(s->strip_t, ny);
     AL(s->vkx, n); AL(s->vky, n); AL(s->vkz, n); AL(s->vpx, n); AL(s->vpy, n); AL(s->vpz, n);
     AL(s->Sx, np1); AL(s->Sy, np1); AL(s->Sz, np1);
 #undef AL
@@ -872,7 +868,7 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
                 for (int j = 0; j < ny; j++) s->wg[(size_t)k * ny + j] = j == jj;
             for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
             int nrings, npr = wake_lattice(s, &P0, 0, 0, &nrings);
-            strengths(s, npr, NULL, 0);
+            strengths(s, npr, 0);
             dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0};
             dmf_uvlm_induce(s->work, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
             for (int k = 0; k < n; k++)
