@@ -183,6 +183,13 @@ static void ry(double ct, double st, double *M)
     memcpy(M, m, sizeof m);
 }
 
+/* Collocation point of panel (i, j) in plate axes: three-quarter chord,
+ * mid-span. */
+static inline vec3 colloc(const dmf_uvlm *s, int i, int j)
+{
+    return v3(-0.25 * s->cfg.c + (i + 0.75) * s->dx, -0.5 * s->cfg.b + (j + 0.5) * s->dy, 0);
+}
+
 /* Plate point (xi, eta, 0) in wing axes. */
 static inline vec3 plate_to_w(const dmf_uvlm *s, const pose *P, double xi, double eta)
 {
@@ -426,11 +433,10 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
 
     /* collocation points (air) and kinematic velocities (plate) */
     for (int i = 0; i < nx; i++) {
-        double xi = -0.25 * s->cfg.c + (i + 0.75) * s->dx;
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
-            double et = -0.5 * s->cfg.b + (j + 0.5) * s->dy;
-            vec3 rw = plate_to_w(s, P, xi, et);
+            vec3 pc = colloc(s, i, j);
+            vec3 rw = plate_to_w(s, P, pc.x, pc.y);
             vec3 a = w_to_air(P, rw);
             s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
             vec3 vk = w_to_plate(P, kin_vel(s, P, m, rw));
@@ -522,7 +528,7 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
         double xcen = -0.25 * s->cfg.c + (i + 0.5) * dx;
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
-            double et = -0.5 * s->cfg.b + (j + 0.5) * dy;
+            double et = colloc(s, i, j).y; /* mid-span */
             double g = s->gam_t[k];
             double dgx = g - (i > 0 ? s->gam_t[k - ny] : 0);
             double dgy = 0.5 * ((j < ny - 1 ? s->gam_t[k + 1] : 0) - (j > 0 ? s->gam_t[k - 1] : 0));
@@ -723,7 +729,7 @@ static void build_matrices(dmf_uvlm *s, double *A)
 #pragma omp parallel for schedule(static) num_threads(s->nthreads)
     for (int k = 0; k < n; k++) {
         int ik = k / ny, jk = k % ny;
-        vec3 P = v3(-0.25 * s->cfg.c + (ik + 0.75) * s->dx, -0.5 * s->cfg.b + (jk + 0.5) * s->dy, 0);
+        vec3 P = colloc(s, ik, jk);
         for (int l = 0; l < n; l++) {
             int i = l / ny, j = l % ny;
             vec3 a = v3(s->xi_row[i], s->eta[j], 0), b = v3(s->xi_row[i], s->eta[j + 1], 0);
@@ -859,8 +865,8 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
         for (int i = 0; i < s->nx; i++)
             for (int j = 0; j < ny; j++) {
                 int k = i * ny + j;
-                vec3 a = w_to_air(&P0, plate_to_w(s, &P0, -0.25 * cfg->c + (i + 0.75) * s->dx,
-                                                 -0.5 * cfg->b + (j + 0.5) * s->dy));
+                vec3 pc = colloc(s, i, j);
+                vec3 a = w_to_air(&P0, plate_to_w(s, &P0, pc.x, pc.y));
                 s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
             }
         for (int jj = 0; jj < ny; jj++) {
@@ -881,7 +887,8 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
         }
         for (int k = 0; k < n; k++) {
             int i = k / ny, j = k % ny;
-            vec3 rw = plate_to_w(s, &P0, -0.25 * cfg->c + (i + 0.75) * s->dx, -0.5 * cfg->b + (j + 0.5) * s->dy);
+            vec3 pc = colloc(s, i, j);
+            vec3 rw = plate_to_w(s, &P0, pc.x, pc.y);
             s->gam_t[k] = w_to_plate(&P0, kin_vel(s, &P0, m0, rw)).z;
         }
         info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
