@@ -27,37 +27,32 @@
 #include "dmf/uvlm.h"
 #include "dmf/vec.h"
 
-#define PI 3.14159265358979323846
 #define MAX_PANELS 4096
 #define MAX_ROWS 100000
 
-/* row-major 3x3 */
-static inline vec3 mmul(const double *R, vec3 v)
+static inline vec3 v3p(const double *a) { return v3(a[0], a[1], a[2]); }
+
+/* A B (vec.h has only matrix-vector products); sums in column order. */
+static mat3 m3_mul(const mat3 *A, const mat3 *B)
 {
-    return v3(R[0] * v.x + R[1] * v.y + R[2] * v.z, R[3] * v.x + R[4] * v.y + R[5] * v.z,
-              R[6] * v.x + R[7] * v.y + R[8] * v.z);
-}
-static inline vec3 mtmul(const double *R, vec3 v)
-{
-    return v3(R[0] * v.x + R[3] * v.y + R[6] * v.z, R[1] * v.x + R[4] * v.y + R[7] * v.z,
-              R[2] * v.x + R[5] * v.y + R[8] * v.z);
-}
-static void mmm(const double *A, const double *B, double *C)
-{
+    mat3 C;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
-            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+            C.m[i][j] = A->m[i][0] * B->m[0][j] + A->m[i][1] * B->m[1][j] + A->m[i][2] * B->m[2][j];
+    return C;
 }
 /* Rotation by the vector w (angle |w|), Rodrigues. */
-static void rotvec(vec3 w, double *E)
+static mat3 rotvec(vec3 w)
 {
     double th = v3_norm(w);
     double a, b;
     if (th < 1e-8) { a = 1 - th * th / 6; b = 0.5 - th * th / 24; }
     else { a = sin(th) / th; b = (1 - cos(th)) / (th * th); }
-    double K[9] = {0, -w.z, w.y, w.z, 0, -w.x, -w.y, w.x, 0}, K2[9];
-    mmm(K, K, K2);
-    for (int i = 0; i < 9; i++) E[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * K[i] + b * K2[i];
+    mat3 K = {{{0, -w.z, w.y}, {w.z, 0, -w.x}, {-w.y, w.x, 0}}}, E;
+    mat3 K2 = m3_mul(&K, &K);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) E.m[i][j] = (i == j ? 1.0 : 0.0) + a * K.m[i][j] + b * K2.m[i][j];
+    return E;
 }
 
 /* Velocity of a unit segment A->B at P (scalar reference version, for the
@@ -69,15 +64,15 @@ static vec3 seg_vel(vec3 P, vec3 A, vec3 B)
     double n1 = v3_norm(r1), n2 = v3_norm(r2), c2 = v3_dot(c, c);
     double l2 = v3_dot(v3_sub(B, A), v3_sub(B, A));
     if (n1 < 1e-12 || n2 < 1e-12 || c2 <= 1e-20 * l2 * (n1 * n1 + n2 * n2)) return v3(0, 0, 0);
-    double k = (n1 + n2) / (n1 * n2 * (n1 * n2 + v3_dot(r1, r2))) / (4 * PI);
+    double k = (n1 + n2) / (n1 * n2 * (n1 * n2 + v3_dot(r1, r2))) / (4 * M_PI);
     return v3_scale(c, k);
 }
 
 typedef struct {
     double t;
     double h, hd, th, thd;
-    double R[9], p[3];   /* pose: W -> air, W origin in air */
-    double Q[9];         /* plate -> air = R * Ry(theta) */
+    mat3 R; vec3 p;      /* pose: W -> air, W origin in air */
+    mat3 Q;              /* plate -> air = R * Ry(theta) */
     double ct, st;
 } pose;
 
@@ -157,9 +152,9 @@ int dmf_uvlm_rows_for(double nc, double c, double U, double dt)
     return (int)r;
 }
 
-double dmf_uvlm_k_chord(double f, double c, double U) { return 2 * PI * f * c / U; }
-double dmf_uvlm_k_semichord(double f, double c, double U) { return PI * f * c / U; }
-double dmf_uvlm_f_from_k_chord(double k, double c, double U) { return k * U / (2 * PI * c); }
+double dmf_uvlm_k_chord(double f, double c, double U) { return 2 * M_PI * f * c / U; }
+double dmf_uvlm_k_semichord(double f, double c, double U) { return M_PI * f * c / U; }
+double dmf_uvlm_f_from_k_chord(double k, double c, double U) { return k * U / (2 * M_PI * c); }
 
 /* ---- kinematics and geometry ---- */
 
@@ -177,10 +172,10 @@ static void relative(const dmf_uvlm *s, double t, pose *P)
 }
 
 /* Ry(theta) as a matrix (x aft, z up, nose up positive). */
-static void ry(double ct, double st, double *M)
+static mat3 ry(double ct, double st)
 {
-    double m[9] = {ct, 0, st, 0, 1, 0, -st, 0, ct};
-    memcpy(M, m, sizeof m);
+    mat3 M = {{{ct, 0, st}, {0, 1, 0}, {-st, 0, ct}}};
+    return M;
 }
 
 /* Collocation point of panel (i, j) in plate axes: three-quarter chord,
@@ -198,13 +193,12 @@ static inline vec3 plate_to_w(const dmf_uvlm *s, const pose *P, double xi, doubl
 }
 static inline vec3 w_to_air(const pose *P, vec3 r)
 {
-    vec3 a = mmul(P->R, r);
-    return v3(a.x + P->p[0], a.y + P->p[1], a.z + P->p[2]);
+    return v3_add(m3_mul_v(&P->R, r), P->p);
 }
 /* Kinematic velocity (wing axes) of the wing point r_W. */
 static inline vec3 kin_vel(const dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, vec3 r)
 {
-    vec3 V = v3(m->v[0], m->v[1], m->v[2]), W = v3(m->omega[0], m->omega[1], m->omega[2]);
+    vec3 V = v3p(m->v), W = v3p(m->omega);
     vec3 rel = v3_sub(r, v3(s->xp, 0, P->h));
     vec3 vr = v3_add(v3(0, 0, P->hd), v3_cross(v3(0, P->thd, 0), rel));
     return v3_add(v3_add(V, v3_cross(W, r)), vr);
@@ -225,24 +219,20 @@ static void move(const dmf_uvlm *s, double t, const dmf_uvlm_motion *m, pose *P)
     relative(s, t, P);
     double tau = t - s->t;
     if (tau == 0) {
-        memcpy(P->R, s->pc.R, sizeof P->R);
-        memcpy(P->p, s->pc.p, sizeof P->p);
+        P->R = s->pc.R;
+        P->p = s->pc.p;
     } else {
         vec3 wbar = v3(0.5 * (s->mc.omega[0] + m->omega[0]) * tau,
                       0.5 * (s->mc.omega[1] + m->omega[1]) * tau,
                       0.5 * (s->mc.omega[2] + m->omega[2]) * tau);
-        double E[9];
-        rotvec(wbar, E);
-        mmm(s->pc.R, E, P->R);
-        vec3 a = mmul(s->pc.R, v3(s->mc.v[0], s->mc.v[1], s->mc.v[2]));
-        vec3 b = mmul(P->R, v3(m->v[0], m->v[1], m->v[2]));
-        P->p[0] = s->pc.p[0] + 0.5 * tau * (a.x + b.x);
-        P->p[1] = s->pc.p[1] + 0.5 * tau * (a.y + b.y);
-        P->p[2] = s->pc.p[2] + 0.5 * tau * (a.z + b.z);
+        mat3 E = rotvec(wbar);
+        P->R = m3_mul(&s->pc.R, &E);
+        vec3 a = m3_mul_v(&s->pc.R, v3p(s->mc.v));
+        vec3 b = m3_mul_v(&P->R, v3p(m->v));
+        P->p = v3_add(s->pc.p, v3_scale(v3_add(a, b), 0.5 * tau)); /* x s commutes: same bits */
     }
-    double Ry[9];
-    ry(P->ct, P->st, Ry);
-    mmm(P->R, Ry, P->Q);
+    mat3 Ry = ry(P->ct, P->st);
+    P->Q = m3_mul(&P->R, &Ry);
 }
 
 /* ---- the lattice of one evaluation ---- */
@@ -307,7 +297,7 @@ static void far_end_at_infinity(dmf_uvlm *s, int last, const pose *P)
     double nu = sqrt(ux * ux + uy * uy + uz * uz);
     vec3 u;
     if (nu > 1e-9 * s->cfg.c) u = v3(ux / nu, uy / nu, uz / nu);
-    else u = mmul(P->R, v3(1, 0, 0));
+    else u = m3_mul_v(&P->R, v3(1, 0, 0));
     double L = 1000 * (s->cfg.b + s->cfg.c);
     size_t i = (size_t)last * np1;
     for (int j = 0; j < np1; j++) {
@@ -464,7 +454,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
                               cored ? s->cfg.core * s->cfg.core : 0};
         kernel(s, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
         for (int k = 0; k < n; k++) {
-            vec3 vp = mtmul(P->Q, v3(s->ux[k], s->uy[k], s->uz[k]));
+            vec3 vp = m3_tmul_v(&P->Q, v3(s->ux[k], s->uy[k], s->uz[k]));
             s->vpx[k] = vp.x; s->vpy[k] = vp.y; s->vpz[k] = vp.z;
         }
     } else {
@@ -511,7 +501,7 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
         for (int l = 0; l < n; l++) acc += Tk[l] * s->gam_t[l];
         s->wtr[k] = acc;
     }
-    vec3 V = v3(m->v[0], m->v[1], m->v[2]);
+    vec3 V = v3p(m->v);
     double Vn = v3_norm(V);
     vec3 eD = Vn > 0 ? v3_scale(V, -1 / Vn) : v3(1, 0, 0);
     vec3 eL = v3_cross(eD, v3(0, 1, 0));
@@ -520,7 +510,7 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
     vec3 nW = plate_to_wv(P, v3(0, 0, 1));
     double sina = v3_dot(nW, eD);
     vec3 Vp = w_to_plate(P, V); /* body translation in plate axes */
-    vec3 F = v3(0, 0, 0), M = v3(0, 0, 0), ref = v3(s->cfg.ref[0], s->cfg.ref[1], s->cfg.ref[2]);
+    vec3 F = v3(0, 0, 0), M = v3(0, 0, 0), ref = v3p(s->cfg.ref);
     double Di = 0, Fs = 0;
     for (int j = 0; j < ny; j++) s->strip_t[j] = 0;
     for (int i = 0; i < nx; i++) {
@@ -770,7 +760,7 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
     s->nx = cfg->nx; s->ny = cfg->ny; s->n = cfg->nx * cfg->ny; s->N = N; s->np1 = cfg->ny + 1;
     s->dx = cfg->c / cfg->nx; s->dy = cfg->b / cfg->ny; s->S = cfg->b * cfg->c;
     s->dshed = cfg->shed_fraction * U * cfg->dt;
-    s->w = 2 * PI * cfg->kin.f;
+    s->w = 2 * M_PI * cfg->kin.f;
     s->xp = (cfg->kin.pivot - 0.25) * cfg->c;
     if (s->cfg.core == 0) s->cfg.core = 0.1 * s->dx;
     const int n = s->n, ny = s->ny, np1 = s->np1;
@@ -816,7 +806,7 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
     s->t = cfg->t0;
     s->tprev = cfg->t0 - cfg->dt;
     memset(&s->pc, 0, sizeof s->pc);
-    s->pc.R[0] = s->pc.R[4] = s->pc.R[8] = 1;
+    s->pc.R.m[0][0] = s->pc.R.m[1][1] = s->pc.R.m[2][2] = 1;
     s->mc = *m0;
     pose P0;
     move(s, cfg->t0, m0, &P0);
@@ -841,7 +831,7 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
         /* wake of a long flight at the t0 velocities: Wp[k] = S - k dt v_S */
         double xi = s->xi_row[s->nx];
         for (int j = 0; j < np1; j++) {
-            vec3 vs = mmul(P0.R, kin_vel(s, &P0, m0, plate_to_w(s, &P0, xi, s->eta[j])));
+            vec3 vs = m3_mul_v(&P0.R, kin_vel(s, &P0, m0, plate_to_w(s, &P0, xi, s->eta[j])));
             for (int k = 1; k <= N; k++) {
                 size_t q = (size_t)k * np1 + j;
                 s->wx[q] = s->Sx[j] - k * cfg->dt * vs.x;
@@ -878,7 +868,7 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
             dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0};
             dmf_uvlm_induce(s->work, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
             for (int k = 0; k < n; k++)
-                Wv[(size_t)jj * n + k] = mtmul(P0.Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;
+                Wv[(size_t)jj * n + k] = m3_tmul_v(&P0.Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;
         }
         build_matrices(s, Af);
         for (int jj = 0; jj < ny; jj++) {
