@@ -735,34 +735,30 @@ static void build_matrices(dmf_uvlm *s, double *A)
     }
 }
 
-dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0, char *err,
-                          size_t errlen)
+/* Wake rows kept: cfg->wake_rows, or eq. 2.31 at the t0 speed U; 0 with a
+ * message when that gives no row. */
+static int start_rows(const dmf_uvlm_config *cfg, double U, char *err, size_t errlen)
 {
-    char dummy[8];
-    if (!err || errlen == 0) { err = dummy; errlen = sizeof dummy; }
-    if (!cfg || !m0) { snprintf(err, errlen, "uvlm: no configuration"); return NULL; }
-    if (check_config(cfg, m0, err, errlen) != 0) return NULL;
-    double U = sqrt(m0->v[0] * m0->v[0] + m0->v[1] * m0->v[1] + m0->v[2] * m0->v[2]);
     int N = cfg->wake_rows > 0 ? cfg->wake_rows : dmf_uvlm_rows_for(cfg->nc, cfg->c, U, cfg->dt);
-    if (N < 1) {
-        if (cfg->wake_rows == 0 && !(U > 0))
-            snprintf(err, errlen, "uvlm: the wing does not move at t0 (|V| = 0): give the wake "
-                                  "rows directly");
-        else
-            snprintf(err, errlen, "uvlm: a wake of zero rows: nc c / (U dt) = %g rounds to 0; "
-                                  "give more chords or the rows directly",
-                     cfg->nc * cfg->c / (U * cfg->dt));
-        return NULL;
-    }
+    if (N >= 1) return N;
+    if (cfg->wake_rows == 0 && !(U > 0))
+        snprintf(err, errlen, "uvlm: the wing does not move at t0 (|V| = 0): give the wake "
+                              "rows directly");
+    else
+        snprintf(err, errlen, "uvlm: a wake of zero rows: nc c / (U dt) = %g rounds to 0; "
+                              "give more chords or the rows directly",
+                 cfg->nc * cfg->c / (U * cfg->dt));
+    return 0;
+}
+
+/* The solver's sizes and zeroed arrays, the kernel's scratch; NULL with a
+ * message when out of memory. */
+static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size_t errlen)
+{
     dmf_uvlm *s = calloc(1, sizeof *s);
     if (!s) { snprintf(err, errlen, "uvlm: out of memory"); return NULL; }
     s->cfg = *cfg;
     s->nx = cfg->nx; s->ny = cfg->ny; s->n = cfg->nx * cfg->ny; s->N = N; s->np1 = cfg->ny + 1;
-    s->dx = cfg->c / cfg->nx; s->dy = cfg->b / cfg->ny; s->S = cfg->b * cfg->c;
-    s->dshed = cfg->shed_fraction * U * cfg->dt;
-    s->w = 2 * M_PI * cfg->kin.f;
-    s->xp = (cfg->kin.pivot - 0.25) * cfg->c;
-    if (s->cfg.core == 0) s->cfg.core = 0.1 * s->dx;
     const int n = s->n, ny = s->ny, np1 = s->np1;
     s->maxlat = (s->nx + N + 3) * np1;
     size_t wpts = (size_t)(N + 1) * np1;
@@ -783,132 +779,190 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
     AL(s->Sx, np1); AL(s->Sy, np1); AL(s->Sz, np1);
 #undef AL
     s->ipiv = calloc((size_t)n, sizeof *s->ipiv);
-    int nth = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
-    s->nthreads = nth;
-    s->work = dmf_uvlm_work_new(nth, s->maxlat);
+    s->nthreads = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
+    s->work = dmf_uvlm_work_new(s->nthreads, s->maxlat);
     if (!ok || !s->ipiv || !s->work) {
         dmf_uvlm_destroy(s);
         snprintf(err, errlen, "uvlm: out of memory for %d panels and %d wake rows", n, N);
         return NULL;
     }
     s->stats.isa = dmf_uvlm_kernel_isa();
+    return s;
+}
+
+/* Panel sizes, the lattice rows (the last one on the shedding line, at U
+ * of t0) and the LU factors of the wing's influence matrix. */
+static int build_geometry(dmf_uvlm *s, double U)
+{
+    const dmf_uvlm_config *cfg = &s->cfg;
+    s->dx = cfg->c / cfg->nx; s->dy = cfg->b / cfg->ny; s->S = cfg->b * cfg->c;
+    s->dshed = cfg->shed_fraction * U * cfg->dt;
+    s->w = 2 * M_PI * cfg->kin.f;
+    s->xp = (cfg->kin.pivot - 0.25) * cfg->c;
+    if (s->cfg.core == 0) s->cfg.core = 0.1 * s->dx;
     for (int i = 0; i < s->nx; i++) s->xi_row[i] = -0.25 * cfg->c + (i + 0.25) * s->dx;
     s->xi_row[s->nx] = 0.75 * cfg->c + s->dshed;
-    for (int j = 0; j <= ny; j++) s->eta[j] = -0.5 * cfg->b + j * s->dy;
+    for (int j = 0; j <= s->ny; j++) s->eta[j] = -0.5 * cfg->b + j * s->dy;
     build_matrices(s, s->A_lu);
-    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, s->A_lu, n, s->ipiv);
+    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, s->n, s->n, s->A_lu, s->n, s->ipiv);
     if (info != 0) {
-        dmf_uvlm_destroy(s);
-        snprintf(err, errlen, "uvlm: the influence matrix is singular (dgetrf info %d)", (int)info);
-        return NULL;
+        snprintf(s->err, sizeof s->err, "uvlm: the influence matrix is singular (dgetrf info %d)",
+                 (int)info);
+        return DMF_UVLM_ESINGULAR;
     }
-    /* initial pose: air frame = wing axes at t0 */
+    return 0;
+}
+
+/* The pose at t0 (air frame = wing axes at t0), Wp[0] on its shedding
+ * line, and the first step counted as long when |v| dt > c/4 there. */
+static void start_pose(dmf_uvlm *s, const dmf_uvlm_motion *m0, pose *P0)
+{
+    const dmf_uvlm_config *cfg = &s->cfg;
+    const int np1 = s->np1;
     s->t = cfg->t0;
     s->tprev = cfg->t0 - cfg->dt;
     memset(&s->pc, 0, sizeof s->pc);
     s->pc.R.m[0][0] = s->pc.R.m[1][1] = s->pc.R.m[2][2] = 1;
     s->mc = *m0;
-    pose P0;
-    move(s, cfg->t0, m0, &P0);
-    s->pc = P0;
-    shed_line(s, &P0);
+    move(s, cfg->t0, m0, P0);
+    s->pc = *P0;
+    shed_line(s, P0);
     memcpy(s->wx, s->Sx, np1 * sizeof(double));
     memcpy(s->wy, s->Sy, np1 * sizeof(double));
     memcpy(s->wz, s->Sz, np1 * sizeof(double));
     s->nr = 0;
-    /* the first step's travel */
-    {
-        double xi = s->xi_row[s->nx], tr = 0;
-        for (int j = 0; j < np1; j++) {
-            vec3 v = kin_vel(s, &P0, m0, plate_to_w(s, &P0, xi, s->eta[j]));
-            double d = v3_norm(v) * cfg->dt / cfg->c;
-            if (d > tr) tr = d;
-        }
-        if (tr > 0.25) { s->nlong = 1; s->maxtravel = tr; }
+    double xi = s->xi_row[s->nx], tr = 0;
+    for (int j = 0; j < np1; j++) {
+        vec3 v = kin_vel(s, P0, m0, plate_to_w(s, P0, xi, s->eta[j]));
+        double d = v3_norm(v) * cfg->dt / cfg->c;
+        if (d > tr) tr = d;
     }
-    evalres E;
-    if (cfg->start == DMF_UVLM_START_PREROLLED) {
-        /* wake of a long flight at the t0 velocities: Wp[k] = S - k dt v_S */
-        double xi = s->xi_row[s->nx];
-        for (int j = 0; j < np1; j++) {
-            vec3 vs = m3_mul_v(&P0.R, kin_vel(s, &P0, m0, plate_to_w(s, &P0, xi, s->eta[j])));
-            for (int k = 1; k <= N; k++) {
-                size_t q = (size_t)k * np1 + j;
-                s->wx[q] = s->Sx[j] - k * cfg->dt * vs.x;
-                s->wy[q] = s->Sy[j] - k * cfg->dt * vs.y;
-                s->wz[q] = s->Sz[j] - k * cfg->dt * vs.z;
-            }
+    if (tr > 0.25) { s->nlong = 1; s->maxtravel = tr; }
+}
+
+/* The prerolled wake: that of a long flight at the t0 velocities,
+ * Wp[k] = S - k dt v_S, N rows and the far row to infinity. */
+static void preroll_wake(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
+{
+    const int np1 = s->np1, N = s->N;
+    const double dt = s->cfg.dt, xi = s->xi_row[s->nx];
+    for (int j = 0; j < np1; j++) {
+        vec3 vs = m3_mul_v(&P0->R, kin_vel(s, P0, m0, plate_to_w(s, P0, xi, s->eta[j])));
+        for (int k = 1; k <= N; k++) {
+            size_t q = (size_t)k * np1 + j;
+            s->wx[q] = s->Sx[j] - k * dt * vs.x;
+            s->wy[q] = s->Sy[j] - k * dt * vs.y;
+            s->wz[q] = s->Sz[j] - k * dt * vs.z;
         }
-        s->nr = N;
-        s->has_far = cfg->far_wake;
-        far_end_at_infinity(s, N, &P0);
-        /* steady solve: (A + W) Gamma = rhs, W[:, TE j] = normal velocity of
-         * wake strip j with unit circulation. */
-        double *Af = dalloc((size_t)n * n), *Wv = dalloc((size_t)n * ny);
-        lapack_int *ip = calloc((size_t)n, sizeof *ip);
-        if (!Af || !Wv || !ip) {
-            free(Af); free(Wv); free(ip); dmf_uvlm_destroy(s);
-            snprintf(err, errlen, "uvlm: out of memory");
-            return NULL;
-        }
-        /* positions of the collocation points at t0 */
-        for (int i = 0; i < s->nx; i++)
-            for (int j = 0; j < ny; j++) {
-                int k = i * ny + j;
-                vec3 pc = colloc(s, i, j);
-                vec3 a = w_to_air(&P0, plate_to_w(s, &P0, pc.x, pc.y));
-                s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
-            }
-        for (int jj = 0; jj < ny; jj++) {
-            for (int k = 0; k < N; k++)
-                for (int j = 0; j < ny; j++) s->wg[(size_t)k * ny + j] = j == jj;
-            for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
-            int nrings, npr = wake_lattice(s, &P0, 0, 0, &nrings);
-            strengths(s, npr, 0);
-            dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0};
-            dmf_uvlm_induce(s->work, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
-            for (int k = 0; k < n; k++)
-                Wv[(size_t)jj * n + k] = m3_tmul_v(&P0.Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;
-        }
-        build_matrices(s, Af);
-        for (int jj = 0; jj < ny; jj++) {
-            int l = (s->nx - 1) * ny + jj;
-            for (int k = 0; k < n; k++) Af[(size_t)l * n + k] += Wv[(size_t)jj * n + k];
-        }
-        for (int k = 0; k < n; k++) {
-            int i = k / ny, j = k % ny;
-            vec3 pc = colloc(s, i, j);
-            vec3 rw = plate_to_w(s, &P0, pc.x, pc.y);
-            s->gam_t[k] = w_to_plate(&P0, kin_vel(s, &P0, m0, rw)).z;
-        }
-        info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
-        if (info == 0)
-            info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n);
+    }
+    s->nr = N;
+    s->has_far = s->cfg.far_wake;
+    far_end_at_infinity(s, N, P0);
+}
+
+/* The steady circulation on the prerolled wake, into gam_t and the wake
+ * rings: (A + W) Gamma = rhs, W[:, TE j] = normal velocity of wake strip j
+ * with unit circulation. */
+static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
+{
+    const int n = s->n, ny = s->ny, np1 = s->np1, N = s->N;
+    double *Af = dalloc((size_t)n * n), *Wv = dalloc((size_t)n * ny);
+    lapack_int *ip = calloc((size_t)n, sizeof *ip);
+    if (!Af || !Wv || !ip) {
         free(Af); free(Wv); free(ip);
-        if (info != 0) {
-            dmf_uvlm_destroy(s);
-            snprintf(err, errlen, "uvlm: the steady system of the prerolled start is singular");
-            return NULL;
-        }
-        const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
-        for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
-        memcpy(s->gfar, gte, ny * sizeof(double));
-        /* committed history: steady */
-        memset(s->dphi, 0, n * sizeof(double));
-        if (evaluate(s, cfg->t0, m0, EVAL_SAME, &E) != 0) {
-            snprintf(err, errlen, "%s", s->err); dmf_uvlm_destroy(s); return NULL;
-        }
-        commit(s, &E, m0, EVAL_SAME);
-        memcpy(s->phi_prev, s->phi, n * sizeof(double));
-        s->tprev = cfg->t0 - cfg->dt;
-        s->nhist = 2;
-    } else {
-        if (evaluate(s, cfg->t0, m0, EVAL_START, &E) != 0) {
-            snprintf(err, errlen, "%s", s->err); dmf_uvlm_destroy(s); return NULL;
-        }
-        commit(s, &E, m0, EVAL_START);
+        return fail(s, DMF_UVLM_ENOMEM, "uvlm: out of memory%s", "");
     }
-    s->stats.calls = 0; s->stats.seconds = 0; s->stats.flops = 0;
+    /* positions of the collocation points at t0 */
+    for (int i = 0; i < s->nx; i++)
+        for (int j = 0; j < ny; j++) {
+            int k = i * ny + j;
+            vec3 pc = colloc(s, i, j);
+            vec3 a = w_to_air(P0, plate_to_w(s, P0, pc.x, pc.y));
+            s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
+        }
+    for (int jj = 0; jj < ny; jj++) {
+        for (int k = 0; k < N; k++)
+            for (int j = 0; j < ny; j++) s->wg[(size_t)k * ny + j] = j == jj;
+        for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
+        int nrings, npr = wake_lattice(s, P0, 0, 0, &nrings);
+        strengths(s, npr, 0);
+        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0};
+        dmf_uvlm_induce(s->work, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
+        for (int k = 0; k < n; k++)
+            Wv[(size_t)jj * n + k] = m3_tmul_v(&P0->Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;
+    }
+    build_matrices(s, Af);
+    for (int jj = 0; jj < ny; jj++) {
+        int l = (s->nx - 1) * ny + jj;
+        for (int k = 0; k < n; k++) Af[(size_t)l * n + k] += Wv[(size_t)jj * n + k];
+    }
+    for (int k = 0; k < n; k++) {
+        vec3 pc = colloc(s, k / ny, k % ny);
+        vec3 rw = plate_to_w(s, P0, pc.x, pc.y);
+        s->gam_t[k] = w_to_plate(P0, kin_vel(s, P0, m0, rw)).z;
+    }
+    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
+    if (info == 0) info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n);
+    free(Af); free(Wv); free(ip);
+    if (info != 0)
+        return fail(s, DMF_UVLM_ESINGULAR, "uvlm: the steady system of the prerolled start is singular%s", "");
+    const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
+    for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
+    memcpy(s->gfar, gte, ny * sizeof(double));
+    return 0;
+}
+
+/* The first solution of a prerolled start, committed with a steady
+ * history (dGamma/dt = 0, Phi one step earlier = Phi). */
+static int preroll(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
+{
+    preroll_wake(s, P0, m0);
+    int rc = preroll_solve(s, P0, m0);
+    if (rc != 0) return rc;
+    memset(s->dphi, 0, s->n * sizeof(double));
+    evalres E;
+    if ((rc = evaluate(s, s->cfg.t0, m0, EVAL_SAME, &E)) != 0) return rc;
+    commit(s, &E, m0, EVAL_SAME);
+    memcpy(s->phi_prev, s->phi, s->n * sizeof(double));
+    s->tprev = s->cfg.t0 - s->cfg.dt;
+    s->nhist = 2;
+    return 0;
+}
+
+/* The first solution of an impulsive start: no wake, the flow at rest
+ * just before t0. */
+static int impulsive(dmf_uvlm *s, const dmf_uvlm_motion *m0)
+{
+    evalres E;
+    int rc = evaluate(s, s->cfg.t0, m0, EVAL_START, &E);
+    if (rc == 0) commit(s, &E, m0, EVAL_START);
+    return rc;
+}
+
+dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0, char *err,
+                          size_t errlen)
+{
+    char dummy[8];
+    if (!err || errlen == 0) { err = dummy; errlen = sizeof dummy; }
+    if (!cfg || !m0) { snprintf(err, errlen, "uvlm: no configuration"); return NULL; }
+    if (check_config(cfg, m0, err, errlen) != 0) return NULL;
+    double U = v3_norm(v3p(m0->v));
+    int N = start_rows(cfg, U, err, errlen);
+    if (N < 1) return NULL;
+    dmf_uvlm *s = alloc_solver(cfg, N, err, errlen);
+    if (!s) return NULL;
+    int rc = build_geometry(s, U);
+    if (rc == 0) {
+        pose P0;
+        start_pose(s, m0, &P0);
+        rc = cfg->start == DMF_UVLM_START_PREROLLED ? preroll(s, &P0, m0) : impulsive(s, m0);
+    }
+    if (rc != 0) {
+        snprintf(err, errlen, "%s", s->err);
+        dmf_uvlm_destroy(s);
+        return NULL;
+    }
+    dmf_uvlm_reset_stats(s);
     return s;
 }
 
