@@ -177,6 +177,10 @@ double dmf_uvlm_time(const dmf_uvlm *s);
 int dmf_uvlm_rows(const dmf_uvlm *s);              /* N, the rows kept */
 int dmf_uvlm_panels(const dmf_uvlm *s, int *nx, int *ny);
 const double *dmf_uvlm_gamma(const dmf_uvlm *s);   /* nx*ny ring circulations, row i*ny + j */
+/* The nx*ny collocation points (k = i*ny + j) at the committed time, W axes,
+ * m: where a caller would evaluate a wind field (for the next step they lag
+ * the heave and pitch by that step).  0, or DMF_UVLM_EINVAL. */
+int dmf_uvlm_collocation_points(const dmf_uvlm *s, double *x, double *y, double *z);
 /* Sectional lift coefficients (lift per span / (q c)) of the committed
  * loads, ny values from y = -b/2 to b/2.  Returns 0, or -1 when q = 0. */
 int dmf_uvlm_strip_cl(const dmf_uvlm *s, double *cl);

@@ -191,6 +191,12 @@ static inline vec3 plate_to_w(const dmf_uvlm *s, const pose *P, double xi, doubl
     double d = xi - s->xp;
     return v3(s->xp + d * P->ct, eta, P->h - d * P->st);
 }
+/* Collocation point of panel (i, j) in wing axes at pose P. */
+static inline vec3 colloc_w(const dmf_uvlm *s, const pose *P, int i, int j)
+{
+    vec3 pc = colloc(s, i, j);
+    return plate_to_w(s, P, pc.x, pc.y);
+}
 static inline vec3 w_to_air(const pose *P, vec3 r)
 {
     return v3_add(m3_mul_v(&P->R, r), P->p);
@@ -425,8 +431,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
     for (int i = 0; i < nx; i++) {
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
-            vec3 pc = colloc(s, i, j);
-            vec3 rw = plate_to_w(s, P, pc.x, pc.y);
+            vec3 rw = colloc_w(s, P, i, j);
             vec3 a = w_to_air(P, rw);
             s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
             vec3 vk = w_to_plate(P, kin_vel(s, P, m, rw));
@@ -876,8 +881,7 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
     for (int i = 0; i < s->nx; i++)
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
-            vec3 pc = colloc(s, i, j);
-            vec3 a = w_to_air(P0, plate_to_w(s, P0, pc.x, pc.y));
+            vec3 a = w_to_air(P0, colloc_w(s, P0, i, j));
             s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
         }
     for (int jj = 0; jj < ny; jj++) {
@@ -896,11 +900,8 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
         int l = (s->nx - 1) * ny + jj;
         for (int k = 0; k < n; k++) Af[(size_t)l * n + k] += Wv[(size_t)jj * n + k];
     }
-    for (int k = 0; k < n; k++) {
-        vec3 pc = colloc(s, k / ny, k % ny);
-        vec3 rw = plate_to_w(s, P0, pc.x, pc.y);
-        s->gam_t[k] = w_to_plate(P0, kin_vel(s, P0, m0, rw)).z;
-    }
+    for (int k = 0; k < n; k++)
+        s->gam_t[k] = w_to_plate(P0, kin_vel(s, P0, m0, colloc_w(s, P0, k / ny, k % ny))).z;
     lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
     if (info == 0) info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n);
     free(Af); free(Wv); free(ip);
@@ -1002,6 +1003,17 @@ int dmf_uvlm_panels(const dmf_uvlm *s, int *nx, int *ny)
     return s->n;
 }
 const double *dmf_uvlm_gamma(const dmf_uvlm *s) { return s->gam; }
+int dmf_uvlm_collocation_points(const dmf_uvlm *s, double *x, double *y, double *z)
+{
+    if (!s || !x || !y || !z) return DMF_UVLM_EINVAL;
+    for (int i = 0; i < s->nx; i++)
+        for (int j = 0; j < s->ny; j++) {
+            int k = i * s->ny + j;
+            vec3 r = colloc_w(s, &s->pc, i, j);
+            x[k] = r.x; y[k] = r.y; z[k] = r.z;
+        }
+    return 0;
+}
 int dmf_uvlm_strip_cl(const dmf_uvlm *s, double *cl)
 {
     memcpy(cl, s->strip_c, s->ny * sizeof(double));
