@@ -27,37 +27,32 @@
 #include "dmf/uvlm.h"
 #include "dmf/vec.h"
 
-#define PI 3.14159265358979323846
 #define MAX_PANELS 4096
 #define MAX_ROWS 100000
 
-/* row-major 3x3 */
-static inline vec3 mmul(const double *R, vec3 v)
+static inline vec3 v3p(const double *a) { return v3(a[0], a[1], a[2]); }
+
+/* A B (vec.h has only matrix-vector products); sums in column order. */
+static mat3 m3_mul(const mat3 *A, const mat3 *B)
 {
-    return v3(R[0] * v.x + R[1] * v.y + R[2] * v.z, R[3] * v.x + R[4] * v.y + R[5] * v.z,
-              R[6] * v.x + R[7] * v.y + R[8] * v.z);
-}
-static inline vec3 mtmul(const double *R, vec3 v)
-{
-    return v3(R[0] * v.x + R[3] * v.y + R[6] * v.z, R[1] * v.x + R[4] * v.y + R[7] * v.z,
-              R[2] * v.x + R[5] * v.y + R[8] * v.z);
-}
-static void mmm(const double *A, const double *B, double *C)
-{
+    mat3 C;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
-            C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+            C.m[i][j] = A->m[i][0] * B->m[0][j] + A->m[i][1] * B->m[1][j] + A->m[i][2] * B->m[2][j];
+    return C;
 }
 /* Rotation by the vector w (angle |w|), Rodrigues. */
-static void rotvec(vec3 w, double *E)
+static mat3 rotvec(vec3 w)
 {
     double th = v3_norm(w);
     double a, b;
     if (th < 1e-8) { a = 1 - th * th / 6; b = 0.5 - th * th / 24; }
     else { a = sin(th) / th; b = (1 - cos(th)) / (th * th); }
-    double K[9] = {0, -w.z, w.y, w.z, 0, -w.x, -w.y, w.x, 0}, K2[9];
-    mmm(K, K, K2);
-    for (int i = 0; i < 9; i++) E[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * K[i] + b * K2[i];
+    mat3 K = {{{0, -w.z, w.y}, {w.z, 0, -w.x}, {-w.y, w.x, 0}}}, E;
+    mat3 K2 = m3_mul(&K, &K);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) E.m[i][j] = (i == j ? 1.0 : 0.0) + a * K.m[i][j] + b * K2.m[i][j];
+    return E;
 }
 
 /* Velocity of a unit segment A->B at P (scalar reference version, for the
@@ -69,15 +64,15 @@ static vec3 seg_vel(vec3 P, vec3 A, vec3 B)
     double n1 = v3_norm(r1), n2 = v3_norm(r2), c2 = v3_dot(c, c);
     double l2 = v3_dot(v3_sub(B, A), v3_sub(B, A));
     if (n1 < 1e-12 || n2 < 1e-12 || c2 <= 1e-20 * l2 * (n1 * n1 + n2 * n2)) return v3(0, 0, 0);
-    double k = (n1 + n2) / (n1 * n2 * (n1 * n2 + v3_dot(r1, r2))) / (4 * PI);
+    double k = (n1 + n2) / (n1 * n2 * (n1 * n2 + v3_dot(r1, r2))) / (4 * M_PI);
     return v3_scale(c, k);
 }
 
 typedef struct {
     double t;
     double h, hd, th, thd;
-    double R[9], p[3];   /* pose: W -> air, W origin in air */
-    double Q[9];         /* plate -> air = R * Ry(theta) */
+    mat3 R; vec3 p;      /* pose: W -> air, W origin in air */
+    mat3 Q;              /* plate -> air = R * Ry(theta) */
     double ct, st;
 } pose;
 
@@ -110,7 +105,7 @@ struct dmf_uvlm {
     int maxlat;           /* lattice points */
     double *lx, *ly, *lz, *lgs, *lgc, *ll2s, *ll2c, *lcirc; /* lattice and ring circulations */
     double *cx, *cy, *cz, *ux, *uy, *uz; /* evaluation points and velocities (>= n and wake pts) */
-    double *rhs, *gam_t, *phi_t, *dphi_t, *wtr, *strip_t;
+    double *gam_t, *phi_t, *dphi_t, *wtr, *strip_t;
     double *vkx, *vky, *vkz; /* kinematic velocity at collocation points, plate frame */
     double *vpx, *vpy, *vpz; /* wake-induced velocity, plate frame */
     double *Sx, *Sy, *Sz; /* shedding line at the evaluation time */
@@ -157,9 +152,9 @@ int dmf_uvlm_rows_for(double nc, double c, double U, double dt)
     return (int)r;
 }
 
-double dmf_uvlm_k_chord(double f, double c, double U) { return 2 * PI * f * c / U; }
-double dmf_uvlm_k_semichord(double f, double c, double U) { return PI * f * c / U; }
-double dmf_uvlm_f_from_k_chord(double k, double c, double U) { return k * U / (2 * PI * c); }
+double dmf_uvlm_k_chord(double f, double c, double U) { return 2 * M_PI * f * c / U; }
+double dmf_uvlm_k_semichord(double f, double c, double U) { return M_PI * f * c / U; }
+double dmf_uvlm_f_from_k_chord(double k, double c, double U) { return k * U / (2 * M_PI * c); }
 
 /* ---- kinematics and geometry ---- */
 
@@ -177,10 +172,17 @@ static void relative(const dmf_uvlm *s, double t, pose *P)
 }
 
 /* Ry(theta) as a matrix (x aft, z up, nose up positive). */
-static void ry(double ct, double st, double *M)
+static mat3 ry(double ct, double st)
 {
-    double m[9] = {ct, 0, st, 0, 1, 0, -st, 0, ct};
-    memcpy(M, m, sizeof m);
+    mat3 M = {{{ct, 0, st}, {0, 1, 0}, {-st, 0, ct}}};
+    return M;
+}
+
+/* Collocation point of panel (i, j) in plate axes: three-quarter chord,
+ * mid-span. */
+static inline vec3 colloc(const dmf_uvlm *s, int i, int j)
+{
+    return v3(-0.25 * s->cfg.c + (i + 0.75) * s->dx, -0.5 * s->cfg.b + (j + 0.5) * s->dy, 0);
 }
 
 /* Plate point (xi, eta, 0) in wing axes. */
@@ -189,15 +191,20 @@ static inline vec3 plate_to_w(const dmf_uvlm *s, const pose *P, double xi, doubl
     double d = xi - s->xp;
     return v3(s->xp + d * P->ct, eta, P->h - d * P->st);
 }
+/* Collocation point of panel (i, j) in wing axes at pose P. */
+static inline vec3 colloc_w(const dmf_uvlm *s, const pose *P, int i, int j)
+{
+    vec3 pc = colloc(s, i, j);
+    return plate_to_w(s, P, pc.x, pc.y);
+}
 static inline vec3 w_to_air(const pose *P, vec3 r)
 {
-    vec3 a = mmul(P->R, r);
-    return v3(a.x + P->p[0], a.y + P->p[1], a.z + P->p[2]);
+    return v3_add(m3_mul_v(&P->R, r), P->p);
 }
 /* Kinematic velocity (wing axes) of the wing point r_W. */
 static inline vec3 kin_vel(const dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, vec3 r)
 {
-    vec3 V = v3(m->v[0], m->v[1], m->v[2]), W = v3(m->omega[0], m->omega[1], m->omega[2]);
+    vec3 V = v3p(m->v), W = v3p(m->omega);
     vec3 rel = v3_sub(r, v3(s->xp, 0, P->h));
     vec3 vr = v3_add(v3(0, 0, P->hd), v3_cross(v3(0, P->thd, 0), rel));
     return v3_add(v3_add(V, v3_cross(W, r)), vr);
@@ -218,40 +225,32 @@ static void move(const dmf_uvlm *s, double t, const dmf_uvlm_motion *m, pose *P)
     relative(s, t, P);
     double tau = t - s->t;
     if (tau == 0) {
-        memcpy(P->R, s->pc.R, sizeof P->R);
-        memcpy(P->p, s->pc.p, sizeof P->p);
+        P->R = s->pc.R;
+        P->p = s->pc.p;
     } else {
         vec3 wbar = v3(0.5 * (s->mc.omega[0] + m->omega[0]) * tau,
                       0.5 * (s->mc.omega[1] + m->omega[1]) * tau,
                       0.5 * (s->mc.omega[2] + m->omega[2]) * tau);
-        double E[9];
-        rotvec(wbar, E);
-        mmm(s->pc.R, E, P->R);
-        vec3 a = mmul(s->pc.R, v3(s->mc.v[0], s->mc.v[1], s->mc.v[2]));
-        vec3 b = mmul(P->R, v3(m->v[0], m->v[1], m->v[2]));
-        P->p[0] = s->pc.p[0] + 0.5 * tau * (a.x + b.x);
-        P->p[1] = s->pc.p[1] + 0.5 * tau * (a.y + b.y);
-        P->p[2] = s->pc.p[2] + 0.5 * tau * (a.z + b.z);
+        mat3 E = rotvec(wbar);
+        P->R = m3_mul(&s->pc.R, &E);
+        vec3 a = m3_mul_v(&s->pc.R, v3p(s->mc.v));
+        vec3 b = m3_mul_v(&P->R, v3p(m->v));
+        P->p = v3_add(s->pc.p, v3_scale(v3_add(a, b), 0.5 * tau)); /* x s commutes: same bits */
     }
-    double Ry[9];
-    ry(P->ct, P->st, Ry);
-    mmm(P->R, Ry, P->Q);
+    mat3 Ry = ry(P->ct, P->st);
+    P->Q = m3_mul(&P->R, &Ry);
 }
 
-/* ---- the lattice of one evaluation ----
- * rows: point rows pr[0..R] (pointers to x, y, z arrays of np1 values),
- * ring circulations cr[0..R-1] (ny values), first: the ring "before" row 0
- * (NULL: none). */
+/* ---- the lattice of one evaluation ---- */
 /* Fill gs, gc (and the squared lengths) of the lattice in s->l* with npr
  * point rows already in lx/ly/lz and ring circulations in lcirc (nrings =
- * npr - 1 rows of ny) plus the circulation of the ring before row 0 (prev,
- * may be NULL). */
-static void strengths(dmf_uvlm *s, int npr, const double *prev, int cored)
+ * npr - 1 rows of ny); row 0 starts a lattice, no ring before it. */
+static void strengths(dmf_uvlm *s, int npr, int cored)
 {
     const int ny = s->ny, np1 = s->np1, nrings = npr - 1;
     for (int r = 0; r < npr; r++) {
         const double *cur = r < nrings ? s->lcirc + (size_t)r * ny : NULL;
-        const double *bef = r > 0 ? s->lcirc + (size_t)(r - 1) * ny : prev;
+        const double *bef = r > 0 ? s->lcirc + (size_t)(r - 1) * ny : NULL;
         double *gs = s->lgs + (size_t)r * np1;
         for (int j = 0; j < ny; j++) gs[j] = (cur ? cur[j] : 0) - (bef ? bef[j] : 0);
         gs[ny] = 0;
@@ -304,7 +303,7 @@ static void far_end_at_infinity(dmf_uvlm *s, int last, const pose *P)
     double nu = sqrt(ux * ux + uy * uy + uz * uz);
     vec3 u;
     if (nu > 1e-9 * s->cfg.c) u = v3(ux / nu, uy / nu, uz / nu);
-    else u = mmul(P->R, v3(1, 0, 0));
+    else u = m3_mul_v(&P->R, v3(1, 0, 0));
     double L = 1000 * (s->cfg.b + s->cfg.c);
     size_t i = (size_t)last * np1;
     for (int j = 0; j < np1; j++) {
@@ -430,11 +429,9 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
 
     /* collocation points (air) and kinematic velocities (plate) */
     for (int i = 0; i < nx; i++) {
-        double xi = -0.25 * s->cfg.c + (i + 0.75) * s->dx;
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
-            double et = -0.5 * s->cfg.b + (j + 0.5) * s->dy;
-            vec3 rw = plate_to_w(s, P, xi, et);
+            vec3 rw = colloc_w(s, P, i, j);
             vec3 a = w_to_air(P, rw);
             s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
             vec3 vk = w_to_plate(P, kin_vel(s, P, m, rw));
@@ -456,13 +453,13 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
          * and the segment on the shedding line must cancel the wing's
          * trailing segment exactly (the core is for wake-on-wake only) */
         const int cored = 0;
-        strengths(s, npr, NULL, cored);
+        strengths(s, npr, cored);
         dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, cored ? s->ll2s : NULL,
                               cored ? s->ll2c : NULL, npr, s->np1,
                               cored ? s->cfg.core * s->cfg.core : 0};
         kernel(s, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
         for (int k = 0; k < n; k++) {
-            vec3 vp = mtmul(P->Q, v3(s->ux[k], s->uy[k], s->uz[k]));
+            vec3 vp = m3_tmul_v(&P->Q, v3(s->ux[k], s->uy[k], s->uz[k]));
             s->vpx[k] = vp.x; s->vpy[k] = vp.y; s->vpz[k] = vp.z;
         }
     } else {
@@ -509,7 +506,7 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
         for (int l = 0; l < n; l++) acc += Tk[l] * s->gam_t[l];
         s->wtr[k] = acc;
     }
-    vec3 V = v3(m->v[0], m->v[1], m->v[2]);
+    vec3 V = v3p(m->v);
     double Vn = v3_norm(V);
     vec3 eD = Vn > 0 ? v3_scale(V, -1 / Vn) : v3(1, 0, 0);
     vec3 eL = v3_cross(eD, v3(0, 1, 0));
@@ -518,7 +515,7 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
     vec3 nW = plate_to_wv(P, v3(0, 0, 1));
     double sina = v3_dot(nW, eD);
     vec3 Vp = w_to_plate(P, V); /* body translation in plate axes */
-    vec3 F = v3(0, 0, 0), M = v3(0, 0, 0), ref = v3(s->cfg.ref[0], s->cfg.ref[1], s->cfg.ref[2]);
+    vec3 F = v3(0, 0, 0), M = v3(0, 0, 0), ref = v3p(s->cfg.ref);
     double Di = 0, Fs = 0;
     for (int j = 0; j < ny; j++) s->strip_t[j] = 0;
     for (int i = 0; i < nx; i++) {
@@ -526,7 +523,7 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
         double xcen = -0.25 * s->cfg.c + (i + 0.5) * dx;
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
-            double et = -0.5 * s->cfg.b + (j + 0.5) * dy;
+            double et = colloc(s, i, j).y; /* mid-span */
             double g = s->gam_t[k];
             double dgx = g - (i > 0 ? s->gam_t[k - ny] : 0);
             double dgy = 0.5 * ((j < ny - 1 ? s->gam_t[k + 1] : 0) - (j > 0 ? s->gam_t[k - 1] : 0));
@@ -592,7 +589,7 @@ static void wake_velocities(dmf_uvlm *s)
     if (npr == 0) npr = 1; /* Wp[0] only: the shedding line closes the wing */
     if (npr == 1) put_wake_row(s, nx, 0, 0);
     int tot = nx + npr;
-    strengths(s, tot, NULL, 1);
+    strengths(s, tot, 1);
     dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, s->ll2s, s->ll2c, tot, np1,
                           s->cfg.core * s->cfg.core};
     int npts = (s->nr + 1) * np1;
@@ -711,7 +708,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
                       &s->dphi, &s->wx, &s->wy, &s->wz, &s->wg, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
                       &s->vwz, &s->strip_c, &s->lx, &s->ly, &s->lz, &s->lgs, &s->lgc,
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
-                      &s->uz, &s->rhs, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
+                      &s->uz, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
                       &s->vkx, &s->vky, &s->vkz, &s->vpx, &s->vpy, &s->vpz, &s->Sx, &s->Sy,
                       &s->Sz};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(*arr[i]);
@@ -727,7 +724,7 @@ static void build_matrices(dmf_uvlm *s, double *A)
 #pragma omp parallel for schedule(static) num_threads(s->nthreads)
     for (int k = 0; k < n; k++) {
         int ik = k / ny, jk = k % ny;
-        vec3 P = v3(-0.25 * s->cfg.c + (ik + 0.75) * s->dx, -0.5 * s->cfg.b + (jk + 0.5) * s->dy, 0);
+        vec3 P = colloc(s, ik, jk);
         for (int l = 0; l < n; l++) {
             int i = l / ny, j = l % ny;
             vec3 a = v3(s->xi_row[i], s->eta[j], 0), b = v3(s->xi_row[i], s->eta[j + 1], 0);
@@ -743,34 +740,30 @@ static void build_matrices(dmf_uvlm *s, double *A)
     }
 }
 
-dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0, char *err,
-                          size_t errlen)
+/* Wake rows kept: cfg->wake_rows, or eq. 2.31 at the t0 speed U; 0 with a
+ * message when that gives no row. */
+static int start_rows(const dmf_uvlm_config *cfg, double U, char *err, size_t errlen)
 {
-    char dummy[8];
-    if (!err || errlen == 0) { err = dummy; errlen = sizeof dummy; }
-    if (!cfg || !m0) { snprintf(err, errlen, "uvlm: no configuration"); return NULL; }
-    if (check_config(cfg, m0, err, errlen) != 0) return NULL;
-    double U = sqrt(m0->v[0] * m0->v[0] + m0->v[1] * m0->v[1] + m0->v[2] * m0->v[2]);
     int N = cfg->wake_rows > 0 ? cfg->wake_rows : dmf_uvlm_rows_for(cfg->nc, cfg->c, U, cfg->dt);
-    if (N < 1) {
-        if (cfg->wake_rows == 0 && !(U > 0))
-            snprintf(err, errlen, "uvlm: the wing does not move at t0 (|V| = 0): give the wake "
-                                  "rows directly");
-        else
-            snprintf(err, errlen, "uvlm: a wake of zero rows: nc c / (U dt) = %g rounds to 0; "
-                                  "give more chords or the rows directly",
-                     cfg->nc * cfg->c / (U * cfg->dt));
-        return NULL;
-    }
+    if (N >= 1) return N;
+    if (cfg->wake_rows == 0 && !(U > 0))
+        snprintf(err, errlen, "uvlm: the wing does not move at t0 (|V| = 0): give the wake "
+                              "rows directly");
+    else
+        snprintf(err, errlen, "uvlm: a wake of zero rows: nc c / (U dt) = %g rounds to 0; "
+                              "give more chords or the rows directly",
+                 cfg->nc * cfg->c / (U * cfg->dt));
+    return 0;
+}
+
+/* The solver's sizes and zeroed arrays, the kernel's scratch; NULL with a
+ * message when out of memory. */
+static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size_t errlen)
+{
     dmf_uvlm *s = calloc(1, sizeof *s);
     if (!s) { snprintf(err, errlen, "uvlm: out of memory"); return NULL; }
     s->cfg = *cfg;
     s->nx = cfg->nx; s->ny = cfg->ny; s->n = cfg->nx * cfg->ny; s->N = N; s->np1 = cfg->ny + 1;
-    s->dx = cfg->c / cfg->nx; s->dy = cfg->b / cfg->ny; s->S = cfg->b * cfg->c;
-    s->dshed = cfg->shed_fraction * U * cfg->dt;
-    s->w = 2 * PI * cfg->kin.f;
-    s->xp = (cfg->kin.pivot - 0.25) * cfg->c;
-    if (s->cfg.core == 0) s->cfg.core = 0.1 * s->dx;
     const int n = s->n, ny = s->ny, np1 = s->np1;
     s->maxlat = (s->nx + N + 3) * np1;
     size_t wpts = (size_t)(N + 1) * np1;
@@ -786,136 +779,191 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
     AL(s->lgc, s->maxlat); AL(s->ll2s, s->maxlat); AL(s->ll2c, s->maxlat);
     AL(s->lcirc, (size_t)(s->nx + N + 3) * ny);
     AL(s->cx, neval); AL(s->cy, neval); AL(s->cz, neval); AL(s->ux, neval); AL(s->uy, neval); AL(s->uz, neval);
-    AL(s->rhs, n); AL(s->gam_t, n); AL(s->phi_t, n); AL(s->dphi_t, n); AL(s->wtr, n); AL(s->strip_t, ny);
+    AL(s->gam_t, n); AL(s->phi_t, n); AL(s->dphi_t, n); AL(s->wtr, n); AL(s->strip_t, ny);
     AL(s->vkx, n); AL(s->vky, n); AL(s->vkz, n); AL(s->vpx, n); AL(s->vpy, n); AL(s->vpz, n);
     AL(s->Sx, np1); AL(s->Sy, np1); AL(s->Sz, np1);
 #undef AL
     s->ipiv = calloc((size_t)n, sizeof *s->ipiv);
-    int nth = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
-    s->nthreads = nth;
-    s->work = dmf_uvlm_work_new(nth, s->maxlat);
+    s->nthreads = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
+    s->work = dmf_uvlm_work_new(s->nthreads, s->maxlat);
     if (!ok || !s->ipiv || !s->work) {
         dmf_uvlm_destroy(s);
         snprintf(err, errlen, "uvlm: out of memory for %d panels and %d wake rows", n, N);
         return NULL;
     }
     s->stats.isa = dmf_uvlm_kernel_isa();
+    return s;
+}
+
+/* Panel sizes, the lattice rows (the last one on the shedding line, at U
+ * of t0) and the LU factors of the wing's influence matrix. */
+static int build_geometry(dmf_uvlm *s, double U)
+{
+    const dmf_uvlm_config *cfg = &s->cfg;
+    s->dx = cfg->c / cfg->nx; s->dy = cfg->b / cfg->ny; s->S = cfg->b * cfg->c;
+    s->dshed = cfg->shed_fraction * U * cfg->dt;
+    s->w = 2 * M_PI * cfg->kin.f;
+    s->xp = (cfg->kin.pivot - 0.25) * cfg->c;
+    if (s->cfg.core == 0) s->cfg.core = 0.1 * s->dx;
     for (int i = 0; i < s->nx; i++) s->xi_row[i] = -0.25 * cfg->c + (i + 0.25) * s->dx;
     s->xi_row[s->nx] = 0.75 * cfg->c + s->dshed;
-    for (int j = 0; j <= ny; j++) s->eta[j] = -0.5 * cfg->b + j * s->dy;
+    for (int j = 0; j <= s->ny; j++) s->eta[j] = -0.5 * cfg->b + j * s->dy;
     build_matrices(s, s->A_lu);
-    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, s->A_lu, n, s->ipiv);
+    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, s->n, s->n, s->A_lu, s->n, s->ipiv);
     if (info != 0) {
-        dmf_uvlm_destroy(s);
-        snprintf(err, errlen, "uvlm: the influence matrix is singular (dgetrf info %d)", (int)info);
-        return NULL;
+        snprintf(s->err, sizeof s->err, "uvlm: the influence matrix is singular (dgetrf info %d)",
+                 (int)info);
+        return DMF_UVLM_ESINGULAR;
     }
-    /* initial pose: air frame = wing axes at t0 */
+    return 0;
+}
+
+/* The pose at t0 (air frame = wing axes at t0), Wp[0] on its shedding
+ * line, and the first step counted as long when |v| dt > c/4 there. */
+static void start_pose(dmf_uvlm *s, const dmf_uvlm_motion *m0, pose *P0)
+{
+    const dmf_uvlm_config *cfg = &s->cfg;
+    const int np1 = s->np1;
     s->t = cfg->t0;
     s->tprev = cfg->t0 - cfg->dt;
     memset(&s->pc, 0, sizeof s->pc);
-    s->pc.R[0] = s->pc.R[4] = s->pc.R[8] = 1;
+    s->pc.R.m[0][0] = s->pc.R.m[1][1] = s->pc.R.m[2][2] = 1;
     s->mc = *m0;
-    pose P0;
-    move(s, cfg->t0, m0, &P0);
-    s->pc = P0;
-    shed_line(s, &P0);
+    move(s, cfg->t0, m0, P0);
+    s->pc = *P0;
+    shed_line(s, P0);
     memcpy(s->wx, s->Sx, np1 * sizeof(double));
     memcpy(s->wy, s->Sy, np1 * sizeof(double));
     memcpy(s->wz, s->Sz, np1 * sizeof(double));
     s->nr = 0;
-    /* the first step's travel */
-    {
-        double xi = s->xi_row[s->nx], tr = 0;
-        for (int j = 0; j < np1; j++) {
-            vec3 v = kin_vel(s, &P0, m0, plate_to_w(s, &P0, xi, s->eta[j]));
-            double d = v3_norm(v) * cfg->dt / cfg->c;
-            if (d > tr) tr = d;
-        }
-        if (tr > 0.25) { s->nlong = 1; s->maxtravel = tr; }
+    double xi = s->xi_row[s->nx], tr = 0;
+    for (int j = 0; j < np1; j++) {
+        vec3 v = kin_vel(s, P0, m0, plate_to_w(s, P0, xi, s->eta[j]));
+        double d = v3_norm(v) * cfg->dt / cfg->c;
+        if (d > tr) tr = d;
     }
-    evalres E;
-    if (cfg->start == DMF_UVLM_START_PREROLLED) {
-        /* wake of a long flight at the t0 velocities: Wp[k] = S - k dt v_S */
-        double xi = s->xi_row[s->nx];
-        for (int j = 0; j < np1; j++) {
-            vec3 vs = mmul(P0.R, kin_vel(s, &P0, m0, plate_to_w(s, &P0, xi, s->eta[j])));
-            for (int k = 1; k <= N; k++) {
-                size_t q = (size_t)k * np1 + j;
-                s->wx[q] = s->Sx[j] - k * cfg->dt * vs.x;
-                s->wy[q] = s->Sy[j] - k * cfg->dt * vs.y;
-                s->wz[q] = s->Sz[j] - k * cfg->dt * vs.z;
-            }
+    if (tr > 0.25) { s->nlong = 1; s->maxtravel = tr; }
+}
+
+/* The prerolled wake: that of a long flight at the t0 velocities,
+ * Wp[k] = S - k dt v_S, N rows and the far row to infinity. */
+static void preroll_wake(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
+{
+    const int np1 = s->np1, N = s->N;
+    const double dt = s->cfg.dt, xi = s->xi_row[s->nx];
+    for (int j = 0; j < np1; j++) {
+        vec3 vs = m3_mul_v(&P0->R, kin_vel(s, P0, m0, plate_to_w(s, P0, xi, s->eta[j])));
+        for (int k = 1; k <= N; k++) {
+            size_t q = (size_t)k * np1 + j;
+            s->wx[q] = s->Sx[j] - k * dt * vs.x;
+            s->wy[q] = s->Sy[j] - k * dt * vs.y;
+            s->wz[q] = s->Sz[j] - k * dt * vs.z;
         }
-        s->nr = N;
-        s->has_far = cfg->far_wake;
-        far_end_at_infinity(s, N, &P0);
-        /* steady solve: (A + W) Gamma = rhs, W[:, TE j] = normal velocity of
-         * wake strip j with unit circulation. */
-        double *Af = dalloc((size_t)n * n), *Wv = dalloc((size_t)n * ny);
-        lapack_int *ip = calloc((size_t)n, sizeof *ip);
-        if (!Af || !Wv || !ip) {
-            free(Af); free(Wv); free(ip); dmf_uvlm_destroy(s);
-            snprintf(err, errlen, "uvlm: out of memory");
-            return NULL;
-        }
-        /* positions of the collocation points at t0 */
-        for (int i = 0; i < s->nx; i++)
-            for (int j = 0; j < ny; j++) {
-                int k = i * ny + j;
-                vec3 a = w_to_air(&P0, plate_to_w(s, &P0, -0.25 * cfg->c + (i + 0.75) * s->dx,
-                                                 -0.5 * cfg->b + (j + 0.5) * s->dy));
-                s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
-            }
-        for (int jj = 0; jj < ny; jj++) {
-            for (int k = 0; k < N; k++)
-                for (int j = 0; j < ny; j++) s->wg[(size_t)k * ny + j] = j == jj;
-            for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
-            int nrings, npr = wake_lattice(s, &P0, 0, 0, &nrings);
-            strengths(s, npr, NULL, 0);
-            dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0};
-            dmf_uvlm_induce(s->work, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
-            for (int k = 0; k < n; k++)
-                Wv[(size_t)jj * n + k] = mtmul(P0.Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;
-        }
-        build_matrices(s, Af);
-        for (int jj = 0; jj < ny; jj++) {
-            int l = (s->nx - 1) * ny + jj;
-            for (int k = 0; k < n; k++) Af[(size_t)l * n + k] += Wv[(size_t)jj * n + k];
-        }
-        for (int k = 0; k < n; k++) {
-            int i = k / ny, j = k % ny;
-            vec3 rw = plate_to_w(s, &P0, -0.25 * cfg->c + (i + 0.75) * s->dx, -0.5 * cfg->b + (j + 0.5) * s->dy);
-            s->gam_t[k] = w_to_plate(&P0, kin_vel(s, &P0, m0, rw)).z;
-        }
-        info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
-        if (info == 0)
-            info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n);
+    }
+    s->nr = N;
+    s->has_far = s->cfg.far_wake;
+    far_end_at_infinity(s, N, P0);
+}
+
+/* The steady circulation on the prerolled wake, into gam_t and the wake
+ * rings: (A + W) Gamma = rhs, W[:, TE j] = normal velocity of wake strip j
+ * with unit circulation. */
+static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
+{
+    const int n = s->n, ny = s->ny, np1 = s->np1, N = s->N;
+    double *Af = dalloc((size_t)n * n), *Wv = dalloc((size_t)n * ny);
+    lapack_int *ip = calloc((size_t)n, sizeof *ip);
+    if (!Af || !Wv || !ip) {
         free(Af); free(Wv); free(ip);
-        if (info != 0) {
-            dmf_uvlm_destroy(s);
-            snprintf(err, errlen, "uvlm: the steady system of the prerolled start is singular");
-            return NULL;
-        }
-        const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
-        for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
-        memcpy(s->gfar, gte, ny * sizeof(double));
-        /* committed history: steady */
-        memset(s->dphi, 0, n * sizeof(double));
-        if (evaluate(s, cfg->t0, m0, EVAL_SAME, &E) != 0) {
-            snprintf(err, errlen, "%s", s->err); dmf_uvlm_destroy(s); return NULL;
-        }
-        commit(s, &E, m0, EVAL_SAME);
-        memcpy(s->phi_prev, s->phi, n * sizeof(double));
-        s->tprev = cfg->t0 - cfg->dt;
-        s->nhist = 2;
-    } else {
-        if (evaluate(s, cfg->t0, m0, EVAL_START, &E) != 0) {
-            snprintf(err, errlen, "%s", s->err); dmf_uvlm_destroy(s); return NULL;
-        }
-        commit(s, &E, m0, EVAL_START);
+        return fail(s, DMF_UVLM_ENOMEM, "uvlm: out of memory%s", "");
     }
-    s->stats.calls = 0; s->stats.seconds = 0; s->stats.flops = 0;
+    /* positions of the collocation points at t0 */
+    for (int i = 0; i < s->nx; i++)
+        for (int j = 0; j < ny; j++) {
+            int k = i * ny + j;
+            vec3 a = w_to_air(P0, colloc_w(s, P0, i, j));
+            s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
+        }
+    for (int jj = 0; jj < ny; jj++) {
+        for (int k = 0; k < N; k++)
+            for (int j = 0; j < ny; j++) s->wg[(size_t)k * ny + j] = j == jj;
+        for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
+        int nrings, npr = wake_lattice(s, P0, 0, 0, &nrings);
+        strengths(s, npr, 0);
+        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0};
+        dmf_uvlm_induce(s->work, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
+        for (int k = 0; k < n; k++)
+            Wv[(size_t)jj * n + k] = m3_tmul_v(&P0->Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;
+    }
+    build_matrices(s, Af);
+    for (int jj = 0; jj < ny; jj++) {
+        int l = (s->nx - 1) * ny + jj;
+        for (int k = 0; k < n; k++) Af[(size_t)l * n + k] += Wv[(size_t)jj * n + k];
+    }
+    for (int k = 0; k < n; k++)
+        s->gam_t[k] = w_to_plate(P0, kin_vel(s, P0, m0, colloc_w(s, P0, k / ny, k % ny))).z;
+    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
+    if (info == 0) info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n);
+    free(Af); free(Wv); free(ip);
+    if (info != 0)
+        return fail(s, DMF_UVLM_ESINGULAR, "uvlm: the steady system of the prerolled start is singular%s", "");
+    const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
+    for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
+    memcpy(s->gfar, gte, ny * sizeof(double));
+    return 0;
+}
+
+/* The first solution of a prerolled start, committed with a steady
+ * history (dGamma/dt = 0, Phi one step earlier = Phi). */
+static int preroll(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
+{
+    preroll_wake(s, P0, m0);
+    int rc = preroll_solve(s, P0, m0);
+    if (rc != 0) return rc;
+    memset(s->dphi, 0, s->n * sizeof(double));
+    evalres E;
+    if ((rc = evaluate(s, s->cfg.t0, m0, EVAL_SAME, &E)) != 0) return rc;
+    commit(s, &E, m0, EVAL_SAME);
+    memcpy(s->phi_prev, s->phi, s->n * sizeof(double));
+    s->tprev = s->cfg.t0 - s->cfg.dt;
+    s->nhist = 2;
+    return 0;
+}
+
+/* The first solution of an impulsive start: no wake, the flow at rest
+ * just before t0. */
+static int impulsive(dmf_uvlm *s, const dmf_uvlm_motion *m0)
+{
+    evalres E;
+    int rc = evaluate(s, s->cfg.t0, m0, EVAL_START, &E);
+    if (rc == 0) commit(s, &E, m0, EVAL_START);
+    return rc;
+}
+
+dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0, char *err,
+                          size_t errlen)
+{
+    char dummy[8];
+    if (!err || errlen == 0) { err = dummy; errlen = sizeof dummy; }
+    if (!cfg || !m0) { snprintf(err, errlen, "uvlm: no configuration"); return NULL; }
+    if (check_config(cfg, m0, err, errlen) != 0) return NULL;
+    double U = v3_norm(v3p(m0->v));
+    int N = start_rows(cfg, U, err, errlen);
+    if (N < 1) return NULL;
+    dmf_uvlm *s = alloc_solver(cfg, N, err, errlen);
+    if (!s) return NULL;
+    int rc = build_geometry(s, U);
+    if (rc == 0) {
+        pose P0;
+        start_pose(s, m0, &P0);
+        rc = cfg->start == DMF_UVLM_START_PREROLLED ? preroll(s, &P0, m0) : impulsive(s, m0);
+    }
+    if (rc != 0) {
+        snprintf(err, errlen, "%s", s->err);
+        dmf_uvlm_destroy(s);
+        return NULL;
+    }
+    dmf_uvlm_reset_stats(s);
     return s;
 }
 
@@ -955,6 +1003,17 @@ int dmf_uvlm_panels(const dmf_uvlm *s, int *nx, int *ny)
     return s->n;
 }
 const double *dmf_uvlm_gamma(const dmf_uvlm *s) { return s->gam; }
+int dmf_uvlm_collocation_points(const dmf_uvlm *s, double *x, double *y, double *z)
+{
+    if (!s || !x || !y || !z) return DMF_UVLM_EINVAL;
+    for (int i = 0; i < s->nx; i++)
+        for (int j = 0; j < s->ny; j++) {
+            int k = i * s->ny + j;
+            vec3 r = colloc_w(s, &s->pc, i, j);
+            x[k] = r.x; y[k] = r.y; z[k] = r.z;
+        }
+    return 0;
+}
 int dmf_uvlm_strip_cl(const dmf_uvlm *s, double *cl)
 {
     memcpy(cl, s->strip_c, s->ny * sizeof(double));
