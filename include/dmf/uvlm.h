@@ -27,6 +27,15 @@
  * The solver integrates its own pose in the air frame from these (trapezoid
  * rule for the position, the mean rate for the attitude).
  *
+ * Wind (for gusts): the motion may carry the air's velocity w at each
+ * collocation point, relative to the air frame.  The normal flow, the
+ * loads' V_rel and the suction's normal velocity then use v - w (w of the
+ * panel); so does the prerolled wake (it trails along the velocity relative
+ * to the air at t0), so that a steady uniform wind W gives the first
+ * solution of the flight at V - W.  Not (yet) moved by the wind: the wake
+ * after t0 (shed rows stay in the air frame); U, L, D, q and the
+ * coefficients use V.
+ *
  * Lattice: nx * ny vortex rings; ring leading segments on the panel quarter-
  * chord lines, collocation points at the panel three-quarter chords, normal
  * flow there.  The last ring ends on the shedding line, shed_fraction * U dt
@@ -52,9 +61,10 @@
  * Loads (per panel, unsteady Bernoulli, Katz & Plotkin eq. 13.147-13.150):
  *     dp dS = rho [ (V_rel . tau_x) dGamma_x dy + (V_rel . tau_y) dGamma_y dx
  *                   + dPhi/dt dx dy ]
- * normal to the plate, V_rel = air velocity relative to the panel (kinematic
- * + wake-induced), Phi = panel potential jump (mean of the two rings over the
- * panel), dPhi/dt by a backward difference of order ddt_order in time.
+ * normal to the plate, V_rel = air velocity relative to the panel (wind -
+ * kinematic + wake-induced), Phi = panel potential jump (mean of the two
+ * rings over the panel), dPhi/dt by a backward difference of order
+ * ddt_order in time.
  * In the plane of the plate (leading-edge suction, along -x of the plate):
  *     SUCTION_KP    Katz & Plotkin / the seed: the Kutta-Joukowski in-plane
  *                   force of the bound vortices in the body's translation
@@ -119,6 +129,11 @@ typedef struct {
 typedef struct {
     double v[3];     /* velocity of the W origin relative to the air, W axes, m/s */
     double omega[3]; /* angular velocity of W (the body's p, q, r), W axes, rad/s */
+    /* NULL: still air.  Else 3 nx ny values, the air's velocity at the
+     * collocation points (dmf_uvlm_collocation_points, point k = i ny + j),
+     * W axes, m/s, in blocks: u[0..n-1], v[0..n-1], w[0..n-1] (n = nx ny),
+     * like the points' x, y, z.  Read during the call only. */
+    const double *wind;
 } dmf_uvlm_motion;
 
 typedef struct {
@@ -161,8 +176,8 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
 void dmf_uvlm_destroy(dmf_uvlm *s);
 
 /* Loads at time t >= the committed time with body motion m.  No side
- * effects.  At the committed time with the committed motion it returns the
- * committed loads. */
+ * effects.  At the committed time with the committed motion (v, omega and
+ * the wind's values) it returns the committed loads. */
 int dmf_uvlm_loads(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, dmf_uvlm_forces *out);
 
 /* Commit a step to time t > the committed time with body motion m: move the

@@ -4,8 +4,9 @@
  *
  * Wing axes are parallel to the body axes (X aft, Z up); the wing's
  * quarter chord sits wing.dist aft of the CG, the tail's tail.dist aft.
- * The air is at rest in the inertial frame, so the wing's origin moves
- * through it at v_B + w x r_w.  The tail lifts at its local angle of attack
+ * The wing's origin moves at v_B + w x r_w; the air moves with the wind of
+ * the inputs (none: at rest), which the solver takes at each collocation
+ * point and the drag and the tail at the CG and the tail.  The tail lifts at its local angle of attack
  * (body angle of attack, tail.incidence, and the pitch rate's w x r_t; the
  * wing's downwash at the tail is neglected, as the seed does).  Drag:
  * `constant` replaces the wing's own drag by (CD0 + CDi) q S along the
@@ -129,6 +130,10 @@ typedef struct {
     double wn_prev2, wn_prev, wn_now;      /* committed normal velocity of the wing, m/s */
     double t_prev, t_now;
     int committed;                         /* steps committed (history depth) */
+    /* The wind at the collocation points: their positions (W axes) and
+     * the air's velocity there, 3 n values each (n = nx ny). */
+    int npoints;
+    double *points, *wind;
     char err[256];
 } uvlm_model;
 
@@ -138,7 +143,7 @@ static dmf_uvlm_motion wing_motion(const uvlm_model *m, const double *U, vec3 *v
     *v_B = m3_mul_v(&R, dmf_state_vel(U));
     *w_B = dmf_state_omega(U);
     vec3 v = v3_add(*v_B, v3_cross(*w_B, m->r_wing));
-    dmf_uvlm_motion mo = {{v.x, v.y, v.z}, {w_B->x, w_B->y, w_B->z}};
+    dmf_uvlm_motion mo = {{v.x, v.y, v.z}, {w_B->x, w_B->y, w_B->z}, NULL};
     return mo;
 }
 
@@ -210,6 +215,15 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
         return NULL;
     }
     m->wn_now = m->wn_prev = m->wn_prev2 = m0.v[2];
+    m->npoints = cfg.nx * cfg.ny;
+    m->points = malloc(sizeof(double) * 6 * (size_t)m->npoints);
+    if (!m->points) {
+        snprintf(err, n, "aero uvlm: out of memory");
+        dmf_uvlm_destroy(m->wing);
+        free(m);
+        return NULL;
+    }
+    m->wind = m->points + 3 * m->npoints;
     return m;
 }
 
@@ -243,12 +257,41 @@ static double uvlm_partition(const uvlm_model *m, double t, double wn, double Fz
     return m->mass * (Fz + m->added * (wdot_lag - gz + cz)) / (m->mass + m->added);
 }
 
+/* The air's velocity, body axes, at body point r (from the CG). */
+static vec3 wind_B(const dmf_inputs *in, double t, const double *U, const mat3 *R, vec3 r)
+{
+    vec3 r_I = v3_add(dmf_state_pos(U), m3_tmul_v(R, r));
+    return m3_mul_v(R, dmf_wind_at(in, t, r_I));
+}
+
+/* The wind at each collocation point (W axes are parallel to the body's,
+ * their origin r_wing from the CG), for the solver; NULL in still air. */
+static const double *wing_wind(uvlm_model *m, const dmf_inputs *in, double t, const double *U,
+                               const mat3 *R)
+{
+    if (!in || !in->wind.at) return NULL;
+    int n = m->npoints;
+    double *x = m->points, *y = x + n, *z = y + n;
+    dmf_uvlm_collocation_points(m->wing, x, y, z);
+    for (int k = 0; k < n; k++) {
+        vec3 w = wind_B(in, t, U, R, v3_add(m->r_wing, v3(x[k], y[k], z[k])));
+        m->wind[k] = w.x;
+        m->wind[n + k] = w.y;
+        m->wind[2 * n + k] = w.z;
+    }
+    return m->wind;
+}
+
 static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *in, dmf_loads *out)
 {
-    (void)in; /* the wind at the collocation points comes with the gust work */
     uvlm_model *m = self;
     vec3 v_B, w_B;
+    mat3 R = dmf_quat_to_dcm(dmf_state_quat(U));
     dmf_uvlm_motion mo = wing_motion(m, U, &v_B, &w_B);
+    mo.wind = wing_wind(m, in, t, U, &R);
+    /* Drag and tail see the velocity relative to the air. */
+    vec3 zero = v3(0, 0, 0);
+    vec3 v_air = v3_sub(v_B, mo.wind ? wind_B(in, t, U, &R, zero) : zero);
     dmf_uvlm_forces f;
     if (dmf_uvlm_loads(m->wing, t, &mo, &f) != 0) {
         snprintf(m->err, sizeof m->err, "%s", dmf_uvlm_error(m->wing));
@@ -257,11 +300,11 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
     vec3 F = v3(f.F[0], f.F[1], f.F[2]);
     vec3 M = v3_add(v3(f.M[0], f.M[1], f.M[2]), v3_cross(m->r_wing, F));
 
-    double speed = v3_norm(v_B);
-    vec3 e_D = speed > 0 ? v3_scale(v_B, -1 / speed) : v3(0, 0, 0);
+    double speed = v3_norm(v_air);
+    vec3 e_D = speed > 0 ? v3_scale(v_air, -1 / speed) : v3(0, 0, 0);
     double qS = 0.5 * m->rho * speed * speed * m->S;
     if (m->drag_model == DRAG_CONSTANT) { /* the imposed drag replaces the wing's */
-        vec3 vw = v3(mo.v[0], mo.v[1], mo.v[2]);
+        vec3 vw = v3_sub(v3(mo.v[0], mo.v[1], mo.v[2]), mo.wind ? wind_B(in, t, U, &R, m->r_wing) : zero);
         double sw = v3_norm(vw);
         vec3 e_Dw = sw > 0 ? v3_scale(vw, -1 / sw) : v3(0, 0, 0);
         F = v3_sub(F, v3_scale(e_Dw, v3_dot(F, e_Dw)));
@@ -271,7 +314,8 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
     }
 
     if (m->tail_S > 0) {
-        vec3 v_t = v3_add(v_B, v3_cross(w_B, m->r_tail));
+        vec3 v_t = v3_sub(v3_add(v_B, v3_cross(w_B, m->r_tail)),
+                          mo.wind ? wind_B(in, t, U, &R, m->r_tail) : zero);
         double st = v3_norm(v_t);
         if (st > 0) {
             double alpha = atan2(-v_t.z, -v_t.x) + m->tail_incidence;
@@ -280,7 +324,6 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
             M = v3_add(M, v3_cross(m->r_tail, Lt));
         }
     }
-    mat3 R = dmf_quat_to_dcm(dmf_state_quat(U));
     if (m->partitioned) {
         vec3 g_B = m3_mul_v(&R, v3(0, 0, -m->g));
         F.z = uvlm_partition(m, t, mo.v[2], F.z, g_B.z, v3_cross(w_B, v_B).z);
@@ -299,10 +342,11 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
 
 static int uvlm_advance(void *self, double t, const double *U, const dmf_inputs *in)
 {
-    (void)in;
     uvlm_model *m = self;
     vec3 v_B, w_B;
     dmf_uvlm_motion mo = wing_motion(m, U, &v_B, &w_B);
+    mat3 R = dmf_quat_to_dcm(dmf_state_quat(U));
+    mo.wind = wing_wind(m, in, t, U, &R);
     if (dmf_uvlm_advance(m->wing, t, &mo, NULL) != 0) {
         snprintf(m->err, sizeof m->err, "%s", dmf_uvlm_error(m->wing));
         return -1;
@@ -320,6 +364,7 @@ static void uvlm_destroy(void *self)
 {
     uvlm_model *m = self;
     dmf_uvlm_destroy(m->wing);
+    free(m->points);
     free(m);
 }
 

@@ -89,7 +89,8 @@ struct dmf_uvlm {
     double t, tprev;
     int nhist;
     pose pc;
-    dmf_uvlm_motion mc;
+    dmf_uvlm_motion mc;   /* mc.wind: NULL or windc */
+    double *windc;        /* 3 n: the committed wind */
     double *gam, *phi, *phi_prev, *dphi;
     int nr, has_far;
     double *wx, *wy, *wz; /* (N+1) x np1 */
@@ -208,6 +209,18 @@ static inline vec3 kin_vel(const dmf_uvlm *s, const pose *P, const dmf_uvlm_moti
     vec3 rel = v3_sub(r, v3(s->xp, 0, P->h));
     vec3 vr = v3_add(v3(0, 0, P->hd), v3_cross(v3(0, P->thd, 0), rel));
     return v3_add(v3_add(V, v3_cross(W, r)), vr);
+}
+/* The wind at collocation point k, W axes (uvlm.h: blocks u, v, w of n). */
+static inline vec3 wind_at(const dmf_uvlm *s, const double *wind, int k)
+{
+    return v3(wind[k], wind[s->n + k], wind[2 * s->n + k]);
+}
+/* Velocity of the wing point r_W relative to the air around it, taken as
+ * the wind at collocation point k; the kinematic velocity in still air. */
+static inline vec3 rel_vel(const dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, vec3 r, int k)
+{
+    vec3 v = kin_vel(s, P, m, r);
+    return m->wind ? v3_sub(v, wind_at(s, m->wind, k)) : v;
 }
 /* wing axes -> plate axes */
 static inline vec3 w_to_plate(const pose *P, vec3 v)
@@ -413,12 +426,21 @@ typedef struct {
 
 static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres *E);
 
+/* 1 when there is no wind or all its 3 n values are finite. */
+static int wind_finite(const double *wind, int n)
+{
+    for (int k = 0; wind && k < 3 * n; k++)
+        if (!isfinite(wind[k])) return 0;
+    return 1;
+}
+
 static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, evalres *E)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
     for (int k = 0; k < 3; k++)
         if (!isfinite(m->v[k]) || !isfinite(m->omega[k]))
             return fail(s, DMF_UVLM_EINVAL, "uvlm: the body motion is not finite%s", "");
+    if (!wind_finite(m->wind, n)) return fail(s, DMF_UVLM_EINVAL, "uvlm: the wind is not finite%s", "");
     if (!isfinite(t)) return fail(s, DMF_UVLM_EINVAL, "uvlm: time is not finite%s", "");
     double tau = t - s->t;
     if (mode == EVAL_TRIAL && !(tau >= 0))
@@ -427,14 +449,15 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
     pose *P = &E->P;
     move(s, mode == EVAL_TRIAL ? t : s->t, m, P);
 
-    /* collocation points (air) and kinematic velocities (plate) */
+    /* collocation points (air) and their velocities relative to the air
+     * around them (plate): the normal-flow right-hand side and V_rel */
     for (int i = 0; i < nx; i++) {
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
             vec3 rw = colloc_w(s, P, i, j);
             vec3 a = w_to_air(P, rw);
             s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
-            vec3 vk = w_to_plate(P, kin_vel(s, P, m, rw));
+            vec3 vk = w_to_plate(P, rel_vel(s, P, m, rw, k));
             s->vkx[k] = vk.x; s->vky[k] = vk.y; s->vkz[k] = vk.z;
         }
     }
@@ -514,7 +537,7 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
     eL = nl > 1e-12 ? v3_scale(eL, 1 / nl) : v3(0, 0, 1);
     vec3 nW = plate_to_wv(P, v3(0, 0, 1));
     double sina = v3_dot(nW, eD);
-    vec3 Vp = w_to_plate(P, V); /* body translation in plate axes */
+    vec3 Vp = w_to_plate(P, V); /* body translation in plate axes (still air) */
     vec3 F = v3(0, 0, 0), M = v3(0, 0, 0), ref = v3p(s->cfg.ref);
     double Di = 0, Fs = 0;
     for (int j = 0; j < ny; j++) s->strip_t[j] = 0;
@@ -530,16 +553,17 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
             double vrx = -s->vkx[k] + s->vpx[k], vry = -s->vky[k] + s->vpy[k];
             double Nqs = rho * (vrx * dgx * dy + vry * dgy * dx);
             double Nus = rho * s->dphi_t[k] * dx * dy;
-            double wind = s->vpz[k] + s->wtr[k];
+            double w_ind = s->vpz[k] + s->wtr[k];
             double Fx = 0;
             if (s->cfg.suction == DMF_UVLM_SUCTION_KP) {
-                Fx = -rho * dgx * dy * (-Vp.z + wind);
+                double vtn = m->wind ? w_to_plate(P, v3_sub(V, wind_at(s, m->wind, k))).z : Vp.z;
+                Fx = -rho * dgx * dy * (-vtn + w_ind);
             } else if (s->cfg.suction == DMF_UVLM_SUCTION_FULL) {
                 vec3 rb = plate_to_w(s, P, xb, et);
-                double vkn = w_to_plate(P, kin_vel(s, P, m, rb)).z;
-                Fx = -rho * dgx * dy * (-vkn + wind);
+                double vkn = w_to_plate(P, rel_vel(s, P, m, rb, k)).z;
+                Fx = -rho * dgx * dy * (-vkn + w_ind);
             }
-            Di += Nus * sina - rho * wind * dgx * dy;
+            Di += Nus * sina - rho * w_ind * dgx * dy;
             Fs -= Fx;
             vec3 fq = plate_to_wv(P, v3(Fx, 0, Nqs)), fu = plate_to_wv(P, v3(0, 0, Nus));
             vec3 rb = v3_sub(plate_to_w(s, P, xb, et), ref);
@@ -647,6 +671,10 @@ static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int 
     s->t = E->P.t;
     s->pc = E->P;
     s->mc = *m;
+    if (m->wind) { /* the caller's buffer may change: keep a copy */
+        if (m->wind != s->windc) memcpy(s->windc, m->wind, 3 * (size_t)n * sizeof(double));
+        s->mc.wind = s->windc;
+    }
     memcpy(s->gam, s->gam_t, n * sizeof(double));
     memcpy(s->phi, s->phi_t, n * sizeof(double));
     memcpy(s->dphi, s->dphi_t, n * sizeof(double));
@@ -689,6 +717,7 @@ static int check_config(const dmf_uvlm_config *c, const dmf_uvlm_motion *m0, cha
     for (int i = 0; i < 3; i++)
         if (!isfinite(c->ref[i]) || !isfinite(m0->v[i]) || !isfinite(m0->omega[i]))
             REFUSE("uvlm: the reference point or the initial motion is not finite%s", "");
+    if (!wind_finite(m0->wind, c->nx * c->ny)) REFUSE("uvlm: the wind is not finite%s", "");
 #undef REFUSE
     return 0;
 }
@@ -706,7 +735,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
     if (!s) return;
     double **arr[] = {&s->xi_row, &s->eta, &s->A_lu, &s->T, &s->gam, &s->phi, &s->phi_prev,
                       &s->dphi, &s->wx, &s->wy, &s->wz, &s->wg, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
-                      &s->vwz, &s->strip_c, &s->lx, &s->ly, &s->lz, &s->lgs, &s->lgc,
+                      &s->vwz, &s->windc, &s->strip_c, &s->lx, &s->ly, &s->lz, &s->lgs, &s->lgc,
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
                       &s->uz, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
                       &s->vkx, &s->vky, &s->vkz, &s->vpx, &s->vpy, &s->vpz, &s->Sx, &s->Sy,
@@ -774,7 +803,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     AL(s->gam, n); AL(s->phi, n); AL(s->phi_prev, n); AL(s->dphi, n);
     AL(s->wx, wpts); AL(s->wy, wpts); AL(s->wz, wpts); AL(s->wg, (size_t)N * ny); AL(s->gfar, ny);
     AL(s->fex, np1); AL(s->fey, np1); AL(s->fez, np1);
-    AL(s->vwx, wpts); AL(s->vwy, wpts); AL(s->vwz, wpts); AL(s->strip_c, ny);
+    AL(s->vwx, wpts); AL(s->vwy, wpts); AL(s->vwz, wpts); AL(s->windc, 3 * (size_t)n); AL(s->strip_c, ny);
     AL(s->lx, s->maxlat); AL(s->ly, s->maxlat); AL(s->lz, s->maxlat); AL(s->lgs, s->maxlat);
     AL(s->lgc, s->maxlat); AL(s->ll2s, s->maxlat); AL(s->ll2c, s->maxlat);
     AL(s->lcirc, (size_t)(s->nx + N + 3) * ny);
@@ -829,6 +858,7 @@ static void start_pose(dmf_uvlm *s, const dmf_uvlm_motion *m0, pose *P0)
     memset(&s->pc, 0, sizeof s->pc);
     s->pc.R.m[0][0] = s->pc.R.m[1][1] = s->pc.R.m[2][2] = 1;
     s->mc = *m0;
+    s->mc.wind = NULL; /* commit sets it */
     move(s, cfg->t0, m0, P0);
     s->pc = *P0;
     shed_line(s, P0);
@@ -846,13 +876,22 @@ static void start_pose(dmf_uvlm *s, const dmf_uvlm_motion *m0, pose *P0)
 }
 
 /* The prerolled wake: that of a long flight at the t0 velocities,
- * Wp[k] = S - k dt v_S, N rows and the far row to infinity. */
+ * Wp[k] = S - k dt v_S, N rows and the far row to infinity.  In a wind v_S
+ * is relative to the air, whose velocity at S is the mean of the two
+ * trailing-edge panels beside it (one at a tip): a steady uniform wind W
+ * is then the flight at V - W. */
 static void preroll_wake(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
 {
-    const int np1 = s->np1, N = s->N;
+    const int np1 = s->np1, ny = s->ny, N = s->N, te = (s->nx - 1) * s->ny;
     const double dt = s->cfg.dt, xi = s->xi_row[s->nx];
     for (int j = 0; j < np1; j++) {
-        vec3 vs = m3_mul_v(&P0->R, kin_vel(s, P0, m0, plate_to_w(s, P0, xi, s->eta[j])));
+        vec3 v = kin_vel(s, P0, m0, plate_to_w(s, P0, xi, s->eta[j]));
+        if (m0->wind) {
+            vec3 wl = wind_at(s, m0->wind, te + (j > 0 ? j - 1 : 0));
+            vec3 wr = wind_at(s, m0->wind, te + (j < ny ? j : ny - 1));
+            v = v3_sub(v, v3_scale(v3_add(wl, wr), 0.5));
+        }
+        vec3 vs = m3_mul_v(&P0->R, v);
         for (int k = 1; k <= N; k++) {
             size_t q = (size_t)k * np1 + j;
             s->wx[q] = s->Sx[j] - k * dt * vs.x;
@@ -901,7 +940,7 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
         for (int k = 0; k < n; k++) Af[(size_t)l * n + k] += Wv[(size_t)jj * n + k];
     }
     for (int k = 0; k < n; k++)
-        s->gam_t[k] = w_to_plate(P0, kin_vel(s, P0, m0, colloc_w(s, P0, k / ny, k % ny))).z;
+        s->gam_t[k] = w_to_plate(P0, rel_vel(s, P0, m0, colloc_w(s, P0, k / ny, k % ny), k)).z;
     lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
     if (info == 0) info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n);
     free(Af); free(Wv); free(ip);
@@ -969,10 +1008,19 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
 
 /* ---- public stepping ---- */
 
+/* m is the committed motion: the same bits of v, omega and the wind's values. */
+static int committed_motion(const dmf_uvlm *s, const dmf_uvlm_motion *m)
+{
+    if (memcmp(m->v, s->mc.v, sizeof m->v) != 0 || memcmp(m->omega, s->mc.omega, sizeof m->omega) != 0)
+        return 0;
+    if (!m->wind || !s->mc.wind) return m->wind == s->mc.wind;
+    return memcmp(m->wind, s->mc.wind, 3 * (size_t)s->n * sizeof(double)) == 0;
+}
+
 int dmf_uvlm_loads(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, dmf_uvlm_forces *out)
 {
     if (!s || !m || !out) return DMF_UVLM_EINVAL;
-    if (t == s->t && memcmp(m, &s->mc, sizeof *m) == 0) { *out = s->fc; return 0; }
+    if (t == s->t && committed_motion(s, m)) { *out = s->fc; return 0; }
     evalres E;
     int rc = evaluate(s, t, m, t == s->t ? EVAL_SAME : EVAL_TRIAL, &E);
     if (rc != 0) return rc;

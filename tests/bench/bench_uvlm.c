@@ -61,7 +61,7 @@ static int run(int nx, int ny, int nsteps, result *r)
     c.nx = nx;
     c.ny = ny;
     double a = 2.7 * 3.14159265358979 / 180;
-    dmf_uvlm_motion m = {{-20 * cos(a), 0, -20 * sin(a)}, {0, 0, 0}};
+    dmf_uvlm_motion m = {{-20 * cos(a), 0, -20 * sin(a)}, {0, 0, 0}, NULL};
     char err[256];
     double t0 = bench_now();
     dmf_uvlm *s = dmf_uvlm_create(&c, &m, err, sizeof err);

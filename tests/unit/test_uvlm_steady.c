@@ -14,7 +14,7 @@
 
 static dmf_uvlm_motion glide(double U, double alpha)
 {
-    dmf_uvlm_motion m = {{-U * cos(alpha), 0, -U * sin(alpha)}, {0, 0, 0}};
+    dmf_uvlm_motion m = {{-U * cos(alpha), 0, -U * sin(alpha)}, {0, 0, 0}, NULL};
     return m;
 }
 
@@ -217,9 +217,9 @@ static void test_refusals(void **state)
     dmf_uvlm_defaults(&c); c.nc = 0.01; expect_refusal(&c, &m, "zero rows");
     dmf_uvlm_defaults(&c); c.kin.h0 = INFINITY; expect_refusal(&c, &m, "kinematics");
     dmf_uvlm_defaults(&c); c.kin.f = -1; expect_refusal(&c, &m, "frequency");
-    dmf_uvlm_motion still = {{0, 0, 0}, {0, 0, 0}};
+    dmf_uvlm_motion still = {{0, 0, 0}, {0, 0, 0}, NULL};
     dmf_uvlm_defaults(&c); expect_refusal(&c, &still, "rows directly");
-    dmf_uvlm_motion bad = {{NAN, 0, 0}, {0, 0, 0}};
+    dmf_uvlm_motion bad = {{NAN, 0, 0}, {0, 0, 0}, NULL};
     dmf_uvlm_defaults(&c); expect_refusal(&c, &bad, "not finite");
     /* a hovering wing with the rows given is fine */
     dmf_uvlm_defaults(&c); c.wake_rows = 10; c.start = DMF_UVLM_START_IMPULSIVE;

@@ -30,7 +30,7 @@ static void test_impulsive_drone(void **state)
     dmf_uvlm_defaults(&c);
     c.start = DMF_UVLM_START_IMPULSIVE;
     double a = 2 * DEG;
-    dmf_uvlm_motion m = {{-20 * cos(a), 0, -20 * sin(a)}, {0, 0, 0}};
+    dmf_uvlm_motion m = {{-20 * cos(a), 0, -20 * sin(a)}, {0, 0, 0}, NULL};
     dmf_uvlm *s = make(&c, &m);
     c.start = DMF_UVLM_START_PREROLLED;
     dmf_uvlm *ref = make(&c, &m);
@@ -72,7 +72,7 @@ static void test_wagner(void **state)
     c.c = 1; c.b = 100; c.nx = 4; c.ny = 20; c.dt = 0.05; c.nc = 20;
     c.start = DMF_UVLM_START_IMPULSIVE;
     double a = 1 * DEG;
-    dmf_uvlm_motion m = {{-cos(a), 0, -sin(a)}, {0, 0, 0}};
+    dmf_uvlm_motion m = {{-cos(a), 0, -sin(a)}, {0, 0, 0}, NULL};
     dmf_uvlm *s = make(&c, &m);
     dmf_uvlm_forces f;
     dmf_uvlm_loads(s, 0, &m, &f);
@@ -124,7 +124,7 @@ static harmonic run_harmonic(double k, double h0_c, double a0, double phi, dmf_u
     c.nc = k < 0.4 ? 20 : (k < 0.75 ? 15 : 10);
     c.suction = suc;
     c.kin.h0 = h0_c; c.kin.theta0 = a0; c.kin.phi = phi; c.kin.f = k / M_PI;
-    dmf_uvlm_motion m = {{-1, 0, 0}, {0, 0, 0}};
+    dmf_uvlm_motion m = {{-1, 0, 0}, {0, 0, 0}, NULL};
     dmf_uvlm *s = make(&c, &m);
     double w = 2 * M_PI * c.kin.f;
     int nst = (int)ceil(4 * T / c.dt), nfit = (int)ceil(2 * T / c.dt);
@@ -226,7 +226,7 @@ static void test_free_wake(void **state)
     dmf_uvlm_config c;
     dmf_uvlm_defaults(&c);
     double a = 2 * DEG;
-    dmf_uvlm_motion m = {{-20 * cos(a), 0, -20 * sin(a)}, {0, 0, 0}};
+    dmf_uvlm_motion m = {{-20 * cos(a), 0, -20 * sin(a)}, {0, 0, 0}, NULL};
     dmf_uvlm *p = make(&c, &m);
     c.wake = DMF_UVLM_WAKE_FREE;
     dmf_uvlm *fr = make(&c, &m), *fr2 = make(&c, &m);
