@@ -171,7 +171,10 @@ assert_match "full disk: the state is there" "$(cat "$TMPD/out")" "^30$"
 assert_match "full disk: one line naming the file" "$(cat "$TMPD/err")" "^warning: run (1 not brought up to date|not stored): database .*full.db: .*(disk I/O error|database or disk is full)"
 if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
     mkdir "$TMPD/ro" && cp "$DB" "$TMPD/ro/r.db" && chmod 555 "$TMPD/ro" && chmod 444 "$TMPD/ro/r.db" && chmod 755 "$TMPD"
-    out=$(setpriv --reuid=nobody --regid=nogroup --clear-groups "$DMF" --db "$TMPD/ro/r.db" "$J" -c 'run 1; print t' 2>&1)
+    # The binary and the script where nobody can reach them, wherever the
+    # checkout is (its parent may be private).
+    cp "$DMF" "$TMPD/dmf-as-nobody" && cp "$J" "$TMPD/j-as-nobody.dmf" && chmod 755 "$TMPD/dmf-as-nobody" && chmod 644 "$TMPD/j-as-nobody.dmf"
+    out=$(cd "$TMPD" && setpriv --reuid=nobody --regid=nogroup --clear-groups "$TMPD/dmf-as-nobody" --db "$TMPD/ro/r.db" "$TMPD/j-as-nobody.dmf" -c 'run 1; print t' 2>&1)
     assert_match "read-only database: the run goes on" "$out" "^1$"
     assert_match "read-only database: one line naming the file" "$out" "^warning: run not stored: database .*ro/r.db: .*(readonly|read-only|unable to open)"
 fi
