@@ -125,6 +125,9 @@ typedef struct dmf_aero_type {
     int (*warning)(void *self, char *msg, size_t n);
 } dmf_aero_type;
 
+/* The advance of a model with nothing to commit (no memory). */
+int dmf_aero_advance_nothing(void *self, double t, const double *U, const dmf_inputs *in);
+
 extern const dmf_aero_type *const dmf_aero_models[]; /* by enum dmf_aero_id, NULL-terminated */
 extern const char *const dmf_aero_names[];           /* their names, NULL-terminated */
 const dmf_aero_type *dmf_aero_find(const char *name);

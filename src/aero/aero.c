@@ -26,3 +26,9 @@ const dmf_aero_type *dmf_aero_find(const char *name)
         if (strcmp(dmf_aero_models[i]->name, name) == 0) return dmf_aero_models[i];
     return NULL;
 }
+
+int dmf_aero_advance_nothing(void *self, double t, const double *U, const dmf_inputs *in)
+{
+    (void)self; (void)t; (void)U; (void)in;
+    return 0;
+}

@@ -47,12 +47,6 @@ static int constant_loads(void *self, double t, const double *U, const dmf_input
     return 0;
 }
 
-static int constant_advance(void *self, double t, const double *U, const dmf_inputs *in)
-{
-    (void)self; (void)t; (void)U; (void)in;
-    return 0;
-}
-
 static void constant_destroy(void *self) { free(self); }
 
 const dmf_aero_type dmf_aero_constant = {
@@ -61,6 +55,6 @@ const dmf_aero_type dmf_aero_constant = {
     .trial_ok = 1, .memoryless = 1,
     .params = constant_params, .nparams = DMF_COUNT(constant_params),
     .outputs = constant_outputs, .noutputs = DMF_COUNT(constant_outputs),
-    .create = constant_create, .loads = constant_loads, .advance = constant_advance,
+    .create = constant_create, .loads = constant_loads, .advance = dmf_aero_advance_nothing,
     .destroy = constant_destroy,
 };

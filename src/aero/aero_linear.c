@@ -152,12 +152,6 @@ static int linear_loads(void *self, double t, const double *U, const dmf_inputs 
     return 0;
 }
 
-static int linear_advance(void *self, double t, const double *U, const dmf_inputs *in)
-{
-    (void)self; (void)t; (void)U; (void)in;
-    return 0;
-}
-
 static void linear_destroy(void *self) { free(self); }
 
 const dmf_aero_type dmf_aero_linear = {
@@ -165,6 +159,6 @@ const dmf_aero_type dmf_aero_linear = {
     .help = "option 1: linear stability derivatives about (u0, theta0)",
     .trial_ok = 1, .memoryless = 1,
     .params = linear_params, .nparams = DMF_COUNT(linear_params),
-    .create = linear_create, .loads = linear_loads, .advance = linear_advance,
+    .create = linear_create, .loads = linear_loads, .advance = dmf_aero_advance_nothing,
     .destroy = linear_destroy,
 };

@@ -18,18 +18,12 @@ static int none_loads(void *self, double t, const double *U, const dmf_inputs *i
     return 0;
 }
 
-static int none_advance(void *self, double t, const double *U, const dmf_inputs *in)
-{
-    (void)self; (void)t; (void)U; (void)in;
-    return 0;
-}
-
 static void none_destroy(void *self) { (void)self; }
 
 const dmf_aero_type dmf_aero_none = {
     .name = "none",
     .help = "no aerodynamic loads (ballistic body)",
     .trial_ok = 1, .memoryless = 1,
-    .create = none_create, .loads = none_loads, .advance = none_advance,
+    .create = none_create, .loads = none_loads, .advance = dmf_aero_advance_nothing,
     .destroy = none_destroy,
 };
