@@ -26,6 +26,7 @@ typedef struct {
     dmf_settings settings;
     dmf_sim *sim;                 /* current run, NULL until needed */
     int sim_stale;                /* vehicle or case changed since sim was built; 2: said so */
+    int sim_switched;             /* another vehicle or case is current: the next run is new */
     dmf_store *store;             /* NULL until first needed, or when it cannot open */
     char db_path[1024];           /* --db, DYMOFLAPS_DB, or ./dymoflaps.db */
     int db_failed;                /* do not retry until dmf_ws_open_db */
@@ -62,9 +63,11 @@ dmf_param_target dmf_ws_target(dmf_workspace *w);
 void dmf_ws_changed(dmf_workspace *w);
 
 /* The current run: rebuilt from the current vehicle and case when there is
- * none, or when they changed and it has not taken a step.  A run in
- * progress is kept; *edits_wait (may be NULL) is set to 1 the first time
- * its edits wait for dmf_ws_reset.  NULL with err when it cannot be built. */
+ * none, when another vehicle or case became current (a run belongs to one
+ * of each), or when they were edited and it has not taken a step.  A run in
+ * progress whose vehicle or case was edited is kept; *edits_wait (may be
+ * NULL) is set to 1 the first time its edits wait for dmf_ws_reset.  NULL
+ * with err when it cannot be built. */
 dmf_sim *dmf_ws_sim(dmf_workspace *w, int *edits_wait, char *err, size_t n);
 /* A new run from the current vehicle and case at t = 0. */
 dmf_sim *dmf_ws_reset(dmf_workspace *w, char *err, size_t n);

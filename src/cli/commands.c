@@ -99,7 +99,8 @@ const dmf_command dmf_commands[] = {
      "A run longer than about a second shows a progress bar on a terminal; Ctrl-C stops "
      "it and keeps what was computed. A diverging run stops with the time and step. "
      "With store.runs on, the run is stored (every store.every-th step and the last) and "
-     "brought up to date after each run or step, until `reset` starts a new one. "
+     "brought up to date after each run or step, until `reset` starts a new one (so does "
+     "making another vehicle or case current: a run belongs to one of each). "
      "`run show ID` prints a stored run: its record, metrics and parameter snapshot.",
      {COMP_NONE, COMP_NONE, COMP_NONE}},
     {"step", NULL, 0, 1, cmd_step, "step [N]", "advance the simulation by N steps (default 1)",

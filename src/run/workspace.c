@@ -116,10 +116,17 @@ int dmf_ws_add(dmf_workspace *w, dmf_kind k, const char *name, const void *src, 
     return (*l.count)++;
 }
 
+/* Another vehicle or case is current: the run that goes on is a new one. */
+static void switched(dmf_workspace *w)
+{
+    dmf_ws_changed(w);
+    w->sim_switched = 1;
+}
+
 void dmf_ws_use(dmf_workspace *w, dmf_kind k, int i)
 {
     object_list l = list_of(w, k);
-    if (*l.current != i) dmf_ws_changed(w);
+    if (*l.current != i) switched(w);
     *l.current = i;
 }
 
@@ -130,7 +137,7 @@ int dmf_ws_put(dmf_workspace *w, dmf_kind k, const void *obj, char *err, size_t 
     if (i >= 0) memcpy(item(&l, i), obj, l.size);
     else if ((i = dmf_ws_add(w, k, (const char *)obj, obj, err, n)) < 0) return -1;
     *l.current = i;
-    dmf_ws_changed(w);
+    switched(w); /* a loaded object, even under the current name, is another one */
     return 0;
 }
 
@@ -168,6 +175,7 @@ static dmf_sim *rebuild(dmf_workspace *w, char *err, size_t n)
     dmf_sim_free(w->sim);
     w->sim = sim;
     w->sim_stale = 0;
+    w->sim_switched = 0;
     w->run_id = 0; /* a new run: stored afresh when it first advances */
     w->aero_warned = 0;
     w->run_written = 0;
@@ -179,7 +187,7 @@ dmf_sim *dmf_ws_sim(dmf_workspace *w, int *edits_wait, char *err, size_t n)
 {
     if (edits_wait) *edits_wait = 0;
     if (w->sim && !w->sim_stale) return w->sim;
-    if (w->sim && w->sim->step > 0) {
+    if (w->sim && w->sim->step > 0 && !w->sim_switched) {
         /* Keep a run in progress; edits wait for a reset (said once). */
         if (edits_wait) *edits_wait = w->sim_stale == 1;
         w->sim_stale = 2;

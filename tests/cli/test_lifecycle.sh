@@ -1,0 +1,42 @@
+#!/bin/sh
+# A run belongs to one vehicle and one case: making another one current
+# (new, use, copy, load, or a sourced script that defines them) starts the
+# next `run` from the case's initial state as a new stored run, instead of
+# continuing the old one (which printed a plausible state of the wrong
+# vehicle).  Edits with `set` keep the documented rule: they wait for
+# `reset`, with a note.
+. tests/lib.sh
+D=data
+runs_in() { sqlite3 "$1" "SELECT count(*) FROM runs"; }
+
+run_dmf --db "$TMPD/s.db" -c "source $D/drone.dmf; run 1; source $D/jetstar.dmf; run 1; print t vT"
+assert_rc "source drone, run, source jetstar, run: exit 0" 0
+assert_close "the second run starts at t = 0: t = 1 s" "$(field 1 "$OUT")" 1 1e-12
+assert_close "and flies the Jetstar (vT = its u0 = 136.33 m/s, level flight)" "$(field 2 "$OUT")" 136.33 0.05
+assert_eq "two runs stored" "$(runs_in "$TMPD/s.db")" 2
+assert_eq "each with its own vehicle and case" \
+    "$(sqlite3 "$TMPD/s.db" "SELECT vehicle_name || '/' || case_name || '/' || steps FROM runs ORDER BY id" | tr '\n' ' ')" \
+    "drone/drone-glide/1539 jetstar/jetstar-cruise/1000 "
+
+# Each way of switching: the next run is new (t = 1 after `run 1`, not 2).
+i=0
+for switch in 'vehicle new v2' 'vehicle copy default v3' 'vehicle use other' \
+              'case new c2' 'case copy default c3' 'case use otherc' \
+              'load vehicle saved' 'load case savedc'; do
+    i=$((i + 1))
+    db="$TMPD/w$i.db"
+    run_dmf --db "$db" -c "vehicle new other; case new otherc; save vehicle saved; save case savedc
+vehicle use default; case use default; set g 0; run 1; $switch; run 1; print t"
+    assert_close "$switch: the next run starts afresh (t = 1 s)" "$(printf '%s\n' "$OUT" | tail -1)" 1 1e-12
+    assert_eq "$switch: a second run is stored" "$(runs_in "$db")" 2
+done
+
+# Using the current vehicle again is no switch: the run goes on.
+run_dmf --db "$TMPD/u.db" -c 'set g 0; run 1; vehicle use default; run 1; print t'
+assert_close "vehicle use of the current one: the run goes on (t = 2 s)" "$OUT" 2 1e-12
+assert_eq "one run stored" "$(runs_in "$TMPD/u.db")" 1
+# An edit with set waits for reset, and says so (in scripts too).
+run_dmf --db "$TMPD/e.db" -c 'set g 0; run 1; set g 9.81; run 1; print t'
+assert_close "set during a run: the run goes on (t = 2 s)" "$OUT" 2 1e-12
+assert_match "set during a run: the note on stderr" "$ERR" "^note: parameters changed since this run started; \`reset\` applies them$"
+done_testing
