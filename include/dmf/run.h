@@ -87,6 +87,7 @@ void dmf_ws_run_deleted(dmf_workspace *w, int64_t id);
 typedef struct {
     dmf_run_status status;
     long steps;                   /* steps taken by this call */
+    int signal;                   /* SIGINT, SIGTERM or SIGHUP that stopped it; 0: none */
     double wall;                  /* s */
     char message[512];            /* why it stopped, when status is not DMF_RUN_OK */
     int nwarnings;                /* store or model warnings, one line each */
@@ -101,8 +102,8 @@ typedef struct {
 } dmf_run_hooks;
 
 /* Advance the current run by nsteps (building it first if needed) with the
- * caller's sinks; SIGINT stops it between steps with the state kept
- * (status DMF_RUN_INTERRUPTED).  With store.runs on the run is recorded
+ * caller's sinks; SIGINT, SIGTERM or SIGHUP stops it between steps with the
+ * state kept and stored (status DMF_RUN_INTERRUPTED, res->signal says which).  With store.runs on the run is recorded
  * before the first step and brought up to date after the last.  Returns
  * 0, or -1 when the run could not start (res->message says why). */
 int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsinks,

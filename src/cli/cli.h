@@ -32,6 +32,7 @@ typedef struct {
     dmf_plot_state *plot;         /* gnuplot process, last plot, live plot */
     const dmf_command *commands;  /* the command table (main.c hands it over, so that */
     int ncommands;                /* the interpreter and help need not name commands.c) */
+    int exit_status;              /* set when a signal ended a run: 128 + the signal */
     int interactive;              /* prompt and readline */
     int quiet;                    /* -q: no banner, no progress bar */
     const char *file;             /* where the current line comes from */

@@ -89,6 +89,12 @@ int session_advance(dmf_session *S, long nsteps)
     switch (res.status) {
     case DMF_RUN_OK: return CMD_OK;
     case DMF_RUN_INTERRUPTED:
+        if (res.signal == SIGTERM || res.signal == SIGHUP) { /* the program ends, as asked */
+            fprintf(stderr, "%s at t = %.6g s after %ld steps%s; exiting\n", res.message,
+                    sim->now.t, res.steps, S->ws.run_id ? "; the run is stored as interrupted" : "");
+            S->exit_status = 128 + res.signal;
+            return CMD_QUIT;
+        }
         fprintf(stderr, "interrupted at t = %.6g s after %ld steps; the state is kept\n",
                 sim->now.t, res.steps);
         return CMD_OK;

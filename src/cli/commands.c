@@ -97,7 +97,8 @@ const dmf_command dmf_commands[] = {
     {"run", NULL, 0, 2, cmd_run, "run [TIME [s]] | run show ID",
      "advance the simulation by TIME, or up to the case's tend; or show a stored run",
      "A run longer than about a second shows a progress bar on a terminal; Ctrl-C stops "
-     "it and keeps what was computed. A diverging run stops with the time and step. "
+     "it and keeps what was computed (SIGTERM and SIGHUP too, then the program exits with "
+     "128 + the signal). A diverging run stops with the time and step. "
      "With store.runs on, the run is stored (every store.every-th step and the last) and "
      "brought up to date after each run or step, until `reset` starts a new one (so does "
      "making another vehicle or case current: a run belongs to one of each). "
@@ -148,7 +149,8 @@ const dmf_command dmf_commands[] = {
     {"rerun", NULL, 1, 1, cmd_rerun, "rerun ID", "run a stored run again from its snapshot",
      "Rebuilds the vehicle, case and settings the run started from and runs as many steps "
      "again; with store.runs on the result is stored as a new run, bit-identical to the "
-     "old one. The session's own vehicles and cases are not touched.",
+     "old one. The session's own vehicles and cases are not touched. A run stored without "
+     "a single step (its process was killed before) cannot be run again: an error says so.",
      {COMP_NONE, COMP_NONE, COMP_NONE}},
     {"save", save_subs, 1, 2, cmd_save, "save vehicle|case [NAME]",
      "save the current vehicle or case in the database",

@@ -118,5 +118,5 @@ int main(int argc, char **argv)
     fflush(stdout);
     session_plot_free(&S);
     session_free(&S);
-    return rc == CMD_ERROR ? 1 : 0;
+    return S.exit_status ? S.exit_status : rc == CMD_ERROR ? 1 : 0;
 }

@@ -8,13 +8,15 @@
 #include "dmf/clock.h"
 #include "dmf/run.h"
 
+/* The signal that stopped the run (0: none).  SIGINT (Ctrl-C), SIGTERM and
+ * SIGHUP (a closed terminal) all stop it between steps, state kept and
+ * stored; the caller decides what comes next (the prompt goes on after
+ * Ctrl-C; a program exits after SIGTERM or SIGHUP). */
 static volatile sig_atomic_t interrupted;
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
+#define NSTOP ((int)(sizeof stop_signals / sizeof stop_signals[0]))
 
-static void on_sigint(int sig)
-{
-    (void)sig;
-    interrupted = 1;
-}
+static void on_stop_signal(int sig) { interrupted = sig; }
 
 long dmf_steps_for(double T, double dt)
 {
@@ -80,19 +82,22 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     }
     store_begin(w, res, hooks);
 
-    struct sigaction sa, old;
+    struct sigaction sa, old[NSTOP];
     memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_sigint;
+    sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     interrupted = 0;
-    sigaction(SIGINT, &sa, &old);
+    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &sa, &old[i]);
     long before = sim->step;
     double start = dmf_clock_seconds();
     res->status = dmf_sim_advance(sim, nsteps, sinks, nsinks, &interrupted);
     res->wall = dmf_clock_seconds() - start;
-    sigaction(SIGINT, &old, NULL);
+    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &old[i], NULL);
     res->steps = sim->step - before;
-    if (res->status == DMF_RUN_INTERRUPTED) snprintf(res->message, sizeof res->message, "interrupted by the user");
+    res->signal = interrupted;
+    if (res->status == DMF_RUN_INTERRUPTED)
+        snprintf(res->message, sizeof res->message, "%s", interrupted == SIGTERM ? "terminated (SIGTERM)"
+                 : interrupted == SIGHUP ? "hung up (SIGHUP)" : "interrupted by the user");
     else if (res->status != DMF_RUN_OK) snprintf(res->message, sizeof res->message, "%s", sim->err);
 
     char why[256];
@@ -104,11 +109,15 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     return 0;
 }
 
-/* Make stored run `id` current, rebuilt from its snapshot at t = 0. */
-static int sim_from_run(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *err, size_t n)
+static int load_stored(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *err, size_t n)
 {
     dmf_store *st = dmf_ws_store(w, err, n);
-    if (!st || dmf_store_load_run(st, id, r, err, n) != 0) return -1;
+    return st ? dmf_store_load_run(st, id, r, err, n) : -1;
+}
+
+/* Make stored run r (id) current, rebuilt from its snapshot at t = 0. */
+static int sim_from_run(dmf_workspace *w, int64_t id, const dmf_stored_run *r, char *err, size_t n)
+{
     char why[256];
     dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, r->settings.store_every, why, sizeof why);
     if (!sim) {
@@ -118,6 +127,7 @@ static int sim_from_run(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *e
     dmf_sim_free(w->sim);
     w->sim = sim;
     w->sim_stale = 0;
+    w->sim_switched = 0;
     w->run_id = 0;
     w->run_written = 0;
     w->aero_warned = 0;
@@ -127,6 +137,12 @@ static int sim_from_run(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *e
 int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n)
 {
     dmf_stored_run r;
+    if (load_stored(w, id, &r, err, n) != 0) return -1;
+    if (r.steps <= 0) {
+        snprintf(err, n, "run %lld has no steps to run again (status %s: it stopped before its "
+                 "first step was stored)", (long long)id, r.status);
+        return -1;
+    }
     if (sim_from_run(w, id, &r, err, n) != 0) return -1;
     w->sim_detached = 0; /* a rerun starts at t = 0: it is stored as a new run */
     *nsteps = r.steps;
@@ -135,7 +151,7 @@ int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, 
 
 int dmf_ws_load_run(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *err, size_t n)
 {
-    if (sim_from_run(w, id, r, err, n) != 0) return -1;
+    if (load_stored(w, id, r, err, n) != 0 || sim_from_run(w, id, r, err, n) != 0) return -1;
     dmf_sim_restore(w->sim, r->t, r->steps, r->U);
     w->sim_detached = 1; /* continuing it is not stored: it does not start at t = 0 */
     return 0;

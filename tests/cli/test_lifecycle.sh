@@ -39,4 +39,41 @@ assert_eq "one run stored" "$(runs_in "$TMPD/u.db")" 1
 run_dmf --db "$TMPD/e.db" -c 'set g 0; run 1; set g 9.81; run 1; print t'
 assert_close "set during a run: the run goes on (t = 2 s)" "$OUT" 2 1e-12
 assert_match "set during a run: the note on stderr" "$ERR" "^note: parameters changed since this run started; \`reset\` applies them$"
+
+# SIGTERM and SIGHUP stop a run as Ctrl-C does: state kept and stored,
+# marked interrupted; then the program exits with 128 + the signal.
+# kill -9 cannot be caught: the run stays with what was stored before
+# (here its row, 0 steps), and `rerun` of it is an error, not a 0-step run.
+long_run() { # DB: a drone glide of 1e5 s (about 20 s of wall time) in the background
+    "$DMF" --db "$1" -q "$D/drone.dmf" -c 'set store.every 1000; run 100000' \
+        >"$TMPD/long.out" 2>"$TMPD/long.err" &
+    PID=$!
+    _i=0 # until its run row is there, then a little more
+    while [ $_i -lt 100 ] && [ "$(sqlite3 "$1" 'SELECT count(*) FROM runs' 2>/dev/null)" != 1 ]; do
+        sleep 0.05; _i=$((_i + 1))
+    done
+    sleep 0.5
+}
+for sig in TERM HUP; do
+    db="$TMPD/sig$sig.db"
+    long_run "$db"
+    kill -$sig $PID
+    wait $PID
+    RC=$?
+    case $sig in TERM) code=143 ;; HUP) code=129 ;; esac
+    assert_eq "SIG$sig: exit status 128 + the signal ($code)" "$RC" "$code"
+    assert_match "SIG$sig: one line saying so" "$(cat "$TMPD/long.err")" \
+        "^(terminated \(SIGTERM\)|hung up \(SIGHUP\)) at t = [0-9.e+]+ s after [0-9]+ steps; the run is stored as interrupted; exiting$"
+    row=$(sqlite3 "$db" "SELECT status, steps > 0, (SELECT count(*) FROM samples WHERE run = 1) > 0, message FROM runs WHERE id = 1")
+    assert_match "SIG$sig: the run is stored, interrupted, with its steps and samples" "$row" \
+        "^interrupted\|1\|1\|(terminated \(SIGTERM\)|hung up \(SIGHUP\))$"
+    assert_eq "SIG$sig: integrity ok" "$(sqlite3 "$db" 'PRAGMA integrity_check')" "ok"
+done
+db="$TMPD/kill9.db"
+long_run "$db"
+kill -9 $PID
+{ wait $PID; } 2>/dev/null
+run_dmf --db "$db" -c 'rerun 1'
+assert_rc "rerun of a run that stopped before its first stored step: an error" 1
+assert_match "and says why" "$ERR" "^-c:1: run 1 has no steps to run again \(status running: it stopped before its first step was stored\)$"
 done_testing
