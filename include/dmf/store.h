@@ -11,12 +11,13 @@
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
-#define DMF_SCHEMA_VERSION 2
+#define DMF_SCHEMA_VERSION 3
 
 typedef struct dmf_store dmf_store;
 
 extern const char dmf_schema_sql[];      /* src/store/schema.sql: a new database */
 extern const char dmf_migrate_1_2_sql[]; /* src/store/migrate_1_2.sql */
+extern const char dmf_migrate_2_3_sql[]; /* src/store/migrate_2_3.sql */
 
 /* Open (creating and migrating as needed) the database at path; ":memory:"
  * for a throw-away one.  A database from a newer program is refused. */

@@ -57,7 +57,7 @@ static void store_update(dmf_workspace *w, dmf_run_result *res, const dmf_run_ho
 {
     static const char *const status_name[] = {
         [DMF_RUN_OK] = "complete", [DMF_RUN_INTERRUPTED] = "interrupted",
-        [DMF_RUN_DIVERGED] = "diverged", [DMF_RUN_ERROR] = "interrupted"};
+        [DMF_RUN_DIVERGED] = "diverged", [DMF_RUN_ERROR] = "error"};
     if (w->run_id == 0 || !w->store) return;
     char err[1024];
     const char *message = res->status == DMF_RUN_OK ? NULL : res->message;

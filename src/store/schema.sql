@@ -1,4 +1,4 @@
--- dymoflaps database schema, version 2 (PRAGMA user_version = 2): what a new
+-- dymoflaps database schema, version 3 (PRAGMA user_version = 3): what a new
 -- database gets.  An older one is brought here by src/store/migrate_*.sql.
 -- Written for people who query it with sqlite3: parameters are rows with a
 -- value and a unit, samples have one REAL column per variable.
@@ -40,8 +40,10 @@ CREATE TABLE case_params (
     PRIMARY KEY ("case", name)
 );
 
+-- Ids are never given out again (AUTOINCREMENT); uuid names a run across files.
 CREATE TABLE runs (
-    id            INTEGER PRIMARY KEY,
+    id            INTEGER PRIMARY KEY AUTOINCREMENT,
+    uuid          TEXT NOT NULL UNIQUE DEFAULT (lower(hex(randomblob(16)))),
     case_name     TEXT NOT NULL,
     vehicle_name  TEXT NOT NULL,
     stepper       TEXT NOT NULL,
@@ -50,7 +52,7 @@ CREATE TABLE runs (
     t_end         REAL,               -- s, time of the last step
     steps         INTEGER,
     store_every   INTEGER NOT NULL,   -- every N-th step is in samples (and the last)
-    status        TEXT NOT NULL CHECK (status IN ('complete', 'interrupted', 'diverged', 'running')),
+    status        TEXT NOT NULL CHECK (status IN ('complete', 'interrupted', 'diverged', 'error', 'running')),
     message       TEXT,               -- why it stopped, when it did not complete
     wall_time     REAL,               -- s
     version       TEXT NOT NULL,      -- dymoflaps version

@@ -69,7 +69,8 @@ static int user_version(dmf_store *st, int *v, char *err, size_t n)
 
 /* Forward migrations: migrations[k] takes version k to k + 1.  An empty
  * file (version 0) gets the current schema at once. */
-static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql};
+static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql,
+                                                            dmf_migrate_2_3_sql};
 
 /* Sample columns follow the variable list: a variable this program has
  * and the file lacks (a new model's output) becomes a new REAL column. */
@@ -133,7 +134,6 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
                  DMF_SCHEMA_VERSION);
         goto bad;
     }
-    if (exec(st, "PRAGMA foreign_keys = ON", err, n) != 0) goto bad;
     /* Samples rows are ~350 bytes: larger pages mean fewer of them (takes
      * effect only while the file is still empty). */
     if (version == 0 && exec(st, "PRAGMA page_size = 16384", err, n) != 0) goto bad;
@@ -142,6 +142,9 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
      * kill (a power cut may lose the last transactions, never corrupt). */
     if (exec(st, "PRAGMA synchronous = NORMAL; PRAGMA cache_size = -32768", err, n) != 0) goto bad;
     if (version < DMF_SCHEMA_VERSION) {
+        /* Foreign keys off while a migration rebuilds a table (runs, 2 -> 3):
+         * dropping the old table must not delete its rows' children. */
+        if (exec(st, "PRAGMA foreign_keys = OFF", err, n) != 0) goto bad;
         if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) goto bad;
         if (user_version(st, &version, err, n) != 0) goto rollback; /* another process may have */
         if (version == 0 && exec(st, dmf_schema_sql, err, n) != 0) goto rollback;
@@ -151,6 +154,7 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
             exec(st, "COMMIT", err, n) != 0)
             goto rollback;
     }
+    if (exec(st, "PRAGMA foreign_keys = ON", err, n) != 0) goto bad;
     if (add_missing_columns(st, err, n) != 0) goto bad;
     *out = st;
     return 0;
@@ -510,8 +514,8 @@ int dmf_store_run_update(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
                          const char *status, const char *message, double wall, char *err, size_t n)
 {
     if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
-    if (write_samples(st, run, sim, *written, err, n) != 0) goto rollback;
-    if (write_state_and_metrics(st, run, sim, err, n) != 0) goto rollback;
+    /* The row first: if it is gone (another session deleted it; its id is
+     * never given out again), nothing is written and the caller is told. */
     sqlite3_stmt *s;
     if (store_prepare(st, "UPDATE runs SET t_end = ?2, steps = ?3, status = ?4, message = ?5, "
                 "wall_time = coalesce(wall_time, 0) + ?6, "
@@ -525,6 +529,13 @@ int dmf_store_run_update(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
     else b |= sqlite3_bind_null(s, 5);
     b |= sqlite3_bind_double(s, 6, wall);
     if (step_done(st, s, b, err, n, "cannot update the run") != 0) goto rollback;
+    if (sqlite3_changes(st->db) == 0) {
+        snprintf(err, n, "database %s: run %lld is no longer there (deleted by another session?): "
+                 "this run is no longer stored", st->path, (long long)run);
+        goto rollback;
+    }
+    if (write_samples(st, run, sim, *written, err, n) != 0) goto rollback;
+    if (write_state_and_metrics(st, run, sim, err, n) != 0) goto rollback;
     if (exec(st, "COMMIT", err, n) != 0) goto rollback;
     *written = sim->trace.n;
     return 0;

@@ -76,4 +76,16 @@ kill -9 $PID
 run_dmf --db "$db" -c 'rerun 1'
 assert_rc "rerun of a run that stopped before its first stored step: an error" 1
 assert_match "and says why" "$ERR" "^-c:1: run 1 has no steps to run again \(status running: it stopped before its first step was stored\)$"
+
+# Another session deletes this session's run: its id is never given out
+# again, and the next update says the run is gone instead of writing into
+# a row that is not its own.
+db="$TMPD/gone.db"
+( printf 'run 1\n'; sleep 1; sqlite3 "$db" 'DELETE FROM runs'; printf 'run 1\nprint t\n' ) |
+    "$DMF" --db "$db" "$D/jetstar.dmf" -i >"$TMPD/gone.out" 2>"$TMPD/gone.err"
+assert_close "a run whose row was deleted goes on (t = 2 s)" "$(cat "$TMPD/gone.out")" 2 1e-12
+assert_match "and says it is no longer stored" "$(cat "$TMPD/gone.err")" \
+    "^warning: run 1 not brought up to date: database .*gone.db: run 1 is no longer there \(deleted by another session\?\): this run is no longer stored$"
+# (the sqlite3 shell deletes without foreign keys: the first run's samples stay)
+assert_eq "nothing more was written for the deleted run" "$(sqlite3 "$db" "SELECT max(step) FROM samples")" 1000
 done_testing

@@ -73,6 +73,47 @@ static void test_interrupted_by_a_sink(void **state)
     dmf_ws_free(&w);
 }
 
+/* A run that ends by an error of its aero model is stored as 'error' with
+ * the model's message (it was 'interrupted').  The model is swapped in as
+ * test_sim_failure.c does: the registry builds only registered models. */
+static int failing_loads(void *self, double t, const double *U, const dmf_inputs *in, dmf_loads *out)
+{
+    (void)self; (void)U; (void)in;
+    out->force_I = v3(0, 0, 0);
+    out->moment_B = v3(0, 0, 0);
+    return t > 0.0025 ? -1 : 0;
+}
+static const char *failing_error(void *self) { (void)self; return "the test model gives up"; }
+static void no_destroy(void *self) { (void)self; }
+static const dmf_aero_type failing_type = {
+    .name = "failing", .help = "fails after 2.5 ms", .trial_ok = 1, .memoryless = 1,
+    .loads = failing_loads, .advance = dmf_aero_advance_nothing, .destroy = no_destroy,
+    .error = failing_error,
+};
+
+static void test_error_is_stored_as_error(void **state)
+{
+    (void)state;
+    dmf_workspace w;
+    jetstar_workspace(&w);
+    char err[256];
+    dmf_sim *sim = dmf_ws_sim(&w, NULL, err, sizeof err);
+    assert_non_null(sim);
+    sim->aero_type->destroy(sim->aero);
+    sim->aero_type = &failing_type;
+    sim->aero = NULL;
+    dmf_run_result res;
+    assert_int_equal(dmf_ws_advance(&w, 100, NULL, 0, NULL, &res), 0);
+    assert_int_equal(res.status, DMF_RUN_ERROR);
+    assert_int_equal(res.steps, 3);
+    assert_non_null(strstr(res.message, "the test model gives up"));
+    dmf_stored_run r;
+    assert_int_equal(dmf_store_load_run(w.store, w.run_id, &r, err, sizeof err), 0);
+    assert_string_equal(r.status, "error");
+    assert_int_equal(r.steps, 3);
+    dmf_ws_free(&w);
+}
+
 /* No database: the run goes on and says why it is not stored. */
 static void test_unstored_run_warns(void **state)
 {
@@ -116,6 +157,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_advance_stores_the_run),
         cmocka_unit_test(test_interrupted_by_a_sink),
+        cmocka_unit_test(test_error_is_stored_as_error),
         cmocka_unit_test(test_unstored_run_warns),
         cmocka_unit_test(test_objects),
     };
