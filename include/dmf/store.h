@@ -25,9 +25,15 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t errlen);
 void dmf_store_close(dmf_store *st);
 const char *dmf_store_path(const dmf_store *st);
 
+#define DMF_STORE_LARGEST 3
+
 typedef struct {
     int schema_version;
     long vehicles, cases, runs, samples;
+    double bytes, free_bytes;           /* the file's size and its unused pages */
+    int nlargest;                       /* the runs with the most samples, largest first */
+    int64_t largest[DMF_STORE_LARGEST];
+    long largest_samples[DMF_STORE_LARGEST];
 } dmf_store_info;
 int dmf_store_get_info(dmf_store *st, dmf_store_info *info, char *err, size_t errlen);
 
@@ -59,7 +65,9 @@ typedef struct {
 int dmf_store_load_run(dmf_store *st, int64_t run_id, dmf_stored_run *out, char *err,
                        size_t errlen);
 
-int dmf_store_delete_run(dmf_store *st, int64_t run_id, char *err, size_t errlen);
+/* Delete a run with its rows (*samples, may be NULL: how many samples
+ * went) and give its pages back to the file at once. */
+int dmf_store_delete_run(dmf_store *st, int64_t run_id, long *samples, char *err, size_t errlen);
 int dmf_store_vacuum(dmf_store *st, char *err, size_t errlen);
 
 /* ---- reading runs back (src/store/store_query.c) ------------------------
@@ -141,8 +149,9 @@ int dmf_store_run_values(dmf_store *st, int64_t run_id, const char *param,
                          const char *const *metrics, int nmetrics, double *out, char *err,
                          size_t errlen);
 
-/* Write a run's samples as CSV with a header row "name[unit],...". */
-int dmf_store_export_csv(dmf_store *st, int64_t run_id, const char *path, char *err,
+/* Write a run's samples as CSV with a header row "name[unit],..."; *rows
+ * (may be NULL) receives how many samples were written. */
+int dmf_store_export_csv(dmf_store *st, int64_t run_id, const char *path, long *rows, char *err,
                          size_t errlen);
 
 #endif

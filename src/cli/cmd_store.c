@@ -285,6 +285,11 @@ int cmd_db(dmf_session *S, int argc, char **argv)
         printf("file %s\nschema version %d\nvehicles %ld\ncases %ld\nruns %ld\nsamples %ld\n",
                dmf_store_path(st), info.schema_version, info.vehicles, info.cases, info.runs,
                info.samples);
+        printf("size %.3g MB (%.3g MB unused)\nlargest runs", info.bytes / 1e6, info.free_bytes / 1e6);
+        for (int i = 0; i < info.nlargest; i++)
+            printf("%s run %lld (%ld samples)", i ? "," : "", (long long)info.largest[i],
+                   info.largest_samples[i]);
+        printf("%s\n", info.nlargest ? "" : " -");
         return CMD_OK;
     }
     if (strcmp(sub, "vacuum") == 0) return dmf_store_vacuum(st, S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
@@ -292,12 +297,18 @@ int cmd_db(dmf_session *S, int argc, char **argv)
     if (strcmp(sub, "delete") == 0) {
         if (argc != 4 || strcmp(argv[2], "run") != 0) return cli_error(S, "usage: db delete run ID");
         if (parse_run_id(S, argv[3], &id) != 0) return CMD_ERROR;
-        if (dmf_store_delete_run(st, id, S->err, sizeof S->err) != 0) return CMD_ERROR;
+        long samples;
+        if (dmf_store_delete_run(st, id, &samples, S->err, sizeof S->err) != 0) return CMD_ERROR;
+        fprintf(stderr, "deleted run %lld and its %ld samples from %s\n", (long long)id, samples,
+                dmf_store_path(st));
         dmf_ws_run_deleted(&S->ws, id);
         return CMD_OK;
     }
     /* export */
     if (argc != 4) return cli_error(S, "usage: db export ID FILE.csv");
     if (parse_run_id(S, argv[2], &id) != 0) return CMD_ERROR;
-    return dmf_store_export_csv(st, id, argv[3], S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
+    long rows;
+    if (dmf_store_export_csv(st, id, argv[3], &rows, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    fprintf(stderr, "wrote %ld samples of run %lld to %s\n", rows, (long long)id, argv[3]);
+    return CMD_OK;
 }

@@ -168,8 +168,11 @@ const dmf_command dmf_commands[] = {
      "the SQLite database",
      "The database is ./dymoflaps.db unless --db FILE or DYMOFLAPS_DB says otherwise "
      "(:memory: for a throw-away one); it is opened when first needed. `db info` prints "
-     "the file, schema version and counts; `db schema` the embedded schema; `db export` "
-     "writes a run's samples as CSV with a header row of names and units.",
+     "the file, schema version, counts, the file's size and its largest runs; `db schema` "
+     "the embedded schema; `db export` writes a run's samples as CSV with a header row of "
+     "names and units; `db delete run ID` deletes a run and gives its pages back to the "
+     "file at once (a file made before version 3 after one `db vacuum`). Both say on "
+     "stderr what they did.",
      {COMP_SUB, COMP_FILE, COMP_FILE}},
     {"plot", NULL, 1, -1, cmd_plot,
      "plot Y[,Y...] [vs X] [run ID...|last N] [to FILE] [script FILE.gp] | plot traj ... | "

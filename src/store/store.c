@@ -137,6 +137,8 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
     /* Samples rows are ~350 bytes: larger pages mean fewer of them (takes
      * effect only while the file is still empty). */
     if (version == 0 && exec(st, "PRAGMA page_size = 16384", err, n) != 0) goto bad;
+    /* A deleted run's pages go back to the file at once (dmf_store_delete_run). */
+    if (version == 0 && exec(st, "PRAGMA auto_vacuum = INCREMENTAL", err, n) != 0) goto bad;
     if (strcmp(path, ":memory:") != 0 && exec(st, "PRAGMA journal_mode = WAL", err, n) != 0) goto bad;
     /* In WAL mode NORMAL keeps the database consistent after a crash or a
      * kill (a power cut may lose the last transactions, never corrupt). */
@@ -207,16 +209,41 @@ static long count(dmf_store *st, const char *table)
     return c;
 }
 
+/* The one integer a query returns, or -1. */
+static long long query_int(dmf_store *st, const char *sql)
+{
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK) return -1;
+    long long v = sqlite3_step(s) == SQLITE_ROW ? sqlite3_column_int64(s, 0) : -1;
+    sqlite3_finalize(s);
+    return v;
+}
+
 int dmf_store_get_info(dmf_store *st, dmf_store_info *info, char *err, size_t n)
 {
+    memset(info, 0, sizeof *info);
     if (user_version(st, &info->schema_version, err, n) != 0) return -1;
     info->vehicles = count(st, "vehicles");
     info->cases = count(st, "cases");
     info->runs = count(st, "runs");
     info->samples = count(st, "samples");
-    if (info->vehicles < 0 || info->runs < 0 || info->samples < 0)
+    long long pages = query_int(st, "PRAGMA page_count"), size = query_int(st, "PRAGMA page_size"),
+              free_pages = query_int(st, "PRAGMA freelist_count");
+    if (info->vehicles < 0 || info->runs < 0 || info->samples < 0 || pages < 0 || size < 0 || free_pages < 0)
         return store_fail(st, err, n, "cannot count its rows");
-    return 0;
+    info->bytes = (double)pages * (double)size;
+    info->free_bytes = (double)free_pages * (double)size;
+    sqlite3_stmt *s;
+    if (store_prepare(st, "SELECT run, count(*) FROM samples GROUP BY run ORDER BY 2 DESC, 1 "
+                      "LIMIT " DMF_STR(DMF_STORE_LARGEST), &s, err, n) != 0)
+        return -1;
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW && info->nlargest < DMF_STORE_LARGEST) {
+        info->largest[info->nlargest] = sqlite3_column_int64(s, 0);
+        info->largest_samples[info->nlargest++] = (long)sqlite3_column_int64(s, 1);
+    }
+    sqlite3_finalize(s);
+    return rc == SQLITE_DONE || rc == SQLITE_ROW ? 0 : store_fail(st, err, n, "cannot count samples");
 }
 
 /* ---- parameters as rows ---------------------------------------------- */
@@ -581,17 +608,33 @@ int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *er
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read the run's state");
 }
 
-int dmf_store_delete_run(dmf_store *st, int64_t run, char *err, size_t n)
+int dmf_store_delete_run(dmf_store *st, int64_t run, long *samples, char *err, size_t n)
 {
     sqlite3_stmt *s;
-    if (store_prepare(st, "DELETE FROM runs WHERE id = ?1", &s, err, n) != 0) return -1;
+    if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
+    if (store_prepare(st, "SELECT count(*) FROM samples WHERE run = ?1", &s, err, n) != 0) goto rollback;
+    if (bind_failed(st, s, sqlite3_bind_int64(s, 1, run), err, n) != 0) goto rollback;
+    long count_samples = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : 0;
+    sqlite3_finalize(s);
+    if (store_prepare(st, "DELETE FROM runs WHERE id = ?1", &s, err, n) != 0) goto rollback;
     int b = sqlite3_bind_int64(s, 1, run);
-    if (step_done(st, s, b, err, n, "cannot delete") != 0) return -1;
+    if (step_done(st, s, b, err, n, "cannot delete") != 0) goto rollback;
     if (sqlite3_changes(st->db) == 0) {
         snprintf(err, n, "database %s has no run %lld", st->path, (long long)run);
-        return -1;
+        goto rollback;
     }
-    return 0;
+    if (exec(st, "COMMIT", err, n) != 0) goto rollback;
+    if (samples) *samples = count_samples;
+    /* The freed pages leave the file (a file made before auto_vacuum was on
+     * keeps them until `db vacuum`). */
+    return exec(st, "PRAGMA incremental_vacuum", err, n);
+rollback:
+    sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
+    return -1;
 }
 
-int dmf_store_vacuum(dmf_store *st, char *err, size_t n) { return exec(st, "VACUUM", err, n); }
+/* VACUUM also turns on incremental auto-vacuum in a file made without it. */
+int dmf_store_vacuum(dmf_store *st, char *err, size_t n)
+{
+    return exec(st, "PRAGMA auto_vacuum = INCREMENTAL; VACUUM", err, n);
+}

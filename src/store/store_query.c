@@ -403,8 +403,9 @@ int dmf_store_run_values(dmf_store *st, int64_t run, const char *param, const ch
 
 /* ---- CSV ------------------------------------------------------------------------ */
 
-int dmf_store_export_csv(dmf_store *st, int64_t run, const char *path, char *err, size_t n)
+int dmf_store_export_csv(dmf_store *st, int64_t run, const char *path, long *nrows, char *err, size_t n)
 {
+    long rows = 0;
     dmf_run_record r;
     if (dmf_store_get_run(st, run, &r, err, n) != 0) {
         snprintf(err, n, "database %s has no run %lld", st->path, (long long)run);
@@ -442,6 +443,7 @@ int dmf_store_export_csv(dmf_store *st, int64_t run, const char *path, char *err
             if (sqlite3_column_type(s, i + 1) == SQLITE_NULL) fputc(',', f);
             else fprintf(f, ",%.17g", sqlite3_column_double(s, i + 1));
         fprintf(f, "\n");
+        rows++;
     }
     sqlite3_finalize(s);
     int werr = ferror(f);
@@ -449,5 +451,6 @@ int dmf_store_export_csv(dmf_store *st, int64_t run, const char *path, char *err
         snprintf(err, n, "cannot write '%s': %s", path, strerror(errno));
         return -1;
     }
+    if (nrows) *nrows = rows;
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read samples");
 }

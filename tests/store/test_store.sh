@@ -232,4 +232,19 @@ if command -v tmux >/dev/null; then
 else
     not_ok "tmux installed (scripts/deps.sh)"
 fi
+# db delete gives the run's pages back at once; db info says how big the
+# file is and which runs are the largest; delete and export say what they did.
+db="$TMPD/free.db"
+run_dmf --db "$db" "$J" -c 'run 20; reset; run 1'
+before=$(sqlite3 "$db" 'PRAGMA page_count')
+run_dmf --db "$db" -c 'db info'
+assert_match "db info: the file size" "$OUT" "^size [0-9.e+]+ MB \([0-9.e+]+ MB unused\)$"
+assert_match "db info: the largest runs first" "$OUT" "^largest runs run 1 \(20001 samples\), run 2 \(1001 samples\)$"
+run_dmf --db "$db" -c "db export 2 $TMPD/two.csv; db delete run 1"
+assert_match "db export says what it wrote" "$ERR" "^wrote 1001 samples of run 2 to .*two.csv$"
+assert_match "db delete says what went" "$ERR" "^deleted run 1 and its 20001 samples from .*free.db$"
+after=$(sqlite3 "$db" 'PRAGMA page_count')
+assert_lt "db delete: the file shrinks at once (pages $before -> $after)" "$after" "$((before / 3))"
+assert_eq "db delete: no free pages left in the file" "$(sqlite3 "$db" 'PRAGMA freelist_count')" 0
+assert_eq "db delete: integrity ok" "$(sqlite3 "$db" 'PRAGMA integrity_check')" "ok"
 done_testing
