@@ -1,5 +1,6 @@
 -- Version 2 -> 3: run ids are never given out again (AUTOINCREMENT), each
--- run has a uuid, and a run that ended by an error has the status 'error'.
+-- run has a uuid and the build it ran on, and a run that ended by an error
+-- has the status 'error'.
 -- SQLite cannot change a table's constraints in place: runs is rebuilt
 -- (the program runs this with foreign keys off, so the rows of run_params,
 -- run_state, samples and metrics stay and point to the same ids).
@@ -19,6 +20,7 @@ CREATE TABLE runs_v3 (
     message       TEXT,
     wall_time     REAL,
     version       TEXT NOT NULL,
+    build         TEXT,
     started_at    TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
     finished_at   TEXT
 );

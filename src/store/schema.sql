@@ -56,6 +56,7 @@ CREATE TABLE runs (
     message       TEXT,               -- why it stopped, when it did not complete
     wall_time     REAL,               -- s
     version       TEXT NOT NULL,      -- dymoflaps version
+    build         TEXT,               -- compiler, vortex-lattice kernel ISA, host: bit-identical reruns need the same
     started_at    TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
     finished_at   TEXT
 );

@@ -7,8 +7,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "dmf/param.h"
 #include "dmf/store.h"
+#include "dmf/uvlm.h"
 #include "dmf/vars.h"
 #include "store_internal.h"
 
@@ -434,15 +436,32 @@ int dmf_store_load_case(dmf_store *st, const char *name, dmf_case *c, char *err,
 
 /* ---- runs ---------------------------------------------------------------- */
 
+/* What a bit-identical rerun needs to be the same: the compiler, the
+ * instruction set of the vortex-lattice kernel, the host. */
+static void build_identity(char *buf, size_t n)
+{
+    char host[128] = "?";
+    if (gethostname(host, sizeof host) != 0) snprintf(host, sizeof host, "?");
+    host[sizeof host - 1] = '\0';
+#ifdef __clang__
+    const char *cc = "clang " __clang_version__;
+#else
+    const char *cc = "gcc " __VERSION__;
+#endif
+    snprintf(buf, n, "%s; kernel %s; host %s", cc, dmf_uvlm_kernel_isa(), host);
+}
+
 int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *settings,
                         int64_t *run_id, char *err, size_t n)
 {
     if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
     sqlite3_stmt *s;
     if (store_prepare(st, "INSERT INTO runs (case_name, vehicle_name, stepper, aero, dt, t_end, steps, "
-                "store_every, status, version) VALUES (?1, ?2, ?3, ?4, ?5, 0, 0, ?6, 'running', ?7)",
-                &s, err, n) != 0)
+                "store_every, status, version, build) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, 0, 0, ?6, 'running', ?7, ?8)", &s, err, n) != 0)
         goto rollback;
+    char build[256];
+    build_identity(build, sizeof build);
     int b = sqlite3_bind_text(s, 1, sim->cas.name, -1, SQLITE_TRANSIENT);
     b |= sqlite3_bind_text(s, 2, sim->vehicle.name, -1, SQLITE_TRANSIENT);
     b |= sqlite3_bind_text(s, 3, sim->stepper->name, -1, SQLITE_STATIC);
@@ -450,6 +469,7 @@ int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *s
     b |= sqlite3_bind_double(s, 5, sim->cas.dt);
     b |= sqlite3_bind_int64(s, 6, sim->record_every);
     b |= sqlite3_bind_text(s, 7, DMF_VERSION, -1, SQLITE_STATIC);
+    b |= sqlite3_bind_text(s, 8, build, -1, SQLITE_TRANSIENT);
     if (step_done(st, s, b, err, n, "cannot record the run") != 0) goto rollback;
     *run_id = sqlite3_last_insert_rowid(st->db);
     dmf_vehicle v = sim->vehicle;

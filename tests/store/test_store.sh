@@ -161,7 +161,7 @@ assert_eq "migration 2 -> 3: the deleted run's rows went with it (foreign keys o
     "$(sqlite3 "$TMPD/v2.db" "SELECT (SELECT count(*) FROM samples WHERE run = 2) + (SELECT count(*) FROM metrics WHERE run = 2) + (SELECT count(*) FROM run_state WHERE run = 2)")" "0"
 run_dmf --db "$TMPD/v2.db" "$J" -c 'run 0.01'
 assert_eq "a deleted run's id is never given out again: the new run is 3, not 2" \
-    "$(sqlite3 "$TMPD/v2.db" "SELECT group_concat(id) FROM runs")" "1,3"
+    "$(sqlite3 "$TMPD/v2.db" "SELECT group_concat(id) FROM (SELECT id FROM runs ORDER BY id)")" "1,3"
 assert_eq "migration 2 -> 3: integrity ok" "$(sqlite3 "$TMPD/v2.db" 'PRAGMA integrity_check; PRAGMA foreign_key_check')" "ok"
 assert_eq "migration 2 -> 3: the run_summary view is back" \
     "$(sqlite3 "$TMPD/v2.db" "SELECT id, samples FROM run_summary WHERE id = 1")" "1|1"
@@ -247,4 +247,6 @@ after=$(sqlite3 "$db" 'PRAGMA page_count')
 assert_lt "db delete: the file shrinks at once (pages $before -> $after)" "$after" "$((before / 3))"
 assert_eq "db delete: no free pages left in the file" "$(sqlite3 "$db" 'PRAGMA freelist_count')" 0
 assert_eq "db delete: integrity ok" "$(sqlite3 "$db" 'PRAGMA integrity_check')" "ok"
+assert_match "each run records the build it ran on (compiler, kernel ISA, host)" \
+    "$(sqlite3 "$db" 'SELECT build FROM runs WHERE id = 2')" "^(gcc|clang) [^;]+; kernel [a-z0-9+]+; host .+$"
 done_testing
