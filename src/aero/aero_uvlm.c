@@ -264,6 +264,13 @@ static vec3 wind_B(const dmf_inputs *in, double t, const double *U, const mat3 *
     return m3_mul_v(R, dmf_wind_at(in, t, r_I));
 }
 
+/* wind_B when the flight has a wind (mo->wind set), else zero at no cost. */
+static vec3 wind_if(const dmf_uvlm_motion *mo, const dmf_inputs *in, double t, const double *U,
+                    const mat3 *R, vec3 r)
+{
+    return mo->wind ? wind_B(in, t, U, R, r) : v3(0, 0, 0);
+}
+
 /* The wind at each collocation point (W axes are parallel to the body's,
  * their origin r_wing from the CG), for the solver; NULL in still air. */
 static const double *wing_wind(uvlm_model *m, const dmf_inputs *in, double t, const double *U,
@@ -290,8 +297,7 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
     dmf_uvlm_motion mo = wing_motion(m, U, &v_B, &w_B);
     mo.wind = wing_wind(m, in, t, U, &R);
     /* Drag and tail see the velocity relative to the air. */
-    vec3 zero = v3(0, 0, 0);
-    vec3 v_air = v3_sub(v_B, mo.wind ? wind_B(in, t, U, &R, zero) : zero);
+    vec3 v_air = v3_sub(v_B, wind_if(&mo, in, t, U, &R, v3(0, 0, 0)));
     dmf_uvlm_forces f;
     if (dmf_uvlm_loads(m->wing, t, &mo, &f) != 0) {
         snprintf(m->err, sizeof m->err, "%s", dmf_uvlm_error(m->wing));
@@ -304,7 +310,7 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
     vec3 e_D = speed > 0 ? v3_scale(v_air, -1 / speed) : v3(0, 0, 0);
     double qS = 0.5 * m->rho * speed * speed * m->S;
     if (m->drag_model == DRAG_CONSTANT) { /* the imposed drag replaces the wing's */
-        vec3 vw = v3_sub(v3(mo.v[0], mo.v[1], mo.v[2]), mo.wind ? wind_B(in, t, U, &R, m->r_wing) : zero);
+        vec3 vw = v3_sub(v3(mo.v[0], mo.v[1], mo.v[2]), wind_if(&mo, in, t, U, &R, m->r_wing));
         double sw = v3_norm(vw);
         vec3 e_Dw = sw > 0 ? v3_scale(vw, -1 / sw) : v3(0, 0, 0);
         F = v3_sub(F, v3_scale(e_Dw, v3_dot(F, e_Dw)));
@@ -315,7 +321,7 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
 
     if (m->tail_S > 0) {
         vec3 v_t = v3_sub(v3_add(v_B, v3_cross(w_B, m->r_tail)),
-                          mo.wind ? wind_B(in, t, U, &R, m->r_tail) : zero);
+                          wind_if(&mo, in, t, U, &R, m->r_tail));
         double st = v3_norm(v_t);
         if (st > 0) {
             double alpha = atan2(-v_t.z, -v_t.x) + m->tail_incidence;

@@ -62,7 +62,6 @@ struct dmf_command {
 
 extern const dmf_command dmf_commands[];
 extern const int dmf_ncommands;
-const dmf_command *dmf_command_find(const char *name);
 
 /* Report an error: fills S->err, returns CMD_ERROR. */
 int cli_error(dmf_session *S, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

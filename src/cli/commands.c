@@ -211,10 +211,3 @@ const dmf_command dmf_commands[] = {
      {COMP_NONE, COMP_NONE, COMP_NONE}},
 };
 const int dmf_ncommands = (int)(sizeof dmf_commands / sizeof dmf_commands[0]);
-
-const dmf_command *dmf_command_find(const char *name)
-{
-    for (int i = 0; i < dmf_ncommands; i++)
-        if (strcmp(dmf_commands[i].name, name) == 0) return &dmf_commands[i];
-    return NULL;
-}

@@ -42,10 +42,10 @@ static void collect(dmf_comp kind, const dmf_command *cmd, char **words, int nwo
     dmf_session *S = shell_session;
     switch (kind) {
     case COMP_COMMAND:
-        for (int i = 0; i < dmf_ncommands; i++) add_candidate(dmf_commands[i].name);
+        for (int i = 0; i < S->ncommands; i++) add_candidate(S->commands[i].name);
         break;
     case COMP_HELP:
-        for (int i = 0; i < dmf_ncommands; i++) add_candidate(dmf_commands[i].name);
+        for (int i = 0; i < S->ncommands; i++) add_candidate(S->commands[i].name);
         add_candidate("parameters"); add_candidate("variables"); add_candidate("steppers");
         add_candidate("aero"); add_candidate("frames");
         break;
@@ -119,7 +119,7 @@ static char **completer(const char *text, int start, int end)
     if (nwords == 0) {
         collect(COMP_COMMAND, NULL, words, 0);
     } else {
-        const dmf_command *cmd = dmf_command_find(words[0]);
+        const dmf_command *cmd = session_command(shell_session, words[0]);
         if (!cmd) return NULL;
         dmf_comp kind = cmd->comp[nwords >= 3 ? 2 : nwords - 1];
         /* `vehicle copy FROM NAME`: only FROM is an existing name. */

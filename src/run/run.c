@@ -1,5 +1,5 @@
 /* run.c - advance the workspace's current run with the caller's sinks,
- * stop on SIGINT, and keep the run in the database as it goes. */
+ * stop on SIGINT, SIGTERM or SIGHUP, and keep the run in the database. */
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>

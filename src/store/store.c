@@ -201,16 +201,6 @@ static int step_done(dmf_store *st, sqlite3_stmt *s, int bound, char *err, size_
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, what);
 }
 
-static long count(dmf_store *st, const char *table)
-{
-    sqlite3_stmt *s;
-    char err[256];
-    if (prepare_f(st, &s, err, sizeof err, "SELECT count(*) FROM \"%w\"", table) != 0) return -1;
-    long c = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : -1;
-    sqlite3_finalize(s);
-    return c;
-}
-
 /* The one integer a query returns, or -1. */
 static long long query_int(dmf_store *st, const char *sql)
 {
@@ -219,6 +209,14 @@ static long long query_int(dmf_store *st, const char *sql)
     long long v = sqlite3_step(s) == SQLITE_ROW ? sqlite3_column_int64(s, 0) : -1;
     sqlite3_finalize(s);
     return v;
+}
+
+static long count(dmf_store *st, const char *table)
+{
+    char *sql = sqlite3_mprintf("SELECT count(*) FROM \"%w\"", table);
+    long c = sql ? (long)query_int(st, sql) : -1;
+    sqlite3_free(sql);
+    return c;
 }
 
 int dmf_store_get_info(dmf_store *st, dmf_store_info *info, char *err, size_t n)
