@@ -47,6 +47,9 @@ typedef struct dmf_param {
     {name, scope, offsetof(T, field), DMF_P_ANGLE, "deg", def, lo, hi, 0, NULL, NULL, help}
 #define DMF_PARAM_RATE(name, scope, T, field, def, lo, hi, help) \
     {name, scope, offsetof(T, field), DMF_P_RATE, "deg/s", def, lo, hi, 0, NULL, NULL, help}
+/* A double that may be "auto" (NaN), the default. */
+#define DMF_PARAM_AUTO(name, scope, T, field, unit, lo, hi, lo_open, help) \
+    {name, scope, offsetof(T, field), DMF_P_AUTO, unit, NAN, lo, hi, lo_open, NULL, NULL, help}
 #define DMF_PARAM_INT(name, scope, T, field, unit, def, lo, hi, help) \
     {name, scope, offsetof(T, field), DMF_P_INT, unit, def, lo, hi, 0, NULL, NULL, help}
 #define DMF_PARAM_CHOICE(name, scope, T, field, names, def_name, help) \

@@ -36,7 +36,8 @@ typedef struct {
 
 /* Session-wide settings (not part of a vehicle or a case). */
 typedef struct {
-    long store_every;          /* keep every N-th step (and the last) in memory and in the store */
+    double store_dt;           /* s between kept samples; NaN: auto (dmf_record_for) */
+    long store_every;          /* N > 0: keep every N-th step instead (and the last); 0: store_dt rules */
     int store_runs;            /* store runs in the database: 0 off, 1 on */
     int plot_term;             /* index into dmf_plot_terms */
     int plot_logx, plot_logy;  /* 0 off, 1 on */

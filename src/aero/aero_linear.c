@@ -112,8 +112,8 @@ static const dmf_param linear_params[] = {
     DMF_DERIVATIVES(LIN_ND)
 #undef LIN_ND
 #define LIN_DIM(d_, n_, s_, u_)                                                           \
-    {#d_, DMF_SCOPE_VEHICLE, offsetof(dmf_linear_config, dim[DMF_D_##d_]), DMF_P_AUTO, u_,    \
-     NAN, -BIG, BIG, 0, NULL, NULL, "option 1: dimensional derivative; auto = computed from " #n_},
+    DMF_PARAM_AUTO(#d_, DMF_SCOPE_VEHICLE, dmf_linear_config, dim[DMF_D_##d_], u_, -BIG, BIG, 0, \
+                   "option 1: dimensional derivative; auto = computed from " #n_),
     DMF_DERIVATIVES(LIN_DIM)
 #undef LIN_DIM
 };

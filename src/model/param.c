@@ -62,8 +62,13 @@ static const dmf_param core_params[] = {
     CANGLE("init.psi", psi, 0, -180, 180, "initial heading (3-2-1)"),
     /* session settings */
     SCHOICE("store.runs", store_runs, dmf_onoff_names, "on", "store every run in the database"),
-    DMF_PARAM_INT("store.every", DMF_SCOPE_SETTINGS, dmf_settings, store_every, "", 1, 0, 1e9,
-                  "keep every N-th step of a run (and the last) in memory and in the database; 0: none"),
+    DMF_PARAM_AUTO("store.dt", DMF_SCOPE_SETTINGS, dmf_settings, store_dt, "s", 0, 1e6, 1,
+     "simulated time between the samples kept of a run (and its last state) in memory and "
+     "in the database; auto: 0.02 s, or 1/50 of the flapping period when the wing flaps and that is "
+     "shorter.  Ignored while store.every is set"),
+    DMF_PARAM_INT("store.every", DMF_SCOPE_SETTINGS, dmf_settings, store_every, "", 0, 0, 1e9,
+                  "N > 0: keep every N-th step of a run (and the last) instead of one sample every "
+                  "store.dt; 0: store.dt rules"),
     SCHOICE("plot.term", plot_term, dmf_plot_terms, "auto",
             "gnuplot terminal; auto: a window if there is a display, else text sized to the terminal"),
     SCHOICE("plot.logx", plot_logx, dmf_onoff_names, "off", "logarithmic x axis"),
