@@ -123,6 +123,10 @@ typedef struct dmf_aero_type {
      * about the run so far (returns 1 and fills msg when there is one). */
     const char *(*error)(void *self);
     int (*warning)(void *self, char *msg, size_t n);
+    /* Optional: the period (s) of the motion the model prescribes (a
+     * flapping wing's), 0 when it prescribes none; store.dt auto resolves
+     * it with 50 samples per period. */
+    double (*motion_period)(const dmf_aero_setup *setup);
 } dmf_aero_type;
 
 /* The advance of a model with nothing to commit (no memory). */

@@ -35,6 +35,21 @@ typedef enum {
 
 typedef struct dmf_sim dmf_sim;
 
+/* What a run keeps in its trace (and the store): every `every`-th step
+ * when every > 0, else one sample per `interval` s of simulated time (the
+ * first step at or past each multiple of it) when interval > 0, else
+ * nothing; and always the last state. */
+typedef struct {
+    long every;
+    double interval; /* s */
+} dmf_recording;
+
+/* The recording the session's store.every and store.dt ask for, store.dt
+ * auto resolved: 0.02 s (50 samples per second of flight), or 1/50 of the
+ * period of the aero model's prescribed motion (a flapping wing) when that
+ * is shorter. */
+dmf_recording dmf_recording_for(const dmf_settings *s, const dmf_vehicle *v, const dmf_case *c);
+
 /* Called after every `every`-th step (and after the last one) with the
  * current sample.  Return nonzero to stop the run. */
 typedef struct {
@@ -57,8 +72,9 @@ struct dmf_sim {
     int now_loads_ok;
     double dU[DMF_NSTATE];          /* derivative at `now` when now_loads_ok */
     int diverged;                   /* the run cannot go on; reset needed */
-    long record_every;              /* 0: no trace */
+    dmf_recording recording;
     long last_recorded;             /* step of the last trace sample, -1: none */
+    long next_interval;             /* by interval: the multiple of it the next sample is due at */
     dmf_trace trace;
     char err[256];
 };
@@ -66,7 +82,7 @@ struct dmf_sim {
 /* Build a run from a vehicle and a case at t = 0.  Returns NULL with a
  * message in err when the combination cannot run (e.g. rk4 with a model
  * that allows no trial states, an impossible inertia). */
-dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, long record_every,
+dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, dmf_recording recording,
                         char *err, size_t errlen);
 void dmf_sim_free(dmf_sim *sim);
 

@@ -387,6 +387,14 @@ static int uvlm_warning(void *self, char *msg, size_t n)
     return 1;
 }
 
+/* A flapping wing's period: 1/f when it heaves or pitches, else none. */
+static double uvlm_motion_period(const dmf_aero_setup *su)
+{
+    const uvlm_case_config *cc = su->case_cfg;
+    int flaps = cc->flap.f > 0 && (cc->flap.h0 != 0 || cc->flap.theta0 != 0);
+    return flaps ? 1 / cc->flap.f : 0;
+}
+
 const dmf_aero_type dmf_aero_uvlm = {
     .name = "uvlm",
     .help = "option 2: unsteady vortex-lattice wing (heave, pitch) with a linear tail and drag",
@@ -395,4 +403,5 @@ const dmf_aero_type dmf_aero_uvlm = {
     .outputs = uvlm_outputs, .noutputs = DMF_COUNT(uvlm_outputs),
     .create = uvlm_create, .loads = uvlm_loads, .advance = uvlm_advance,
     .destroy = uvlm_destroy, .error = uvlm_error, .warning = uvlm_warning,
+    .motion_period = uvlm_motion_period,
 };

@@ -169,8 +169,8 @@ int dmf_compare_linear(const dmf_sim *sim, double g, dmf_linsys sys, double *max
 {
     const dmf_trace *tr = &sim->trace;
     if (tr->n < 2 || tr->s[0].t != 0) {
-        snprintf(err, errlen, "no recorded run from t = 0: `reset`, then `run` with "
-                 "store.every > 0");
+        snprintf(err, errlen, "no recorded run from t = 0 (a loaded run's record starts "
+                 "where it was stored): `reset`, then `run`");
         return -1;
     }
     dmf_linmodel lm;

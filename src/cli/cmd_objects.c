@@ -1,5 +1,6 @@
 /* cmd_objects.c - `vehicle` and `case` (one handler for both lists of the
  * workspace), `set`, and `show` of parameters. */
+#include <fnmatch.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -93,17 +94,53 @@ int cmd_set(dmf_session *S, int argc, char **argv)
 }
 
 /* `show` of parameters; the state topics live in show.c. */
-int show_params(dmf_session *S, int argc, char **argv)
+/* Which of store.every and store.dt decides what a run keeps, in words. */
+static void recording_note(const dmf_session *S)
+{
+    const dmf_settings *set = &S->ws.settings;
+    dmf_recording r = dmf_recording_for(set, dmf_ws_vehicle(&S->ws), dmf_ws_case(&S->ws));
+    if (r.every > 0)
+        printf("# store.every rules: one step in %ld is kept (and the last); store.dt is ignored\n",
+               r.every);
+    else
+        printf("# store.dt rules: one sample every %.6g s of flight (%s) and the last state\n",
+               r.interval, isnan(set->store_dt) ? "auto for this vehicle and case" : "as set");
+}
+
+static int is_group(const char *name)
 {
     static const char *const groups[] = {"all", "vehicle", "case", "settings", NULL};
-    for (int i = 1; i < argc; i++) { /* check every name before printing any */
-        int group = 0;
-        for (int k = 0; groups[k]; k++) group |= !strcmp(argv[i], groups[k]);
-        if (!group && !need_param(S, argv[i])) return CMD_ERROR;
-    }
+    for (int k = 0; groups[k]; k++)
+        if (strcmp(name, groups[k]) == 0) return 1;
+    return 0;
+}
+
+/* NAME, a pattern (store.*, flap.?0) or a group; patterns must match. */
+static int check_show_arg(dmf_session *S, const char *arg)
+{
+    if (is_group(arg)) return 0;
+    if (!strpbrk(arg, "*?[")) return need_param(S, arg) ? 0 : -1;
+    for (int i = 0; i < dmf_param_count(); i++)
+        if (fnmatch(arg, dmf_param_at(i)->name, 0) == 0) return 0;
+    cli_error(S, "no parameter matches '%.60s' (`help parameters` lists them)", arg);
+    return -1;
+}
+
+static void show_one(dmf_session *S, const dmf_param *p, int *store_shown)
+{
+    char value[128];
+    dmf_param_format(p, cur_target(S), value, sizeof value);
+    printf("%s = %s\n", p->name, value);
+    *store_shown |= strncmp(p->name, "store.", 6) == 0 && strcmp(p->name, "store.runs") != 0;
+}
+
+int show_params(dmf_session *S, int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) /* check every argument before printing any */
+        if (check_show_arg(S, argv[i]) != 0) return CMD_ERROR;
+    int store_shown = 0;
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "all") == 0 || strcmp(argv[i], "vehicle") == 0 ||
-            strcmp(argv[i], "case") == 0 || strcmp(argv[i], "settings") == 0) {
+        if (is_group(argv[i])) {
             int all = strcmp(argv[i], "all") == 0;
             if (all || argv[i][0] == 'v') {
                 printf("vehicle %s\n", cur_vehicle(S)->name);
@@ -116,14 +153,17 @@ int show_params(dmf_session *S, int argc, char **argv)
             if (all || argv[i][0] == 's') {
                 printf("settings\n");
                 show_scope(S, DMF_SCOPE_SETTINGS, &S->ws.settings);
+                store_shown = 1;
             }
-            continue;
+        } else if (strpbrk(argv[i], "*?[")) {
+            for (int k = 0; k < dmf_param_count(); k++)
+                if (fnmatch(argv[i], dmf_param_at(k)->name, 0) == 0)
+                    show_one(S, dmf_param_at(k), &store_shown);
+        } else { /* one name: its value alone (scripts read it) */
+            int ignored = 0;
+            show_one(S, dmf_param_find(argv[i]), &ignored);
         }
-        const dmf_param *p = need_param(S, argv[i]);
-        if (!p) return CMD_ERROR;
-        char value[128];
-        dmf_param_format(p, cur_target(S), value, sizeof value);
-        printf("%s = %s\n", p->name, value);
     }
+    if (store_shown) recording_note(S);
     return CMD_OK;
 }

@@ -85,10 +85,12 @@ const dmf_command dmf_commands[] = {
      "`help parameters` lists every parameter with its unit and range.",
      {COMP_PARAM, COMP_VALUE, COMP_NONE}},
     {"show", NULL, 0, -1, cmd_show,
-     "show NAME... | all | vehicle | case | state | quat | rotation | euler | forces | "
+     "show NAME|PATTERN... | all | vehicle | case | state | quat | rotation | euler | forces | "
      "coeffs | derivatives",
      "show parameters, the current state, loads or derivatives",
-     "`show NAME` prints parameters with their units; `show all` every parameter; "
+     "`show NAME` prints parameters with their units; a PATTERN (`show store.*`, `show flap.*`; "
+     "shell wildcards) every parameter it matches; `show all` every parameter; `show store.*` "
+     "and `show settings` also say which of store.dt and store.every decides what a run keeps; "
      "`show state` the state vector U of eq. 2.32; `show quat`, `show rotation` (R of "
      "eq. 2.15, inertial to body), `show euler`; `show forces` the aerodynamic loads in "
      "inertial and body axes; `show coeffs` CL, CD, CM, CXI, CZI; `show derivatives` the "

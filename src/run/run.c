@@ -119,7 +119,8 @@ static int load_stored(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *er
 static int sim_from_run(dmf_workspace *w, int64_t id, const dmf_stored_run *r, char *err, size_t n)
 {
     char why[256];
-    dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, r->settings.store_every, why, sizeof why);
+    dmf_recording rec = dmf_recording_for(&r->settings, &r->vehicle, &r->cas);
+    dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, rec, why, sizeof why);
     if (!sim) {
         snprintf(err, n, "run %lld: %s", (long long)id, why);
         return -1;

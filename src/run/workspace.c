@@ -170,7 +170,9 @@ void dmf_ws_changed(dmf_workspace *w) { w->sim_stale = 1; }
 
 static dmf_sim *rebuild(dmf_workspace *w, char *err, size_t n)
 {
-    dmf_sim *sim = dmf_sim_create(dmf_ws_vehicle(w), dmf_ws_case(w), w->settings.store_every, err, n);
+    const dmf_vehicle *v = dmf_ws_vehicle(w);
+    const dmf_case *c = dmf_ws_case(w);
+    dmf_sim *sim = dmf_sim_create(v, c, dmf_recording_for(&w->settings, v, c), err, n);
     if (!sim) return NULL;
     dmf_sim_free(w->sim);
     w->sim = sim;

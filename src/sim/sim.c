@@ -29,7 +29,21 @@ static int sim_rhs(void *ctx, double t, const double *U, double *dU)
     return sim_rhs_loads(ctx, t, U, dU, &L);
 }
 
-dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, long record_every,
+dmf_recording dmf_recording_for(const dmf_settings *s, const dmf_vehicle *v, const dmf_case *c)
+{
+    if (s->store_every > 0) return (dmf_recording){s->store_every, 0};
+    if (!isnan(s->store_dt)) return (dmf_recording){0, s->store_dt};
+    double interval = 0.02; /* 50 per second: the drone's 200 s in 10 001 samples */
+    const dmf_aero_type *aero = dmf_aero_models[c->aero];
+    if (aero->motion_period) {
+        dmf_aero_setup setup = dmf_aero_setup_of(v, c);
+        double period = aero->motion_period(&setup);
+        if (period > 0 && period / 50 < interval) interval = period / 50;
+    }
+    return (dmf_recording){0, interval};
+}
+
+dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, dmf_recording recording,
                         char *err, size_t errlen)
 {
     const dmf_aero_type *aero = dmf_aero_models[c->aero];
@@ -60,7 +74,7 @@ dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, long record_eve
     dmf_stepper_reset(&sim->st, aero->trial_ok);
     sim->st.cfg = dmf_case_stepper_cfg(&sim->cas, c->stepper);
     dmf_case_initial_state(c, sim->now.U);
-    sim->record_every = record_every;
+    sim->recording = recording;
     sim->last_recorded = -1;
     return sim;
 }
@@ -82,6 +96,7 @@ void dmf_sim_restore(dmf_sim *sim, double t, long step, const double U[DMF_NSTAT
     sim->diverged = 0;
     sim->trace.n = 0;
     sim->last_recorded = -1;
+    sim->next_interval = 0;
     dmf_stepper_reset(&sim->st, sim->aero_type->trial_ok);
     sim->st.cfg = dmf_case_stepper_cfg(&sim->cas, sim->cas.stepper);
 }
@@ -99,27 +114,48 @@ int dmf_sim_current_loads(dmf_sim *sim)
     return 0;
 }
 
+static int recording_on(const dmf_recording *r) { return r->every > 0 || r->interval > 0; }
+
+/* How many whole recording intervals lie in t.  t is dt * step exactly,
+ * so which steps are kept depends on dt and the interval only; the
+ * tolerance keeps t = 0.02 s at 0.001-s steps on its multiple. */
+static long intervals_in(const dmf_sim *sim)
+{
+    return (long)floor((sim->now.t + 1e-6 * sim->cas.dt) / sim->recording.interval);
+}
+
+/* Is the current step one the recording keeps? */
+static int record_due(const dmf_sim *sim)
+{
+    const dmf_recording *r = &sim->recording;
+    if (r->every > 0) return sim->step % r->every == 0;
+    return r->interval > 0 && intervals_in(sim) >= sim->next_interval;
+}
+
 static void record(dmf_sim *sim)
 {
-    if (sim->record_every <= 0 || sim->last_recorded == sim->step) return;
+    if (!recording_on(&sim->recording) || sim->last_recorded == sim->step) return;
     if (sim->trace.n == sim->trace.cap) return; /* reserved before the loop; never grows here */
     sim->trace.s[sim->trace.n++] = sim->now;
     sim->last_recorded = sim->step;
+    if (sim->recording.interval > 0) sim->next_interval = intervals_in(sim) + 1;
 }
 
 int dmf_sim_reserve(dmf_sim *sim, long nsteps)
 {
-    if (sim->record_every <= 0) return 0;
-    size_t need = sim->trace.n + (size_t)(nsteps / sim->record_every) + 2;
-    if (need <= sim->trace.cap) return 0;
-    dmf_sample *s = need > DMF_TRACE_MAX ? NULL : realloc(sim->trace.s, need * sizeof *s);
+    const dmf_recording *r = &sim->recording;
+    if (!recording_on(r)) return 0;
+    double per_step = r->every > 0 ? 1.0 / (double)r->every
+                      : sim->cas.dt >= r->interval ? 1.0 : sim->cas.dt / r->interval;
+    double more = (double)nsteps * per_step + 2;
+    if (sim->trace.n + more <= sim->trace.cap) return 0;
+    size_t need = sim->trace.n + more > DMF_TRACE_MAX ? 0 : sim->trace.n + (size_t)more;
+    dmf_sample *s = need == 0 ? NULL : realloc(sim->trace.s, need * sizeof *s);
     if (!s) {
-        long every = sim->record_every;
-        long fit = (nsteps + (long)DMF_TRACE_MAX / 2) / ((long)DMF_TRACE_MAX / 2);
-        snprintf(sim->err, sizeof sim->err, "%ld steps keeping every %ld-th would hold %.3g samples "
-                 "in memory (at most %.3g): `set store.every %ld` or more, or 0 for none", nsteps,
-                 every, (double)(sim->trace.n + (size_t)(nsteps / every)), (double)DMF_TRACE_MAX,
-                 fit > every ? fit : every + 1);
+        double fit = (double)nsteps * sim->cas.dt / ((double)DMF_TRACE_MAX / 2);
+        snprintf(sim->err, sizeof sim->err, "%ld steps would hold %.3g samples in memory (at most "
+                 "%.3g): `set store.dt %.3g` or more (s between samples)", nsteps,
+                 (double)sim->trace.n + more, (double)DMF_TRACE_MAX, fit);
         return -1;
     }
     sim->trace.s = s;
@@ -164,7 +200,7 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
     dmf_stepper_state before;
     for (long k = 0; k < nsteps; k++) {
         if (dmf_sim_current_loads(sim) != 0) { status = DMF_RUN_ERROR; break; }
-        if (sim->step % (sim->record_every > 0 ? sim->record_every : 1) == 0) record(sim);
+        if (record_due(sim)) record(sim);
         before = sim->st;
         if (sim->stepper->step(sim->stepper, &sim->st, sim_rhs, sim, sim->now.t, dt,
                                sim->now.U, sim->dU, next) != 0) {

@@ -465,7 +465,7 @@ int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *s
     b |= sqlite3_bind_text(s, 3, sim->stepper->name, -1, SQLITE_STATIC);
     b |= sqlite3_bind_text(s, 4, sim->aero_type->name, -1, SQLITE_STATIC);
     b |= sqlite3_bind_double(s, 5, sim->cas.dt);
-    b |= sqlite3_bind_int64(s, 6, sim->record_every);
+    b |= sqlite3_bind_int64(s, 6, sim->recording.every);
     b |= sqlite3_bind_text(s, 7, DMF_VERSION, -1, SQLITE_STATIC);
     b |= sqlite3_bind_text(s, 8, build, -1, SQLITE_TRANSIENT);
     if (step_done(st, s, b, err, n, "cannot record the run") != 0) goto rollback;

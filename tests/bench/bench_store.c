@@ -20,7 +20,7 @@ static double timed_run(const dmf_vehicle *v, const dmf_case *c, long steps, lon
     dmf_settings set;
     dmf_settings_defaults(&set);
     set.store_every = every;
-    dmf_sim *sim = dmf_sim_create(v, c, every, err, sizeof err);
+    dmf_sim *sim = dmf_sim_create(v, c, (dmf_recording){every, 0}, err, sizeof err);
     if (!sim) { fprintf(stderr, "%s\n", err); exit(1); }
     double t0 = bench_now();
     dmf_store *st = NULL;

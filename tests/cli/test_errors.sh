@@ -117,11 +117,10 @@ assert_eq "excite of an unknown mode lists the vehicle's modes" "$ERR" \
     "-c:2: excite: no mode named 'foo'; this vehicle has: short-period phugoid dutch-roll roll-subsidence spiral"
 run_dmf -c 'source data/jetstar.dmf; excite phugoid; run 1; compare linear full'
 assert_eq "compare linear full" "$ERR" "-c:4: compare linear: takes long or lat"
-EVERY=$("$DMF" -c 'help parameters' | awk '$1 ~ /^(record|store)\.every$/ { print $1; exit }')
-run_dmf -c "source data/jetstar.dmf; set $EVERY 0; excite phugoid; run 1; compare linear"
-assert_rc "compare linear of an unrecorded run: exit status 1" 1
-assert_match "compare linear of an unrecorded run: says how to record one" "$ERR" \
-    "^-c:5: no recorded run from t = 0: \`reset\`, then \`run\` with $EVERY > 0$"
+run_dmf --db "$TMPD/loaded.db" -c "source data/jetstar.dmf; excite phugoid; run 1; load run 1; run 1; compare linear"
+assert_rc "compare linear of a loaded run: exit status 1" 1
+assert_match "compare linear of a loaded run: says why and what to do" "$ERR" \
+    "^-c:6: no recorded run from t = 0 \\(a loaded run's record starts where it was stored\\): \`reset\`, then \`run\`$"
 run_dmf -c 'vehicle new a; vehicle use default; vehicle delete a; vehicle use a'
 assert_eq "a deleted vehicle is gone" "$ERR" "-c:4: no vehicle named 'a' (\`vehicle list\` shows them)"
 

@@ -32,7 +32,7 @@ assert_close "uI = Fx t / m = -4 m/s" "$(field 4 "$OUT")" -4 1e-12
 assert_close "wI = Fz t / m = 3 m/s" "$(field 5 "$OUT")" 3 1e-12
 assert_close "Fconst = |F| = 2.5 N (the model's output variable)" "$(field 6 "$OUT")" 2.5 1e-15
 assert_eq "the store has the model's output column" \
-    "$(sqlite3 "$TMPD/m.db" "SELECT count(*), min(Fconst), max(Fconst) FROM samples WHERE run = 1")" "101|2.5|2.5"
+    "$(sqlite3 "$TMPD/m.db" "SELECT count(*), min(Fconst), max(Fconst) FROM samples WHERE run = 1")" "51|2.5|2.5"
 assert_eq "the store has the model's parameters" \
     "$(sqlite3 "$TMPD/m.db" "SELECT name, value, unit FROM run_params WHERE run = 1 AND name LIKE 'constant.%' ORDER BY name")" \
     "constant.Fx|-2.0|N${NL}constant.Fz|1.5|N"

@@ -83,7 +83,7 @@ assert_eq "show: with a run, its time and steps" "$OUT" "vehicle v, case c, t = 
 run_dmf -c "show m dt $EVERY init.theta stepper Zw"
 assert_rc "show NAME...: exit status 0" 0
 assert_eq "show NAME...: one line each, with units" "$OUT" \
-    "m = 1 kg${NL}dt = 0.001 s${NL}$EVERY = 1${NL}init.theta = 0 deg${NL}stepper = ab2${NL}Zw = auto"
+    "m = 1 kg${NL}dt = 0.001 s${NL}$EVERY = 0${NL}init.theta = 0 deg${NL}stepper = ab2${NL}Zw = auto"
 run_dmf -c 'show vehicle'
 assert_eq "show vehicle: title" "$(printf '%s\n' "$OUT" | head -1)" "vehicle default"
 assert_lines "show vehicle: its parameters" "$OUT" $((NV + 1))
@@ -92,12 +92,22 @@ assert_eq "show case: title" "$(printf '%s\n' "$OUT" | head -1)" "case default"
 assert_lines "show case: its parameters" "$OUT" $((NC + 1))
 run_dmf -c 'show settings'
 assert_eq "show settings: title" "$(printf '%s\n' "$OUT" | head -1)" "settings"
-assert_match "show settings: the step-keeping setting, 1 by default" "$OUT" "^  (record|store)\.every +1 +# keep every N-th step "
+assert_match "show settings: store.every, 0 by default" "$OUT" "^  store\.every +0 +# N > 0: keep every N-th step "
+assert_match "show settings: store.dt, auto by default" "$OUT" "^  store\.dt +auto +# simulated time between the samples "
+run_dmf -c 'show store.*; set store.every 10; show store.*'
+assert_match "show store.*: store.dt rules by default" "$OUT" "^# store\.dt rules: one sample every 0\.02 s of flight \(auto for this vehicle and case\) and the last state$"
+assert_match "show store.*: store.every rules when set" "$OUT" "^# store\.every rules: one step in 10 is kept \(and the last\); store\.dt is ignored$"
+run_dmf -c 'show st*.d?'
+assert_eq "show PATTERN: every parameter it matches" "$OUT" "store.dt = auto${NL}# store.dt rules: one sample every 0.02 s of flight (auto for this vehicle and case) and the last state"
+run_dmf -c 'show nothing.*'
+assert_eq "show PATTERN: no match is an error" "$ERR" "-c:1: no parameter matches 'nothing.*' (\`help parameters\` lists them)"
+run_dmf -c 'show settings'
+assert_match "show settings: which of them rules" "$OUT" "^# store\.dt rules: one sample every 0\.02 s of flight \(auto for this vehicle and case\) and the last state$"
 assert_no_match "show settings: no vehicle or case parameters" "$OUT" "^  (m|dt) "
 run_dmf -c 'show all'
 assert_rc "show all: exit status 0" 0
 assert_eq "show all: vehicle, case and settings sections" \
-    "$(printf '%s\n' "$OUT" | grep -v '^  ')" "vehicle default${NL}case default${NL}settings"
+    "$(printf '%s\n' "$OUT" | grep -v '^  \|^# ')" "vehicle default${NL}case default${NL}settings"
 assert_eq "show all: the vehicle parameters, then the case parameters" \
     "$(printf '%s\n' "$OUT" | awk '/^[a-z]/ { k = $1 } /^  / { n[k]++ } END { print n["vehicle"], n["case"] }')" "$NV $NC"
 

@@ -209,8 +209,8 @@ assert_match "SIGKILL: integrity_check passes" "$(sqlite3 "$TMPD/kill.db" 'PRAGM
 assert_match "SIGKILL: the run is marked running" "$(sqlite3 "$TMPD/kill.db" 'SELECT status FROM runs')" "^running$"
 
 # Two processes writing runs to the same database at the same time.
-"$DMF" --db "$TMPD/two.db" "$J" -c 'run 200' >/dev/null 2>"$TMPD/e1" & p1=$!
-"$DMF" --db "$TMPD/two.db" "$J" -c 'run 150; run 50' >/dev/null 2>"$TMPD/e2" & p2=$!
+"$DMF" --db "$TMPD/two.db" "$J" -c 'set store.every 1; run 200' >/dev/null 2>"$TMPD/e1" & p1=$!
+"$DMF" --db "$TMPD/two.db" "$J" -c 'set store.every 1; run 150; run 50' >/dev/null 2>"$TMPD/e2" & p2=$!
 wait $p1; r1=$?; wait $p2; r2=$?
 assert_close "concurrent writer 1 succeeds" "$r1" 0 0
 assert_close "concurrent writer 2 succeeds" "$r2" 0 0
@@ -235,7 +235,7 @@ fi
 # db delete gives the run's pages back at once; db info says how big the
 # file is and which runs are the largest; delete and export say what they did.
 db="$TMPD/free.db"
-run_dmf --db "$db" "$J" -c 'run 20; reset; run 1'
+run_dmf --db "$db" "$J" -c 'set store.every 1; run 20; reset; run 1'
 before=$(sqlite3 "$db" 'PRAGMA page_count')
 run_dmf --db "$db" -c 'db info'
 assert_match "db info: the file size" "$OUT" "^size [0-9.e+]+ MB \([0-9.e+]+ MB unused\)$"

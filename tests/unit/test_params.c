@@ -289,7 +289,8 @@ static void test_defaults(void **state)
         assert_true(isnan(dmf_vehicle_linear(&o->v)->dim[i]));
         assert_true(dmf_vehicle_linear(&o->v)->nd[i] == 0);
     }
-    assert_int_equal(o->s.store_every, 1);
+    assert_int_equal(o->s.store_every, 0); /* store.dt rules */
+    assert_true(isnan(o->s.store_dt));    /* auto */
     assert_int_equal(o->s.store_runs, 1);
     /* A default vehicle and case can fly (the inertia check passes). */
     char err[256];

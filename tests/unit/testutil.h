@@ -98,7 +98,7 @@ static inline void test_load_script(const char *relpath, dmf_vehicle *v, dmf_cas
 static inline dmf_sim *test_sim(const dmf_vehicle *v, const dmf_case *c, long record_every)
 {
     char err[256];
-    dmf_sim *sim = dmf_sim_create(v, c, record_every, err, sizeof err);
+    dmf_sim *sim = dmf_sim_create(v, c, (dmf_recording){record_every, 0}, err, sizeof err);
     if (!sim) fail_msg("dmf_sim_create: %s", err);
     return sim;
 }
