@@ -83,6 +83,7 @@ void dmf_ws_run_deleted(dmf_workspace *w, int64_t id);
 
 /* ---- running (run.c) ---- */
 #define DMF_RUN_WARNINGS 3
+#define DMF_RUN_MAX_SINKS 8 /* the caller's sinks dmf_ws_advance takes */
 
 typedef struct {
     dmf_run_status status;
@@ -92,6 +93,13 @@ typedef struct {
     char message[512];            /* why it stopped, when status is not DMF_RUN_OK */
     int nwarnings;                /* store or model warnings, one line each */
     char warnings[DMF_RUN_WARNINGS][600];
+    /* What the store holds now: the run's id (0: not stored), its samples,
+     * the database file's size; store_failed: storing was asked for and
+     * failed (a warning says why). */
+    int64_t stored_run;
+    long stored_samples;
+    double file_bytes;
+    int store_failed;
 } dmf_run_result;
 
 /* Warnings (the run not stored, the model's advice) reach the caller as
@@ -102,9 +110,11 @@ typedef struct {
 } dmf_run_hooks;
 
 /* Advance the current run by nsteps (building it first if needed) with the
- * caller's sinks; SIGINT, SIGTERM or SIGHUP stops it between steps with the
+ * caller's sinks (at most DMF_RUN_MAX_SINKS); SIGINT, SIGTERM or SIGHUP stops it between steps with the
  * state kept and stored (status DMF_RUN_INTERRUPTED, res->signal says which).  With store.runs on the run is recorded
- * before the first step and brought up to date after the last.  Returns
+ * before the first step, written in chunks while it goes on (every half
+ * second of wall time: a killed process loses at most that) and brought
+ * up to date after the last.  Returns
  * 0, or -1 when the run could not start (res->message says why). */
 int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsinks,
                    const dmf_run_hooks *hooks, dmf_run_result *res);

@@ -36,6 +36,8 @@ typedef struct {
     long largest_samples[DMF_STORE_LARGEST];
 } dmf_store_info;
 int dmf_store_get_info(dmf_store *st, dmf_store_info *info, char *err, size_t errlen);
+/* The file's size in bytes (pages in use and free; NAN if it cannot be read). */
+double dmf_store_file_bytes(dmf_store *st);
 
 int dmf_store_save_vehicle(dmf_store *st, const dmf_vehicle *v, char *err, size_t errlen);
 int dmf_store_load_vehicle(dmf_store *st, const char *name, dmf_vehicle *v, char *err, size_t errlen);

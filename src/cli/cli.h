@@ -32,9 +32,9 @@ typedef struct {
     dmf_plot_state *plot;         /* gnuplot process, last plot, live plot */
     const dmf_command *commands;  /* the command table (main.c hands it over, so that */
     int ncommands;                /* the interpreter and help need not name commands.c) */
-    int exit_status;              /* set when a signal ended a run: 128 + the signal */
+    int exit_status;              /* 128 + the signal that ended a run; 1: a script run not stored */
     int interactive;              /* prompt and readline */
-    int quiet;                    /* -q: no banner, no progress bar */
+    int quiet;                    /* -q: no banner, no progress bar, no stored-run lines */
     const char *file;             /* where the current line comes from */
     long line;
     int source_depth;

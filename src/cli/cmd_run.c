@@ -61,6 +61,22 @@ static void print_warning(void *ctx, const char *line)
     fprintf(stderr, "warning: %s\n", line);
 }
 
+/* One line on stderr after a stored run (stdout stays the script's), and a
+ * script that asked for storing fails when the run could not be stored. */
+static void report_stored(dmf_session *S, const dmf_run_result *res)
+{
+    if (res->store_failed && !S->interactive && S->exit_status == 0) S->exit_status = 1;
+    /* A run that failed says so in its error line (and is stored as such). */
+    if (!res->stored_run || S->quiet || res->status == DMF_RUN_DIVERGED || res->status == DMF_RUN_ERROR)
+        return;
+    const dmf_sim *sim = S->ws.sim;
+    const char *path = dmf_store_path(S->ws.store);
+    fprintf(stderr, "stored run %lld: %.6g s, %ld steps, %ld samples; %s%s is %.3g MB\n",
+            (long long)res->stored_run, sim->now.t, sim->step, res->stored_samples,
+            strcmp(path, ":memory:") ? "" : "the database in memory", strcmp(path, ":memory:") ? path : "",
+            res->file_bytes / 1e6);
+}
+
 int session_advance(dmf_session *S, long nsteps)
 {
     dmf_sim *sim = ensure_sim(S);
@@ -86,6 +102,7 @@ int session_advance(dmf_session *S, long nsteps)
         watch_sink(S, sim);
     session_live_final(S);
     fflush(stdout);
+    report_stored(S, &res);
     switch (res.status) {
     case DMF_RUN_OK: return CMD_OK;
     case DMF_RUN_INTERRUPTED:

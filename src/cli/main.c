@@ -11,7 +11,7 @@ static const char usage_text[] =
     "  FILE...       run the command scripts in order, then exit\n"
     "  -c COMMANDS   run COMMANDS (separated by ';' or newlines) after the files\n"
     "  -i            then the prompt (or standard input, when it is not a terminal)\n"
-    "  -q            quiet: no banner, no progress bar\n"
+    "  -q            quiet: no banner, no progress bar, no stored-run lines\n"
     "  --db FILE     the database (default ./dymoflaps.db; :memory: for none on disk)\n"
     "  --version     print the version and exit\n"
     "  --help        print this and exit\n"

@@ -52,8 +52,39 @@ static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hoo
         warn(res, hooks, "run not stored: %s", err);
 }
 
+/* Storing while the run goes on: the samples not yet written, the state
+ * and the status 'running' go in one short transaction every half second
+ * of wall time or every 4096 samples, whichever comes first, so that a
+ * killed process loses at most that much and other processes storing into
+ * the same file never wait long for it.  A write that fails is tried again
+ * at the next chunk (another writer may have held the file); the final
+ * update reports what still fails. */
+#define CHUNK_WALL 0.5      /* s */
+#define CHUNK_SAMPLES 4096
+#define CHUNK_CHECK_EVERY 256 /* steps between looks at the clock */
+
+typedef struct {
+    dmf_workspace *w;
+    double mark; /* wall clock of the last write */
+} store_chunks;
+
+static int store_chunk_sink(void *ctx, dmf_sim *sim)
+{
+    store_chunks *c = ctx;
+    dmf_workspace *w = c->w;
+    double now = dmf_clock_seconds();
+    if (now - c->mark < CHUNK_WALL && sim->trace.n - w->run_written < CHUNK_SAMPLES) return 0;
+    if (dmf_sim_current_loads(sim) != 0) return 0; /* the loop stops on it and says why */
+    char err[1024];
+    if (dmf_store_run_update(w->store, w->run_id, sim, &w->run_written, "running", NULL,
+                             now - c->mark, err, sizeof err) == 0)
+        c->mark = now;
+    return 0;
+}
+
 /* After an advance: the new samples, state, metrics and status in one transaction. */
-static void store_update(dmf_workspace *w, dmf_run_result *res, const dmf_run_hooks *hooks)
+static void store_update(dmf_workspace *w, double wall, dmf_run_result *res,
+                         const dmf_run_hooks *hooks)
 {
     static const char *const status_name[] = {
         [DMF_RUN_OK] = "complete", [DMF_RUN_INTERRUPTED] = "interrupted",
@@ -62,8 +93,14 @@ static void store_update(dmf_workspace *w, dmf_run_result *res, const dmf_run_ho
     char err[1024];
     const char *message = res->status == DMF_RUN_OK ? NULL : res->message;
     if (dmf_store_run_update(w->store, w->run_id, w->sim, &w->run_written, status_name[res->status],
-                             message, res->wall, err, sizeof err) != 0)
+                             message, wall, err, sizeof err) != 0) {
         warn(res, hooks, "run %lld not brought up to date: %s", (long long)w->run_id, err);
+        res->store_failed = 1;
+        return;
+    }
+    res->stored_run = w->run_id;
+    res->stored_samples = (long)w->run_written;
+    res->file_bytes = dmf_store_file_bytes(w->store);
 }
 
 int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsinks,
@@ -81,6 +118,14 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
         return -1;
     }
     store_begin(w, res, hooks);
+    if (res->nwarnings) res->store_failed = 1; /* the run's row could not be written */
+    /* The caller's sinks and, when the run is stored, the chunk writer. */
+    dmf_sink all[DMF_RUN_MAX_SINKS + 1];
+    if (nsinks > DMF_RUN_MAX_SINKS) nsinks = DMF_RUN_MAX_SINKS;
+    memcpy(all, sinks, sizeof *all * (size_t)nsinks);
+    double start = dmf_clock_seconds();
+    store_chunks chunks = {w, start};
+    if (w->run_id != 0 && w->store) all[nsinks++] = (dmf_sink){&chunks, CHUNK_CHECK_EVERY, store_chunk_sink};
 
     struct sigaction sa, old[NSTOP];
     memset(&sa, 0, sizeof sa);
@@ -89,9 +134,9 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     interrupted = 0;
     for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &sa, &old[i]);
     long before = sim->step;
-    double start = dmf_clock_seconds();
-    res->status = dmf_sim_advance(sim, nsteps, sinks, nsinks, &interrupted);
-    res->wall = dmf_clock_seconds() - start;
+    res->status = dmf_sim_advance(sim, nsteps, all, nsinks, &interrupted);
+    double end = dmf_clock_seconds();
+    res->wall = end - start;
     for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &old[i], NULL);
     res->steps = sim->step - before;
     res->signal = interrupted;
@@ -105,7 +150,7 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
         warn(res, hooks, "%s", why);
         w->aero_warned = 1; /* once per run */
     }
-    store_update(w, res, hooks);
+    store_update(w, end - chunks.mark, res, hooks);
     return 0;
 }
 

@@ -219,6 +219,12 @@ static long count(dmf_store *st, const char *table)
     return c;
 }
 
+double dmf_store_file_bytes(dmf_store *st)
+{
+    long long pages = query_int(st, "PRAGMA page_count"), size = query_int(st, "PRAGMA page_size");
+    return pages < 0 || size < 0 ? NAN : (double)pages * (double)size;
+}
+
 int dmf_store_get_info(dmf_store *st, dmf_store_info *info, char *err, size_t n)
 {
     memset(info, 0, sizeof *info);

@@ -115,7 +115,7 @@ assert_match "a control character in a name: refused" "$ERR" "^-c:1: vehicle nam
 run_dmf -c 'source data/jetstar.dmf; excite foo'
 assert_eq "excite of an unknown mode lists the vehicle's modes" "$ERR" \
     "-c:2: excite: no mode named 'foo'; this vehicle has: short-period phugoid dutch-roll roll-subsidence spiral"
-run_dmf -c 'source data/jetstar.dmf; excite phugoid; run 1; compare linear full'
+run_dmf -q -c 'source data/jetstar.dmf; excite phugoid; run 1; compare linear full'
 assert_eq "compare linear full" "$ERR" "-c:4: compare linear: takes long or lat"
 run_dmf --db "$TMPD/loaded.db" -c "source data/jetstar.dmf; excite phugoid; run 1; load run 1; run 1; compare linear"
 assert_rc "compare linear of a loaded run: exit status 1" 1

@@ -164,7 +164,7 @@ assert_eq "an error prints 'error: ...' and the session goes on" "$AT" \
 at a "source $D/inner_error.dmf" 'show m'
 assert_eq "an error in a script sourced at the prompt names FILE:LINE; the prompt goes on" "$AT" \
     "inner-1${NL}$D/inner_error.dmf:3: m: -5 is out of range; allowed: 0 < value <= 1e+09 kg${NL}m = 42 kg"
-at a 'set aero none' 'set dt 0.1' 'step 2' 'set m 3' 'step 1' 'step 1' 'print t'
+at a 'set store.runs off' 'set aero none' 'set dt 0.1' 'step 2' 'set m 3' 'step 1' 'step 1' 'print t'
 assert_match "an edit during a run: a note that reset applies it" "$AT" \
     "^note: .* changed since this run started; \`reset\` applies"
 assert_lines "an edit during a run: the note comes once" "$AT" 2
@@ -218,7 +218,7 @@ at b 'vehicle list' 'case list' 'show m dt init.z'
 assert_eq "after every bad input: vehicles, cases and parameters are intact" "$AT" \
     "  default${NL}* keep${NL}  default${NL}* keepc${NL}m = 42 kg${NL}dt = 0.5 s${NL}init.z = 3 m"
 # (tmux shows a tab as blanks)
-at b 'print t z' 'step 1' 'print t z'
+at b 'set store.runs off' 'print t z' 'step 1' 'print t z'
 assert_eq "after every bad input: the run had not moved, and steps" "$(printf '%s\n' "$AT" | awk '{ $1 = $1; print }')" \
     "0 3${NL}0.5 3"
 assert_alive b "after every bad input the session is still there"

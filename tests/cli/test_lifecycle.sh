@@ -69,10 +69,22 @@ for sig in TERM HUP; do
         "^interrupted\|1\|1\|(terminated \(SIGTERM\)|hung up \(SIGHUP\))$"
     assert_eq "SIG$sig: integrity ok" "$(sqlite3 "$db" 'PRAGMA integrity_check')" "ok"
 done
+# kill -9 loses at most the last chunk: the run is written every half
+# second of wall time while it goes on.
 db="$TMPD/kill9.db"
 long_run "$db"
+sleep 1.5
 kill -9 $PID
 { wait $PID; } 2>/dev/null
+row=$(sqlite3 "$db" "SELECT steps > 0, wall_time >= 1, (SELECT count(*) FROM samples WHERE run = 1) > 0,
+    abs(t_end - (SELECT max(t) FROM samples WHERE run = 1)) <= 0.00065 * 1000 FROM runs WHERE id = 1")
+assert_eq "kill -9: the chunks written are kept (steps, >= 1 s of wall time, samples up to t_end)" "$row" "1|1|1|1"
+assert_eq "kill -9: integrity ok" "$(sqlite3 "$db" 'PRAGMA integrity_check')" "ok"
+run_dmf -q --db "$db" -c 'rerun 1; print t'
+assert_close "kill -9: what was stored reruns (to its t_end)" "$OUT" "$(sqlite3 "$db" 'SELECT t_end FROM runs WHERE id = 1')" 1e-9
+# A writer killed before its first chunk leaves a row with 0 steps: `rerun`
+# of it is an error, not a 0-step run.
+sqlite3 "$db" "UPDATE runs SET steps = 0, status = 'running' WHERE id = 1"
 run_dmf --db "$db" -c 'rerun 1'
 assert_rc "rerun of a run that stopped before its first stored step: an error" 1
 assert_match "and says why" "$ERR" "^-c:1: run 1 has no steps to run again \(status running: it stopped before its first step was stored\)$"

@@ -90,7 +90,7 @@ else
 fi
 # A "gnuplot" that dies at once, and one that prints garbage errors.
 printf '#!/bin/sh\nexit 3\n' > dies.sh && chmod +x dies.sh
-run_dmf --db "$TMPD/p.db" "$J" -c "run 1; set plot.gnuplot $TMPD/dies.sh; plot uB to d.png"
+run_dmf -q --db "$TMPD/p.db" "$J" -c "run 1; set plot.gnuplot $TMPD/dies.sh; plot uB to d.png"
 assert_match "gnuplot crashing: one line saying so" "$ERR" "^-c:3: (gnuplot exited unexpectedly; the next plot starts it again|gnuplot is not running .*)$"
 assert_lines "gnuplot crashing: exactly one line" "$ERR" 1
 # gnuplot killed between two plots: the next plot starts a new one.

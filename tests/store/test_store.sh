@@ -187,7 +187,7 @@ run_dmf --db "$TMPD/no/such/dir/x.db" "$J" -c 'run 1; print t'
 assert_match "missing directory: the session goes on" "$OUT" "^1$"
 assert_match "missing directory: names the file" "$ERR" "^warning: run not stored: database .*no/such/dir/x.db: cannot open: unable to open database file"
 ( ulimit -f 64; "$DMF" --db "$TMPD/full.db" "$J" -c 'run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
-assert_close "full disk (ulimit -f): the run survives" "$RC" 0 0
+assert_close "full disk (ulimit -f): the script exits 1, the run not stored" "$RC" 1 0
 assert_match "full disk: the state is there" "$(cat "$TMPD/out")" "^30$"
 assert_match "full disk: one line naming the file" "$(cat "$TMPD/err")" "^warning: run (1 not brought up to date|not stored): database .*full.db: .*(disk I/O error|database or disk is full)"
 if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
@@ -209,8 +209,8 @@ assert_match "SIGKILL: integrity_check passes" "$(sqlite3 "$TMPD/kill.db" 'PRAGM
 assert_match "SIGKILL: the run is marked running" "$(sqlite3 "$TMPD/kill.db" 'SELECT status FROM runs')" "^running$"
 
 # Two processes writing runs to the same database at the same time.
-"$DMF" --db "$TMPD/two.db" "$J" -c 'set store.every 1; run 200' >/dev/null 2>"$TMPD/e1" & p1=$!
-"$DMF" --db "$TMPD/two.db" "$J" -c 'set store.every 1; run 150; run 50' >/dev/null 2>"$TMPD/e2" & p2=$!
+"$DMF" --db "$TMPD/two.db" "$J" -q -c 'set store.every 1; run 200' >/dev/null 2>"$TMPD/e1" & p1=$!
+"$DMF" --db "$TMPD/two.db" "$J" -q -c 'set store.every 1; run 150; run 50' >/dev/null 2>"$TMPD/e2" & p2=$!
 wait $p1; r1=$?; wait $p2; r2=$?
 assert_close "concurrent writer 1 succeeds" "$r1" 0 0
 assert_close "concurrent writer 2 succeeds" "$r2" 0 0

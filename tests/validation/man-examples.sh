@@ -32,7 +32,7 @@ run_example() { # NAME: runs $TMPD/cmd (a shell script) in the scratch directory
     RC=$?
     OUT=$(cat "$TMPD/out"); ERR=$(cat "$TMPD/err")
     assert_rc "example runs: $1" 0
-    bad=$(grep -v '^warning: ' "$TMPD/err")
+    bad=$(grep -v '^warning: \|^stored run [0-9]*: ' "$TMPD/err")
     [ -z "$bad" ] && ok "example prints no error: $1" || not_ok "example prints no error: $1" "$bad"
 }
 
