@@ -89,7 +89,8 @@ typedef struct {
     dmf_run_status status;
     long steps;                   /* steps taken by this call */
     int signal;                   /* SIGINT, SIGTERM or SIGHUP that stopped it; 0: none */
-    double wall;                  /* s */
+    double wall;                  /* s, the steps and the chunks written between them */
+    double store_wall;            /* s of it and after it spent writing to the database */
     char message[512];            /* why it stopped, when status is not DMF_RUN_OK */
     int nwarnings;                /* store or model warnings, one line each */
     char warnings[DMF_RUN_WARNINGS][600];

@@ -101,9 +101,11 @@ const dmf_command dmf_commands[] = {
      "A run longer than about a second shows a progress bar on a terminal; Ctrl-C stops "
      "it and keeps what was computed (SIGTERM and SIGHUP too, then the program exits with "
      "128 + the signal). A diverging run stops with the time and step. "
-     "With store.runs on, the run is stored (every store.every-th step and the last) and "
-     "brought up to date after each run or step, until `reset` starts a new one (so does "
-     "making another vehicle or case current: a run belongs to one of each). "
+     "With store.runs on, the run is stored while it goes on (one sample per store.dt of "
+     "flight, or every store.every-th step, and the last), every half second of wall time "
+     "and after each run or step, until `reset` starts a new one (so does making another "
+     "vehicle or case current: a run belongs to one of each); a line on stderr says what "
+     "was stored (not with -q). "
      "`run show ID` prints a stored run: its record, metrics and parameter snapshot.",
      {COMP_NONE, COMP_NONE, COMP_NONE}},
     {"step", NULL, 0, 1, cmd_step, "step [N]", "advance the simulation by N steps (default 1)",

@@ -65,7 +65,8 @@ static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hoo
 
 typedef struct {
     dmf_workspace *w;
-    double mark; /* wall clock of the last write */
+    double mark;  /* wall clock of the last write */
+    double spent; /* s spent writing chunks */
 } store_chunks;
 
 static int store_chunk_sink(void *ctx, dmf_sim *sim)
@@ -79,6 +80,7 @@ static int store_chunk_sink(void *ctx, dmf_sim *sim)
     if (dmf_store_run_update(w->store, w->run_id, sim, &w->run_written, "running", NULL,
                              now - c->mark, err, sizeof err) == 0)
         c->mark = now;
+    c->spent += dmf_clock_seconds() - now;
     return 0;
 }
 
@@ -117,6 +119,7 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
         res->status = DMF_RUN_ERROR;
         return -1;
     }
+    double before_begin = dmf_clock_seconds();
     store_begin(w, res, hooks);
     if (res->nwarnings) res->store_failed = 1; /* the run's row could not be written */
     /* The caller's sinks and, when the run is stored, the chunk writer. */
@@ -124,7 +127,7 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     if (nsinks > DMF_RUN_MAX_SINKS) nsinks = DMF_RUN_MAX_SINKS;
     memcpy(all, sinks, sizeof *all * (size_t)nsinks);
     double start = dmf_clock_seconds();
-    store_chunks chunks = {w, start};
+    store_chunks chunks = {w, start, start - before_begin};
     if (w->run_id != 0 && w->store) all[nsinks++] = (dmf_sink){&chunks, CHUNK_CHECK_EVERY, store_chunk_sink};
 
     struct sigaction sa, old[NSTOP];
@@ -151,6 +154,7 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
         w->aero_warned = 1; /* once per run */
     }
     store_update(w, end - chunks.mark, res, hooks);
+    res->store_wall = chunks.spent + (dmf_clock_seconds() - end);
     return 0;
 }
 

@@ -39,33 +39,56 @@ static inline int bench_load_drone(dmf_vehicle *v, dmf_case *c)
     return 0;
 }
 
-/* Fly the 200 s of the seed's chapter 4 with (v, c) through the run layer
- * (nothing stored or recorded); returns the wall time in seconds (or a
- * negative value after printing why) and the final state. */
+/* How a benchmark flight is stored: in the file db (NULL: not stored, and
+ * the trace holds the first and last states only), with store.every
+ * (0: store.dt rules) and store.dt (NAN: auto), as `set` would give them. */
 #include <math.h>
 #include <string.h>
 #include "dmf/run.h"
-static inline double bench_flight(const dmf_vehicle *v, const dmf_case *c, long *steps,
-                                  double U[DMF_NSTATE])
+typedef struct {
+    const char *db;
+    long store_every;
+    double store_dt;
+} bench_storing;
+
+/* Fly T seconds with (v, c) through the run layer, as `run` does; the run's
+ * result (wall time, what was stored) in *res and the final state in U.
+ * Returns 0, or -1 after printing why. */
+static inline int bench_flight_stored(const dmf_vehicle *v, const dmf_case *c, double T,
+                                      const bench_storing *how, dmf_run_result *res,
+                                      double U[DMF_NSTATE])
 {
-    *steps = dmf_steps_for(200.0, c->dt);
     dmf_workspace w;
     char err[256];
-    if (dmf_ws_init(&w, ":memory:") != 0 || dmf_ws_put(&w, DMF_VEHICLES, v, err, sizeof err) != 0 ||
+    if (dmf_ws_init(&w, how ? how->db : ":memory:") != 0 ||
+        dmf_ws_put(&w, DMF_VEHICLES, v, err, sizeof err) != 0 ||
         dmf_ws_put(&w, DMF_CASES, c, err, sizeof err) != 0) {
         fprintf(stderr, "bench: cannot set up the workspace\n");
         return -1;
     }
-    w.settings.store_runs = 0;
-    w.settings.store_every = 0;
-    dmf_run_result res;
-    double wall = -1;
-    if (dmf_ws_advance(&w, *steps, NULL, 0, NULL, &res) != 0 || res.status != DMF_RUN_OK)
-        fprintf(stderr, "run failed: %s\n", res.message);
-    else wall = res.wall;
+    w.settings.store_runs = how != NULL;
+    w.settings.store_every = how ? how->store_every : 0;
+    w.settings.store_dt = how ? how->store_dt : 1e6;
+    int rc = 0;
+    if (dmf_ws_advance(&w, dmf_steps_for(T, c->dt), NULL, 0, NULL, res) != 0 ||
+        res->status != DMF_RUN_OK || res->nwarnings > 0) {
+        fprintf(stderr, "run failed: %s\n", res->nwarnings ? res->warnings[0] : res->message);
+        rc = -1;
+    }
     if (w.sim) memcpy(U, w.sim->now.U, sizeof(double) * DMF_NSTATE);
     dmf_ws_free(&w);
-    return wall;
+    return rc;
+}
+
+/* Fly the 200 s of the seed's chapter 4 with (v, c), nothing stored;
+ * returns the wall time in seconds (or a negative value after printing
+ * why) and the final state. */
+static inline double bench_flight(const dmf_vehicle *v, const dmf_case *c, long *steps,
+                                  double U[DMF_NSTATE])
+{
+    dmf_run_result res;
+    *steps = dmf_steps_for(200.0, c->dt);
+    return bench_flight_stored(v, c, 200.0, NULL, &res, U) == 0 ? res.wall : -1;
 }
 
 #endif
