@@ -90,13 +90,9 @@ static int tokenize(dmf_session *S, char *buf, char **argv)
     return argc;
 }
 
-int session_exec_line(dmf_session *S, const char *line)
+/* One command: its words, checked against the command table, then run. */
+static int exec_command(dmf_session *S, char *buf)
 {
-    size_t len = strlen(line);
-    if (len > DMF_LINE_MAX)
-        return cli_error(S, "line of %zu characters is too long (at most %d)", len, DMF_LINE_MAX);
-    char buf[DMF_LINE_MAX + 1];
-    memcpy(buf, line, len + 1);
     char *argv[DMF_ARGS_MAX];
     int argc = tokenize(S, buf, argv);
     if (argc <= 0) return argc < 0 ? CMD_ERROR : CMD_OK;
@@ -119,6 +115,34 @@ int session_exec_line(dmf_session *S, const char *line)
         }
     }
     return c->fn(S, argc, argv);
+}
+
+int session_exec_line(dmf_session *S, const char *line)
+{
+    size_t len = strlen(line);
+    if (len > DMF_LINE_MAX)
+        return cli_error(S, "line of %zu characters is too long (at most %d)", len, DMF_LINE_MAX);
+    char buf[DMF_LINE_MAX + 1];
+    memcpy(buf, line, len + 1);
+    /* ';' outside quotes and before a comment separates commands, as in -c
+     * text; the first one that fails stops the rest of the line. */
+    char *start = buf, quote = 0;
+    for (char *p = buf;; p++) {
+        if (*p && quote) {
+            if (*p == quote) quote = 0;
+            else if (quote == '"' && *p == '\\' && p[1]) p++;
+            continue;
+        }
+        if (*p == '"' || *p == '\'') { quote = *p; continue; }
+        int word_start = p == buf || strchr(" \t;", p[-1]);
+        if (*p == '#' && word_start) *p = '\0'; /* a comment: the rest of the line */
+        if (*p && *p != ';') continue;
+        int last = *p == '\0';
+        *p = '\0';
+        int rc = exec_command(S, start);
+        if (rc != CMD_OK || last) return rc;
+        start = p + 1;
+    }
 }
 
 void session_report(dmf_session *S)

@@ -152,6 +152,41 @@ static const char *history_path(char *buf, size_t n)
     return buf;
 }
 
+/* What readline returns: one line typed, or a block of lines pasted at
+ * once (bracketed paste keeps its newlines).  Each line goes into the
+ * history and runs in turn; the first that fails stops the rest of the
+ * block, and the error names its line when there were several. */
+static int run_block(dmf_session *S, char *block, const char *hist)
+{
+    int nlines = 1;
+    for (const char *p = block; *p; p++) nlines += *p == '\n' && p[1];
+    char *next = block;
+    for (int k = 1; next; k++) {
+        char *line = next;
+        next = strchr(line, '\n');
+        if (next) *next++ = '\0';
+        if (next && !*next) next = NULL; /* a trailing newline ends the block */
+        S->line++;
+        if (*line) {
+            add_history(line);
+            if (hist) append_history(1, hist);
+        }
+        int rc = session_exec_line(S, line);
+        if (rc == CMD_ERROR && S->err[0]) {
+            if (nlines > 1) {
+                char why[sizeof S->err];
+                snprintf(why, sizeof why, "%s", S->err);
+                snprintf(S->err, sizeof S->err, "line %d of the pasted block: %.900s%s", k, why,
+                         next ? " (the lines after it were not run)" : "");
+            }
+            session_report(S);
+        }
+        S->err[0] = '\0';
+        if (rc != CMD_OK) return rc;
+    }
+    return CMD_OK;
+}
+
 int shell_run(dmf_session *S)
 {
     shell_session = S;
@@ -175,15 +210,8 @@ int shell_run(dmf_session *S)
     S->file = "<stdin>";
     char *line;
     while ((line = readline("dymoflaps> ")) != NULL) {
-        S->line++;
-        if (*line) {
-            add_history(line);
-            if (hist) append_history(1, hist);
-        }
-        int rc = session_exec_line(S, line);
+        int rc = run_block(S, line, hist);
         free(line);
-        if (rc == CMD_ERROR && S->err[0]) session_report(S);
-        S->err[0] = '\0';
         if (rc == CMD_QUIT) break;
     }
     if (!line) putchar('\n');

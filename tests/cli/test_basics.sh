@@ -201,4 +201,11 @@ run_dmf -c 'show all'
 shown=$(printf '%s\n' "$OUT" | awk '/^  / { print $1 }')
 assert_eq "help parameters lists what show all shows" "$params" "$shown"
 
+# ';' separates commands in a script's lines too, outside quotes and comments.
+STDIN='echo a#b;echo c #d; echo e
+set m 2; show m; frob; show dt
+' run_dmf --db :memory:
+unset STDIN
+assert_eq "';' in a script line: commands in turn, a comment ends the line" "$OUT" "a#b${NL}c${NL}m = 2 kg"
+assert_eq "';' in a script line: the first error stops the line and the script" "$ERR" "<stdin>:2: unknown command 'frob' (\`help\` lists the commands)"
 done_testing

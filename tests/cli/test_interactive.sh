@@ -327,4 +327,24 @@ assert_match "DYMOFLAPS_HISTORY: the lines go to that file" "$(cat "$TMPD/h3/cus
 if [ -e "$TMPD/h3/.dymoflaps_history" ]; then not_ok "DYMOFLAPS_HISTORY: no \$HOME/.dymoflaps_history" "it exists"
 else ok "DYMOFLAPS_HISTORY: no \$HOME/.dymoflaps_history"; fi
 
+# --- ';' and pasted blocks --------------------------------------------------------
+start p "$TMPD/hp"
+wait_for p '^dymoflaps> $'
+at p 'set m 7; show m;  show dt # a comment; show c'
+assert_eq "';' separates commands at the prompt (a comment ends the line)" "$AT" "m = 7 kg${NL}dt = 0.001 s"
+at p 'echo "a;b"; frob; show m'
+assert_eq "';' inside quotes is text; the first error stops the rest of the line" "$AT" \
+    "a;b${NL}error: unknown command 'frob' (\`help\` lists the commands)"
+# A block of lines pasted at once (bracketed paste, as a terminal sends it).
+printf 'set m 8\nshow m\nfrob\nshow dt\n' >"$TMPD/block"
+tmx load-buffer -b block "$TMPD/block"
+seg_begin p; tmx paste-buffer -p -b block -t p; enter p; seg_end p
+assert_eq "a pasted block runs line by line; the first error stops it, naming its line" \
+    "$(printf '%s\n' "$AT" | grep -v '^set m 8$\|^show m$\|^frob$\|^show dt$')" \
+    "m = 8 kg${NL}error: line 3 of the pasted block: unknown command 'frob' (\`help\` lists the commands) (the lines after it were not run)"
+send p 'quit'
+ended p
+assert_eq "a pasted block: each line that ran goes into the history, one entry each" \
+    "$(grep -A3 '^set m 8$' "$TMPD/hp/.dymoflaps_history")" "set m 8${NL}show m${NL}frob${NL}echo @m$seq_no/"
+
 done_testing
