@@ -72,7 +72,12 @@ const dmf_command *session_command(const dmf_session *S, const char *name); /* N
 void session_free(dmf_session *S);
 int session_exec_line(dmf_session *S, const char *line);
 int session_run_stream(dmf_session *S, FILE *f, const char *name);
+/* A script by path: as given, else found beside the sourcing script or in
+ * the data directories (see `help source`); a directory is refused. */
 int session_run_file(dmf_session *S, const char *path);
+/* Where a script named path is (into found), or -1 with S->err naming the
+ * directories searched. */
+int session_find_script(dmf_session *S, const char *path, char *found, size_t n);
 void session_report(dmf_session *S);
 
 /* Helpers shared by the command files. */

@@ -4,43 +4,10 @@
 #include <unistd.h>
 #include "cli.h"
 
-/* The installed data directory: BINDIR/../share/dymoflaps of the running
- * binary (so `make install PREFIX=...` works wherever it puts it), else
- * the one configured at build time. */
-static const char *data_dir(char *buf, size_t n)
-{
-    char exe[1024];
-    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (len > 0) {
-        exe[len] = '\0';
-        char *slash = strrchr(exe, '/');
-        if (slash) {
-            *slash = '\0';
-            snprintf(buf, n, "%s/../share/dymoflaps", exe);
-            if (access(buf, F_OK) == 0) return buf;
-        }
-    }
-    return DMF_DATADIR;
-}
-
-/* A relative FILE that is not in the working directory is looked for
- * beside the script being run, then in the installed data directory. */
 static int cmd_source(dmf_session *S, int argc, char **argv)
 {
     (void)argc;
-    const char *path = argv[1];
-    char alt[2048], dir[1100];
-    if (path[0] != '/' && access(path, F_OK) != 0) {
-        const char *slash = S->source_depth > 0 ? strrchr(S->file, '/') : NULL;
-        if (slash) {
-            snprintf(alt, sizeof alt, "%.*s/%s", (int)(slash - S->file), S->file, path);
-            if (access(alt, F_OK) == 0) return session_run_file(S, alt);
-        }
-        const char *base = strrchr(path, '/');
-        snprintf(alt, sizeof alt, "%s/%s", data_dir(dir, sizeof dir), base ? base + 1 : path);
-        if (access(alt, F_OK) == 0) return session_run_file(S, alt);
-    }
-    return session_run_file(S, path);
+    return session_run_file(S, argv[1]);
 }
 
 static int cmd_echo(dmf_session *S, int argc, char **argv)
@@ -202,7 +169,9 @@ const dmf_command dmf_commands[] = {
     {"source", NULL, 1, 1, cmd_source, "source FILE", "run the commands of a script",
      "Lines run in order; the first error stops the script and names FILE:LINE. A relative "
      "FILE not found in the working directory is looked for beside the script that sources "
-     "it, then in the installed data directory (PREFIX/share/dymoflaps: `source jetstar.dmf`).",
+     "it, then by its name in the installed data directory (PREFIX/share/dymoflaps) and in "
+     "the data/ directory of the tree the program was built in: `source jetstar.dmf` works "
+     "from any directory. The error names the directories searched.",
      {COMP_FILE, COMP_NONE, COMP_NONE}},
     {"echo", NULL, 0, -1, cmd_echo, "echo [TEXT...]", "print text", "Prints its arguments.",
      {COMP_NONE, COMP_NONE, COMP_NONE}},

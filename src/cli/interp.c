@@ -5,6 +5,8 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "cli.h"
 
 int cli_error(dmf_session *S, const char *fmt, ...)
@@ -151,6 +153,31 @@ void session_report(dmf_session *S)
     else fprintf(stderr, "%s:%ld: %s\n", S->file, S->line, S->err);
 }
 
+/* The next line of f into buf (at most DMF_LINE_MAX characters, without
+ * its newline): 1, or 0 at the end; -1 with S->err for a line too long (a
+ * file like /dev/zero must not fill the memory) or one holding a NUL byte
+ * (which would silently cut it). */
+static int read_line(dmf_session *S, FILE *f, char *buf)
+{
+    enum { COUNT_AT_MOST = 1 << 20 }; /* how far a line too long is measured */
+    size_t n = 0;
+    int c, nul = 0;
+    while ((c = getc(f)) != EOF && c != '\n') {
+        if (n < DMF_LINE_MAX) buf[n] = (char)c;
+        nul |= c == '\0';
+        if (++n == COUNT_AT_MOST) break;
+    }
+    if (ferror(f)) return cli_error(S, "cannot read: %s", strerror(errno)), -1;
+    if (c == EOF && n == 0) return 0;
+    if (n >= COUNT_AT_MOST)
+        return cli_error(S, "line of more than %d characters (is this a script?)", COUNT_AT_MOST), -1;
+    if (n > DMF_LINE_MAX)
+        return cli_error(S, "line of %zu characters is too long (at most %d)", n, DMF_LINE_MAX), -1;
+    buf[n] = '\0';
+    if (nul) return cli_error(S, "the line holds a NUL byte (is this a script?)"), -1;
+    return 1;
+}
+
 /* Run every line of a stream; the first error stops it (the location is
  * reported once, by the innermost script).  Returns CMD_OK, CMD_ERROR or
  * CMD_QUIT. */
@@ -158,38 +185,83 @@ int session_run_stream(dmf_session *S, FILE *f, const char *name)
 {
     const char *saved_file = S->file;
     long saved_line = S->line;
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t n;
-    int rc = CMD_OK;
+    static char line[DMF_LINE_MAX + 1]; /* one line at a time, also when sources nest */
+    int rc = CMD_OK, got;
     S->file = name;
     S->line = 0;
-    while ((n = getline(&line, &cap, f)) >= 0) {
+    while (rc == CMD_OK) {
         S->line++;
-        if (n > 0 && line[n - 1] == '\n') line[--n] = '\0';
-        rc = session_exec_line(S, line);
-        if (rc == CMD_ERROR) {
-            if (!S->err[0]) break; /* already reported by a nested source */
+        got = read_line(S, f, line);
+        if (got == 0) break;
+        rc = got < 0 ? CMD_ERROR : session_exec_line(S, line);
+        if (rc == CMD_ERROR && S->err[0]) { /* else already reported by a nested source */
             session_report(S);
             S->err[0] = '\0';
-            break;
         }
-        if (rc == CMD_QUIT) break;
     }
-    free(line);
     S->file = saved_file;
     S->line = saved_line;
     return rc;
+}
+
+/* The directories a script named by a relative path is looked for in when
+ * it is not in the working directory: beside the script that sources it,
+ * the installed data directory, and the build tree's data/ (so the shipped
+ * vehicles are found by name before `make install`). */
+static int script_dirs(const dmf_session *S, char dirs[][1024], int max)
+{
+    int n = 0;
+    const char *slash = S->source_depth > 0 ? strrchr(S->file, '/') : NULL;
+    if (slash && n < max) snprintf(dirs[n++], 1024, "%.*s", (int)(slash - S->file), S->file);
+    char exe[1024];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len > 0 && n < max) { /* installed: BIN/../share/dymoflaps beside the program */
+        exe[len] = '\0';
+        char *end = strrchr(exe, '/');
+        if (end) {
+            *end = '\0';
+            snprintf(dirs[n], 1024, "%.900s/../share/dymoflaps", exe);
+            if (access(dirs[n], F_OK) == 0) n++;
+        }
+    }
+    if (n < max) snprintf(dirs[n++], 1024, "%s", DMF_DATADIR);
+    if (n < max) snprintf(dirs[n++], 1024, "%s", DMF_BUILD_DATADIR);
+    return n;
+}
+
+int session_find_script(dmf_session *S, const char *path, char *found, size_t n)
+{
+    snprintf(found, n, "%s", path);
+    if (path[0] == '/' || access(path, F_OK) == 0) return 0;
+    char dirs[4][1024];
+    int ndirs = script_dirs(S, dirs, 4);
+    const char *base = strrchr(path, '/');
+    char searched[2048] = "";
+    for (int i = 0; i < ndirs; i++) {
+        /* beside a script: the path as written; in a data directory: its name */
+        snprintf(found, n, "%s/%s", dirs[i], i == 0 && S->source_depth > 0 ? path : base ? base + 1 : path);
+        if (access(found, F_OK) == 0) return 0;
+        snprintf(searched + strlen(searched), sizeof searched - strlen(searched), "%s%s",
+                 i == 0 ? "" : i == ndirs - 1 ? " or " : ", ", dirs[i]);
+    }
+    return cli_error(S, "cannot open '%s': not in the working directory, nor in %s", path, searched), -1;
 }
 
 int session_run_file(dmf_session *S, const char *path)
 {
     if (S->source_depth >= 16)
         return cli_error(S, "source: nested too deep at '%s' (at most 16 levels)", path);
-    FILE *f = fopen(path, "r");
-    if (!f) return cli_error(S, "cannot open '%s': %s", path, strerror(errno));
+    char found[2048];
+    if (session_find_script(S, path, found, sizeof found) != 0) return CMD_ERROR;
+    FILE *f = fopen(found, "r");
+    if (!f) return cli_error(S, "cannot open '%s': %s", found, strerror(errno));
+    struct stat sb;
+    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fclose(f);
+        return cli_error(S, "'%s' is a directory, not a script", found);
+    }
     S->source_depth++;
-    int rc = session_run_stream(S, f, path);
+    int rc = session_run_stream(S, f, found);
     S->source_depth--;
     fclose(f);
     return rc;

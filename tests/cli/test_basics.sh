@@ -208,4 +208,12 @@ set m 2; show m; frob; show dt
 unset STDIN
 assert_eq "';' in a script line: commands in turn, a comment ends the line" "$OUT" "a#b${NL}c${NL}m = 2 kg"
 assert_eq "';' in a script line: the first error stops the line and the script" "$ERR" "<stdin>:2: unknown command 'frob' (\`help\` lists the commands)"
+# From an empty directory: the shipped vehicles by name, and the shipped
+# scripts (which source jetstar.dmf) by path.
+empty=$(mktemp -d "$TMPD/empty.XXXXXX")
+OUT=$(cd "$empty" && "$DMF" --db :memory: -c 'source jetstar.dmf; show m; source drone.dmf; show m' 2>&1)
+assert_eq "from an empty directory: source jetstar.dmf and drone.dmf find the shipped ones" "$OUT" "m = 17329 kg${NL}m = 2 kg"
+OUT=$(cd "$empty" && "$DMF" --db :memory: "$TOP/scripts/validation/jetstar-spiral.dmf" 2>&1); RC=$?
+assert_rc "from an empty directory: a shipped validation script runs" 0
+assert_eq "from an empty directory: nothing was written there" "$(ls -A "$empty")" ""
 done_testing

@@ -33,7 +33,20 @@ assert_eq "a script sourcing itself: stops at 16 levels, one line" "$ERR" \
     "$D/self.dmf:1: source: nested too deep at '$D/self.dmf' (at most 16 levels)"
 run_dmf nofile.dmf -c 'echo never'
 assert_rc "a missing FILE: exit status 1" 1
-assert_eq "a missing FILE: message" "$ERR" "dymoflaps: cannot open 'nofile.dmf': No such file or directory"
+assert_match "a missing FILE: message naming where it was looked for" "$ERR" \
+    "^dymoflaps: cannot open 'nofile.dmf': not in the working directory, nor in .*/share/dymoflaps or .*/data$"
+# Not a script: a directory, an endless line, a NUL byte.
+mkdir -p "$TMPD/adir"
+run_dmf "$TMPD/adir" -c 'echo never'
+assert_eq "a directory as a script: an error" "$RC$ERR" "1dymoflaps: '$TMPD/adir' is a directory, not a script"
+run_dmf -c "source $TMPD/adir"
+assert_eq "source of a directory: an error" "$RC$ERR" "1-c:1: '$TMPD/adir' is a directory, not a script"
+run_dmf -c 'source /dev/zero; echo never'
+assert_eq "source /dev/zero: stops at the first line, memory bounded" "$RC$ERR$OUT" \
+    "1/dev/zero:1: line of more than 1048576 characters (is this a script?)"
+printf 'set m 5\000junk\nshow m\n' >"$TMPD/nul.dmf"
+run_dmf "$TMPD/nul.dmf"
+assert_eq "a NUL byte in a line: an error, not a cut line" "$RC$ERR$OUT" "1$TMPD/nul.dmf:1: the line holds a NUL byte (is this a script?)"
 assert_eq "a missing FILE: nothing else runs" "$OUT" ""
 run_dmf $D/one.dmf nofile.dmf $D/two.dmf
 assert_eq "a missing second FILE: the first ran, the third did not" "$OUT" "one"
