@@ -11,16 +11,23 @@
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
-#define DMF_SCHEMA_VERSION 3
+#define DMF_SCHEMA_VERSION 4
 
 typedef struct dmf_store dmf_store;
 
 extern const char dmf_schema_sql[];      /* src/store/schema.sql: a new database */
 extern const char dmf_migrate_1_2_sql[]; /* src/store/migrate_1_2.sql */
 extern const char dmf_migrate_2_3_sql[]; /* src/store/migrate_2_3.sql */
+extern const char dmf_migrate_3_4_sql[]; /* src/store/migrate_3_4.sql */
+extern const char dmf_sample_values_sql[]; /* src/store/sample_values.sql: the view samples */
 
 /* Open (creating and migrating as needed) the database at path; ":memory:"
- * for a throw-away one.  A database from a newer program is refused. */
+ * for a throw-away one.  A database from a newer program is refused.
+ * Every 'running' run whose writer was a process of this host that is
+ * gone is marked 'interrupted' (a read-only file is not written: its runs
+ * read as interrupted).  Every write first checks that path still names
+ * the file opened (and its -wal the WAL): once not, it fails, and every
+ * write after it, with "database PATH was deleted or replaced ...". */
 int dmf_store_open(dmf_store **out, const char *path, char *err, size_t errlen);
 void dmf_store_close(dmf_store *st);
 const char *dmf_store_path(const dmf_store *st);
@@ -44,9 +51,13 @@ int dmf_store_load_case(dmf_store *st, const char *name, dmf_case *c, char *err,
 
 /* A run: created when a simulation first advances (status 'running'), then
  * brought up to date after every advance: the trace samples not yet
- * written go in one transaction with the status, final state and metrics. */
+ * written go in one transaction with the status, final state and metrics.
+ * The row records this process as its writer, and store_dt (s between
+ * samples, NULL when settings->store_every > 0 rules): settings->store_dt,
+ * or when that is auto (NaN) the interval auto chose, store_dt_auto (NaN:
+ * not known, NULL). */
 int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *settings,
-                        int64_t *run_id, char *err, size_t errlen);
+                        double store_dt_auto, int64_t *run_id, char *err, size_t errlen);
 int dmf_store_run_update(dmf_store *st, int64_t run_id, const dmf_sim *sim, size_t *written,
                          const char *status, const char *message, double wall_time,
                          char *err, size_t errlen);
@@ -77,18 +88,27 @@ int dmf_store_vacuum(dmf_store *st, char *err, size_t errlen);
 /* A REAL as sqlite3 shows it (60.0, 0.001, 6.1e-06): how tables print. */
 void dmf_store_format_real(double v, char *buf, size_t n);
 
+/* The process that writes a run (pid and host -1 and "" when not known). */
+typedef struct {
+    int64_t pid, start;  /* start: clock ticks after boot (/proc/PID/stat field 22), against pid reuse */
+    char host[256], boot[40];
+} dmf_run_writer;
+
 typedef struct {
     int64_t id;
     char case_name[DMF_NAME_MAX], vehicle_name[DMF_NAME_MAX];
     char stepper[32], aero[32], status[16], version[32];
     double dt, t_end, wall_time;                  /* s */
     int64_t steps, store_every;
+    double store_dt;                              /* s; NAN: store_every ruled */
+    dmf_run_writer writer;
     char message[1024];
     char started_at[32], finished_at[32];         /* UTC, ISO 8601 */
 } dmf_run_record;
 
 /* The runs, oldest first: of case_name (NULL or "": all), the last `last`
- * ones (<= 0: all); wall_time rounded to 0.1 ms. */
+ * ones (<= 0: all); wall_time rounded to 0.1 ms.  A 'running' run whose
+ * writer is gone (dmf_store_open) reads as 'interrupted', with why. */
 int dmf_store_list_runs(dmf_store *st, const char *case_name, int64_t last, dmf_run_record **runs,
                         size_t *nruns, char *err, size_t errlen);
 /* One run's record; an unknown id is an error naming it. */

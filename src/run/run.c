@@ -48,7 +48,7 @@ static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hoo
     if (!w->settings.store_runs || w->sim_detached || w->run_id != 0) return;
     char err[1024];
     dmf_store *st = dmf_ws_store(w, err, sizeof err);
-    if (!st || dmf_store_run_begin(st, w->sim, &w->settings, &w->run_id, err, sizeof err) != 0)
+    if (!st || dmf_store_run_begin(st, w->sim, &w->settings, NAN, &w->run_id, err, sizeof err) != 0)
         warn(res, hooks, "run not stored: %s", err);
 }
 

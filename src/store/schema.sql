@@ -1,7 +1,7 @@
--- dymoflaps database schema, version 3 (PRAGMA user_version = 3): what a new
+-- dymoflaps database schema, version 4 (PRAGMA user_version = 4): what a new
 -- database gets.  An older one is brought here by src/store/migrate_*.sql.
 -- Written for people who query it with sqlite3: parameters are rows with a
--- value and a unit, samples have one REAL column per variable.
+-- value and a unit, the view samples has one REAL column per variable.
 -- Units: SI, angles in degrees, rates in deg/s (as `help variables` says).
 
 CREATE TABLE vehicles (
@@ -51,14 +51,22 @@ CREATE TABLE runs (
     dt            REAL NOT NULL,      -- s
     t_end         REAL,               -- s, time of the last step
     steps         INTEGER,
-    store_every   INTEGER NOT NULL,   -- every N-th step is in samples (and the last)
+    store_every   INTEGER NOT NULL,   -- every N-th step is in samples (and the last); 0: store_dt rules
+    store_dt      REAL,               -- s between samples (store.dt, or what auto chose); NULL: store_every rules
     status        TEXT NOT NULL CHECK (status IN ('complete', 'interrupted', 'diverged', 'error', 'running')),
     message       TEXT,               -- why it stopped, when it did not complete
     wall_time     REAL,               -- s
     version       TEXT NOT NULL,      -- dymoflaps version
     build         TEXT,               -- compiler, vortex-lattice kernel ISA, host: bit-identical reruns need the same
     started_at    TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
-    finished_at   TEXT
+    finished_at   TEXT,
+    -- The process that writes the run: a 'running' run whose process is
+    -- gone (another boot, no such pid, or a pid reused: another start time)
+    -- is marked 'interrupted' when this host opens the file.
+    writer_pid    INTEGER,
+    writer_host   TEXT,
+    writer_boot   TEXT,               -- /proc/sys/kernel/random/boot_id
+    writer_start  INTEGER             -- its start time, clock ticks after boot (/proc/PID/stat)
 );
 
 -- The full parameter snapshot a run started from (scope: vehicle, case, session).
@@ -81,17 +89,15 @@ CREATE TABLE run_state (
     PRIMARY KEY (run, i)
 );
 
--- One row per recorded step; one column per variable (see dymoflaps(1), VARIABLES).
-CREATE TABLE samples (
+-- One row per recorded step: what the variables derive from, the state
+-- (p q r in deg/s) and the loads, and one column per output of an aero
+-- model (the program adds a model's columns when it opens the file).  The
+-- view samples (src/store/sample_values.sql) adds the derived variables.
+CREATE TABLE sample_state (
     run INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
     step INTEGER NOT NULL,
-    t REAL, x REAL, y REAL, z REAL, uI REAL, vI REAL, wI REAL,
-    uB REAL, vB REAL, wB REAL, p REAL, q REAL, r REAL,
-    q1 REAL, q2 REAL, q3 REAL, q4 REAL, phi REAL, theta REAL, psi REAL,
-    alpha REAL, gamma REAL, vT REAL,
-    FxI REAL, FyI REAL, FzI REAL, FxB REAL, FyB REAL, FzB REAL, L REAL, M REAL, N REAL,
-    CL REAL, CD REAL, CM REAL, CXI REAL, CZI REAL, CXB REAL, CZB REAL, LD REAL,
-    CLw REAL, CDw REAL, CMw REAL, wake REAL, heave REAL, wpitch REAL, GammaTE REAL,
+    t REAL, x REAL, y REAL, z REAL, uI REAL, vI REAL, wI REAL, p REAL, q REAL, r REAL,
+    q1 REAL, q2 REAL, q3 REAL, q4 REAL, FxI REAL, FyI REAL, FzI REAL, L REAL, M REAL, N REAL,
     PRIMARY KEY (run, step)
 ) WITHOUT ROWID;
 
@@ -107,7 +113,7 @@ CREATE TABLE metrics (
 CREATE VIEW run_summary AS
 SELECT r.id, r.case_name, r.vehicle_name, r.stepper, r.aero, r.dt, r.t_end, r.steps,
        r.status, r.wall_time, r.started_at,
-       (SELECT count(*) FROM samples s WHERE s.run = r.id) AS samples,
+       (SELECT count(*) FROM sample_state s WHERE s.run = r.id) AS samples,
        (SELECT value FROM metrics m WHERE m.run = r.id AND m.name = 'final_vT') AS final_vT,
        (SELECT value FROM metrics m WHERE m.run = r.id AND m.name = 'final_gamma') AS final_gamma
 FROM runs r;

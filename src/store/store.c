@@ -1,12 +1,16 @@
 /* store.c - the SQLite store.  Prepared statements with bound parameters
- * only; WAL journal and a busy timeout so that two processes can write;
- * each write is one short transaction, so a killed process leaves either
- * nothing or a consistent run. */
+ * only; WAL journal, a busy timeout and retried transactions so that many
+ * processes can write; each write is one short transaction, so a killed
+ * process leaves either nothing or a consistent run. */
+#include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #include "dmf/param.h"
 #include "dmf/store.h"
@@ -15,6 +19,11 @@
 #include "store_internal.h"
 
 #define BUSY_TIMEOUT_MS 10000
+/* SQLite returns SQLITE_BUSY at once, without its busy handler, where
+ * waiting could deadlock (a read snapshot that cannot become a write, a
+ * WAL being recovered): the whole transaction is tried again after a
+ * random pause of up to 50 ms, for up to BUSY_RETRY_MS. */
+#define BUSY_RETRY_MS 30000
 #define DMF_XSTR(x) #x
 #define DMF_STR(x) DMF_XSTR(x)
 
@@ -58,124 +67,6 @@ static int exec(dmf_store *st, const char *sql, char *err, size_t n)
     return 0;
 }
 
-static int user_version(dmf_store *st, int *v, char *err, size_t n)
-{
-    sqlite3_stmt *s;
-    if (sqlite3_prepare_v2(st->db, "PRAGMA user_version", -1, &s, NULL) != SQLITE_OK)
-        return store_fail(st, err, n, "cannot read it");
-    int rc = sqlite3_step(s);
-    *v = rc == SQLITE_ROW ? sqlite3_column_int(s, 0) : 0;
-    sqlite3_finalize(s);
-    return rc == SQLITE_ROW ? 0 : store_fail(st, err, n, "cannot read it");
-}
-
-/* Forward migrations: migrations[k] takes version k to k + 1.  An empty
- * file (version 0) gets the current schema at once. */
-static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql,
-                                                            dmf_migrate_2_3_sql};
-
-/* Sample columns follow the variable list: a variable this program has
- * and the file lacks (a new model's output) becomes a new REAL column. */
-static int add_missing_columns(dmf_store *st, char *err, size_t n)
-{
-    sqlite3_stmt *s;
-    int have[DMF_NVARS] = {0}, missing = 0, rc;
-    if (sqlite3_prepare_v2(st->db, "SELECT name FROM pragma_table_info('samples')", -1, &s, NULL) != SQLITE_OK)
-        return store_fail(st, err, n, "cannot read the samples table");
-    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
-        int k = dmf_var_find((const char *)sqlite3_column_text(s, 0));
-        if (k >= 0) have[k] = 1;
-    }
-    sqlite3_finalize(s);
-    if (rc != SQLITE_DONE) return store_fail(st, err, n, "cannot read the samples table");
-    for (int k = 0; k < DMF_NVARS; k++) missing += !have[k];
-    /* A read-only file stays as it is: reading it needs no new column. */
-    if (missing == 0 || sqlite3_db_readonly(st->db, "main") == 1) return 0;
-    if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
-    for (int k = 0; k < DMF_NVARS; k++) {
-        if (have[k]) continue;
-        /* Another process may have added it meanwhile: a duplicate is fine. */
-        char *sql = sqlite3_mprintf("ALTER TABLE samples ADD COLUMN \"%w\" REAL", dmf_var_at(k)->name);
-        if (!sql) { sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL); return snprintf(err, n, "out of memory"), -1; }
-        char *msg = NULL;
-        rc = sqlite3_exec(st->db, sql, NULL, NULL, &msg);
-        sqlite3_free(sql);
-        int dup = rc != SQLITE_OK && msg && strstr(msg, "duplicate column");
-        if (rc != SQLITE_OK && !dup) {
-            snprintf(err, n, "database %s: cannot add sample column %s: %s", st->path,
-                     dmf_var_at(k)->name, msg ? msg : sqlite3_errmsg(st->db));
-            sqlite3_free(msg);
-            sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
-            return -1;
-        }
-        sqlite3_free(msg);
-    }
-    return exec(st, "COMMIT", err, n);
-}
-
-int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
-{
-    *out = NULL;
-    dmf_store *st = calloc(1, sizeof *st);
-    if (!st) return snprintf(err, n, "out of memory"), -1;
-    snprintf(st->path, sizeof st->path, "%s", path);
-    /* One connection per thread of ours: no need for SQLite's mutexes. */
-    int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
-    if (sqlite3_open_v2(path, &st->db, flags, NULL) != SQLITE_OK) {
-        store_fail(st, err, n, "cannot open");
-        dmf_store_close(st);
-        return -1;
-    }
-    sqlite3_busy_timeout(st->db, BUSY_TIMEOUT_MS);
-    sqlite3_extended_result_codes(st->db, 1);
-    int version;
-    if (user_version(st, &version, err, n) != 0) goto bad;
-    if (version > DMF_SCHEMA_VERSION) {
-        snprintf(err, n, "database %s has schema version %d, newer than this dymoflaps knows "
-                 "(%d): use a newer dymoflaps; the file is left untouched", path, version,
-                 DMF_SCHEMA_VERSION);
-        goto bad;
-    }
-    /* Samples rows are ~350 bytes: larger pages mean fewer of them (takes
-     * effect only while the file is still empty). */
-    if (version == 0 && exec(st, "PRAGMA page_size = 16384", err, n) != 0) goto bad;
-    /* A deleted run's pages go back to the file at once (dmf_store_delete_run). */
-    if (version == 0 && exec(st, "PRAGMA auto_vacuum = INCREMENTAL", err, n) != 0) goto bad;
-    if (strcmp(path, ":memory:") != 0 && exec(st, "PRAGMA journal_mode = WAL", err, n) != 0) goto bad;
-    /* In WAL mode NORMAL keeps the database consistent after a crash or a
-     * kill (a power cut may lose the last transactions, never corrupt). */
-    if (exec(st, "PRAGMA synchronous = NORMAL; PRAGMA cache_size = -32768", err, n) != 0) goto bad;
-    if (version < DMF_SCHEMA_VERSION) {
-        /* Foreign keys off while a migration rebuilds a table (runs, 2 -> 3):
-         * dropping the old table must not delete its rows' children. */
-        if (exec(st, "PRAGMA foreign_keys = OFF", err, n) != 0) goto bad;
-        if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) goto bad;
-        if (user_version(st, &version, err, n) != 0) goto rollback; /* another process may have */
-        if (version == 0 && exec(st, dmf_schema_sql, err, n) != 0) goto rollback;
-        for (; version > 0 && version < DMF_SCHEMA_VERSION; version++)
-            if (exec(st, migrations[version], err, n) != 0) goto rollback;
-        if (exec(st, "PRAGMA user_version = " DMF_STR(DMF_SCHEMA_VERSION), err, n) != 0 ||
-            exec(st, "COMMIT", err, n) != 0)
-            goto rollback;
-    }
-    if (exec(st, "PRAGMA foreign_keys = ON", err, n) != 0) goto bad;
-    if (add_missing_columns(st, err, n) != 0) goto bad;
-    *out = st;
-    return 0;
-rollback:
-    sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
-bad:
-    dmf_store_close(st);
-    return -1;
-}
-
-void dmf_store_close(dmf_store *st)
-{
-    if (!st) return;
-    sqlite3_close(st->db);
-    free(st);
-}
-
 int store_prepare(dmf_store *st, const char *sql, sqlite3_stmt **s, char *err, size_t n)
 {
     if (sqlite3_prepare_v2(st->db, sql, -1, s, NULL) != SQLITE_OK) return store_fail(st, err, n, "query failed");
@@ -201,6 +92,419 @@ static int step_done(dmf_store *st, sqlite3_stmt *s, int bound, char *err, size_
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, what);
 }
 
+static int user_version(dmf_store *st, int *v, char *err, size_t n)
+{
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(st->db, "PRAGMA user_version", -1, &s, NULL) != SQLITE_OK)
+        return store_fail(st, err, n, "cannot read it");
+    int rc = sqlite3_step(s);
+    *v = rc == SQLITE_ROW ? sqlite3_column_int(s, 0) : 0;
+    sqlite3_finalize(s);
+    return rc == SQLITE_ROW ? 0 : store_fail(st, err, n, "cannot read it");
+}
+
+/* ---- the file opened, and writes that wait their turn --------------------- */
+
+static int file_id(const char *path, dev_t *dev, ino_t *ino)
+{
+    struct stat sb;
+    if (stat(path, &sb) != 0) return -1;
+    *dev = sb.st_dev;
+    *ino = sb.st_ino;
+    return 0;
+}
+
+static void wal_name(const dmf_store *st, char *buf, size_t n)
+{
+    snprintf(buf, n, "%.1000s-wal", st->file);
+}
+
+/* Once the journal is set: the file and its -wal, which SQLite keeps open
+ * (and no other connection deletes) as long as this connection is open. */
+static void remember_file(dmf_store *st)
+{
+    const char *f = sqlite3_db_filename(st->db, "main");
+    snprintf(st->file, sizeof st->file, "%s", f ? f : "");
+    st->has_file = st->file[0] && file_id(st->file, &st->dev, &st->ino) == 0;
+    char wal[1100];
+    wal_name(st, wal, sizeof wal);
+    st->has_wal = st->has_file && file_id(wal, &st->wal_dev, &st->wal_ino) == 0;
+}
+
+/* Before a write: does the name still lead to the file opened, and its
+ * -wal to the WAL this connection writes?  (A -wal truncated in place
+ * keeps its inode: that is not seen here.) */
+static int check_file(dmf_store *st, char *err, size_t n)
+{
+    if (!st->gone[0] && st->has_file) {
+        char wal[1100];
+        wal_name(st, wal, sizeof wal);
+        dev_t dev;
+        ino_t ino;
+        const char *why = NULL;
+        if (file_id(st->file, &dev, &ino) != 0) why = "no file has that name now";
+        else if (dev != st->dev || ino != st->ino) why = "the name now leads to another file";
+        else if (st->has_wal && file_id(wal, &dev, &ino) != 0) why = "its -wal file is gone";
+        else if (st->has_wal && (dev != st->wal_dev || ino != st->wal_ino)) why = "its -wal file was replaced";
+        if (why)
+            snprintf(st->gone, sizeof st->gone, "database %s was deleted or replaced during the session "
+                     "(%s): nothing more is stored in it; `db open %s` to start a new one",
+                     st->path, why, st->path);
+    }
+    return st->gone[0] ? (snprintf(err, n, "%s", st->gone), -1) : 0;
+}
+
+typedef int (*store_body)(dmf_store *st, void *ctx, char *err, size_t n);
+
+/* Sleep up to 50 ms, at random (so that the retrying processes spread). */
+static int busy_pause(void)
+{
+    static unsigned seed;
+    if (!seed) seed = (unsigned)getpid() * 2654435761u ^ (unsigned)time(NULL);
+    int ms = 1 + rand_r(&seed) % 50;
+    struct timespec ts = {0, ms * 1000000L};
+    nanosleep(&ts, NULL);
+    return ms;
+}
+
+/* Run body (in a write transaction, BEGIN IMMEDIATE .. COMMIT, when tx),
+ * after check_file; rolled back when it fails, and run again while SQLite
+ * answers busy. */
+static int with_retry(dmf_store *st, int tx, store_body body, void *ctx, char *err, size_t n)
+{
+    if (check_file(st, err, n) != 0) return -1;
+    for (int waited = 0;; waited += busy_pause()) {
+        int rc = tx ? exec(st, "BEGIN IMMEDIATE", err, n) : 0;
+        if (rc == 0) rc = body(st, ctx, err, n);
+        if (rc == 0 && tx) rc = exec(st, "COMMIT", err, n);
+        if (rc == 0) return 0;
+        int code = sqlite3_extended_errcode(st->db) & 0xff;
+        if (tx) sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
+        if ((code != SQLITE_BUSY && code != SQLITE_LOCKED) || waited > BUSY_RETRY_MS) return -1;
+    }
+}
+
+static int write_tx(dmf_store *st, store_body body, void *ctx, char *err, size_t n)
+{
+    return with_retry(st, 1, body, ctx, err, n);
+}
+
+static int exec_body(dmf_store *st, void *sql, char *err, size_t n) { return exec(st, sql, err, n); }
+
+/* One statement outside a transaction (a PRAGMA), tried again while busy. */
+static int exec_retry(dmf_store *st, const char *sql, char *err, size_t n)
+{
+    return with_retry(st, 0, exec_body, (void *)sql, err, n);
+}
+
+/* ---- who writes a run -------------------------------------------------------- */
+
+static void read_line(const char *path, char *buf, size_t n)
+{
+    FILE *f = fopen(path, "r");
+    buf[0] = '\0';
+    if (f && fgets(buf, (int)n, f)) buf[strcspn(buf, "\n")] = '\0';
+    if (f) fclose(f);
+}
+
+/* Field 22 of /proc/PID/stat: the process's start time in clock ticks
+ * after boot; -1 when there is no such process (or no /proc).  The fields
+ * follow the last ')' (the command name may hold spaces and parentheses). */
+static long long process_start(long long pid)
+{
+    char path[64], buf[1024];
+    snprintf(path, sizeof path, "/proc/%lld/stat", pid);
+    read_line(path, buf, sizeof buf);
+    const char *p = strrchr(buf, ')');
+    for (int field = 2; p && field < 22; field++) p = strchr(p + 1, ' ');
+    return p ? strtoll(p + 1, NULL, 10) : -1;
+}
+
+static void this_process(dmf_run_writer *w)
+{
+    w->pid = getpid();
+    w->start = process_start(w->pid);
+    if (gethostname(w->host, sizeof w->host) != 0) w->host[0] = '\0';
+    w->host[sizeof w->host - 1] = '\0';
+    read_line("/proc/sys/kernel/random/boot_id", w->boot, sizeof w->boot);
+}
+
+int store_writer_gone(const dmf_store *st, const dmf_run_writer *w, char *why, size_t n)
+{
+    /* Another host's process may well be running: left alone. */
+    if (w->pid <= 0 || !w->host[0] || strcmp(w->host, st->me.host) != 0) return 0;
+    int gone;
+    if (w->boot[0] && st->me.boot[0] && strcmp(w->boot, st->me.boot) != 0) gone = 1; /* rebooted since */
+    else if (w->start >= 0 && st->me.start >= 0) gone = process_start(w->pid) != w->start; /* or pid reused */
+    else gone = kill((pid_t)w->pid, 0) != 0 && errno == ESRCH;
+    if (gone)
+        snprintf(why, n, "its process (pid %lld on host %s) ended without finishing it; the samples "
+                 "written are kept", (long long)w->pid, w->host);
+    return gone;
+}
+
+/* A 'running' run of this host whose writer is gone becomes 'interrupted'. */
+typedef struct {
+    int64_t id;
+    char why[512];
+} orphan;
+
+static int mark_orphans_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const orphan *o = ctx;
+    sqlite3_stmt *s;
+    if (store_prepare(st, "UPDATE runs SET status = 'interrupted', message = ?2, finished_at = "
+                      "coalesce(finished_at, strftime('%Y-%m-%dT%H:%M:%SZ', 'now')) "
+                      "WHERE id = ?1 AND status = 'running'", &s, err, n) != 0)
+        return -1;
+    int b = sqlite3_bind_int64(s, 1, o->id);
+    b |= sqlite3_bind_text(s, 2, o->why, -1, SQLITE_TRANSIENT);
+    return step_done(st, s, b, err, n, "cannot mark an interrupted run");
+}
+
+static int mark_orphans(dmf_store *st, char *err, size_t n)
+{
+    sqlite3_stmt *s;
+    if (store_prepare(st, "SELECT id, writer_pid, writer_start, writer_host, writer_boot FROM runs "
+                      "WHERE status = 'running' AND writer_host = ?1", &s, err, n) != 0)
+        return -1;
+    if (bind_failed(st, s, sqlite3_bind_text(s, 1, st->me.host, -1, SQLITE_STATIC), err, n) != 0) return -1;
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        dmf_run_writer w = {sqlite3_column_int64(s, 1), sqlite3_column_type(s, 2) == SQLITE_NULL ? -1
+                            : sqlite3_column_int64(s, 2), "", ""};
+        snprintf(w.host, sizeof w.host, "%s", (const char *)sqlite3_column_text(s, 3));
+        snprintf(w.boot, sizeof w.boot, "%s", sqlite3_column_text(s, 4) ? (const char *)sqlite3_column_text(s, 4) : "");
+        orphan o = {sqlite3_column_int64(s, 0), ""};
+        /* Written while the query is open: WAL readers see their own writes. */
+        if (store_writer_gone(st, &w, o.why, sizeof o.why) && write_tx(st, mark_orphans_body, &o, err, n) != 0) {
+            sqlite3_finalize(s);
+            return -1;
+        }
+    }
+    sqlite3_finalize(s);
+    return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read runs");
+}
+
+/* ---- the sample columns and the view samples ------------------------------------ */
+
+#define STORE_MAX_COLUMNS 256
+typedef struct {
+    int n;
+    char name[STORE_MAX_COLUMNS][64];
+} column_list;
+
+/* The result columns of a query (prepared, not run). */
+static int columns_of(dmf_store *st, const char *sql, column_list *c, char *err, size_t n)
+{
+    sqlite3_stmt *s;
+    if (store_prepare(st, sql, &s, err, n) != 0) return -1;
+    c->n = 0;
+    for (int i = 0; i < sqlite3_column_count(s) && c->n < STORE_MAX_COLUMNS; i++)
+        snprintf(c->name[c->n++], sizeof c->name[0], "%s", sqlite3_column_name(s, i));
+    sqlite3_finalize(s);
+    return 0;
+}
+
+static int has_column(const column_list *c, const char *name)
+{
+    for (int i = 0; i < c->n; i++)
+        if (sqlite3_stricmp(c->name[i], name) == 0) return 1;
+    return 0;
+}
+
+/* The columns of sample_state, and of sample_values.sql (those and the
+ * derived ones). */
+static int sample_columns(dmf_store *st, column_list *state, column_list *values, char *err, size_t n)
+{
+    if (columns_of(st, "SELECT * FROM sample_state", state, err, n) != 0) return -1;
+    return columns_of(st, dmf_sample_values_sql, values, err, n);
+}
+
+static int add_column(dmf_store *st, const char *name, char *err, size_t n)
+{
+    char *sql = sqlite3_mprintf("ALTER TABLE sample_state ADD COLUMN \"%w\" REAL", name);
+    int rc = sql ? exec(st, sql, err, n) : (snprintf(err, n, "out of memory"), -1);
+    sqlite3_free(sql);
+    return rc;
+}
+
+/* The view samples: run, step and every variable in the list's order, + 0.0
+ * as in dmf_vars_eval (-0 reads as 0), then any other column of
+ * sample_state (a model this program lacks).  NULL: out of memory. */
+static char *samples_view_sql(dmf_store *st, const column_list *state)
+{
+    sqlite3_str *q = sqlite3_str_new(st->db);
+    sqlite3_str_appendall(q, "CREATE VIEW samples AS SELECT run, step");
+    for (int k = 0; k < DMF_NVARS; k++)
+        sqlite3_str_appendf(q, ", \"%w\" + 0.0 AS \"%w\"", dmf_var_at(k)->name, dmf_var_at(k)->name);
+    for (int i = 0; i < state->n; i++)
+        if (dmf_var_find(state->name[i]) < 0 && sqlite3_stricmp(state->name[i], "run") != 0 &&
+            sqlite3_stricmp(state->name[i], "step") != 0)
+            sqlite3_str_appendf(q, ", \"%w\"", state->name[i]);
+    sqlite3_str_appendf(q, " FROM (\n%s)", dmf_sample_values_sql);
+    return sqlite3_str_finish(q);
+}
+
+/* Does the file need a new sample column (a variable neither stored nor
+ * derived: a new model's output) or a new view samples?  *view: the view
+ * it should have (sqlite3_free). */
+static int samples_stale(dmf_store *st, column_list *state, char **view, char *err, size_t n)
+{
+    column_list *values = malloc(sizeof *values);
+    if (!values) return snprintf(err, n, "out of memory"), -1;
+    int stale = sample_columns(st, state, values, err, n);
+    for (int k = 0; stale == 0 && k < DMF_NVARS; k++) stale = !has_column(values, dmf_var_at(k)->name);
+    free(values);
+    if (stale < 0) return -1;
+    *view = samples_view_sql(st, state);
+    if (!*view) return snprintf(err, n, "out of memory"), -1;
+    sqlite3_stmt *s;
+    if (store_prepare(st, "SELECT sql FROM sqlite_schema WHERE type = 'view' AND name = 'samples'", &s, err, n) != 0)
+        return -1;
+    const char *have = sqlite3_step(s) == SQLITE_ROW ? (const char *)sqlite3_column_text(s, 0) : NULL;
+    stale = stale || !have || strcmp(have, *view) != 0;
+    sqlite3_finalize(s);
+    return stale;
+}
+
+static int samples_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    (void)ctx;
+    column_list *state = malloc(sizeof *state), *values = malloc(sizeof *values);
+    char *view = NULL;
+    int rc = state && values ? sample_columns(st, state, values, err, n) : (snprintf(err, n, "out of memory"), -1);
+    for (int k = 0; rc == 0 && k < DMF_NVARS; k++)
+        if (!has_column(values, dmf_var_at(k)->name)) rc = add_column(st, dmf_var_at(k)->name, err, n);
+    if (rc == 0) rc = columns_of(st, "SELECT * FROM sample_state", state, err, n);
+    if (rc == 0 && !(view = samples_view_sql(st, state))) rc = (snprintf(err, n, "out of memory"), -1);
+    if (rc == 0) rc = exec(st, "DROP VIEW IF EXISTS samples", err, n);
+    if (rc == 0) rc = exec(st, view, err, n);
+    sqlite3_free(view);
+    free(state);
+    free(values);
+    return rc;
+}
+
+/* Bring sample_state and the view samples up to date (not in a read-only
+ * file: reading it needs neither), then note which variables are stored. */
+static int prepare_samples(dmf_store *st, char *err, size_t n)
+{
+    column_list *state = malloc(sizeof *state);
+    char *view = NULL;
+    int rc = state ? samples_stale(st, state, &view, err, n) : (snprintf(err, n, "out of memory"), -1);
+    sqlite3_free(view);
+    if (rc > 0 && sqlite3_db_readonly(st->db, "main") != 1) rc = write_tx(st, samples_body, NULL, err, n);
+    if (rc >= 0) rc = columns_of(st, "SELECT * FROM sample_state", state, err, n);
+    for (int k = 0; rc == 0 && k < DMF_NVARS; k++) st->stored[k] = has_column(state, dmf_var_at(k)->name);
+    free(state);
+    return rc < 0 ? -1 : 0;
+}
+
+/* Version 3 -> 4 (after migrate_3_4.sql renamed samples to samples_v3):
+ * its rows go to sample_state but for the columns the view derives, which
+ * it computes from the state as dymoflaps did (the same values to
+ * round-off); a column of neither kind (an output of a model this program
+ * lacks) is kept as a column of sample_state. */
+static int move_v3_samples(dmf_store *st, char *err, size_t n)
+{
+    column_list *old = malloc(sizeof *old), *state = malloc(sizeof *state), *values = malloc(sizeof *values);
+    sqlite3_str *cols = sqlite3_str_new(st->db);
+    int rc = old && state && values ? columns_of(st, "SELECT * FROM samples_v3", old, err, n)
+                                    : (snprintf(err, n, "out of memory"), -1);
+    if (rc == 0) rc = sample_columns(st, state, values, err, n);
+    for (int i = 0; rc == 0 && i < old->n; i++) {
+        if (!has_column(state, old->name[i]) && has_column(values, old->name[i])) continue; /* derived */
+        if (!has_column(state, old->name[i])) rc = add_column(st, old->name[i], err, n);
+        sqlite3_str_appendf(cols, "%s\"%w\"", sqlite3_str_length(cols) ? ", " : "", old->name[i]);
+    }
+    char *list = sqlite3_str_finish(cols);
+    char *sql = list ? sqlite3_mprintf("INSERT INTO sample_state (%s) SELECT %s FROM samples_v3; "
+                                       "DROP TABLE samples_v3", list, list) : NULL;
+    if (rc == 0) rc = sql ? exec(st, sql, err, n) : (snprintf(err, n, "out of memory"), -1);
+    sqlite3_free(sql);
+    sqlite3_free(list);
+    free(old);
+    free(state);
+    free(values);
+    return rc;
+}
+
+/* Forward migrations: migrations[k] takes version k to k + 1.  An empty
+ * file (version 0) gets the current schema at once. */
+static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql, dmf_migrate_2_3_sql,
+                                                            dmf_migrate_3_4_sql};
+
+static int migrate_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    (void)ctx;
+    int version;
+    if (user_version(st, &version, err, n) != 0) return -1; /* another process may have */
+    if (version == 0 && exec(st, dmf_schema_sql, err, n) != 0) return -1;
+    for (; version > 0 && version < DMF_SCHEMA_VERSION; version++) {
+        if (exec(st, migrations[version], err, n) != 0) return -1;
+        if (version == 3 && move_v3_samples(st, err, n) != 0) return -1;
+    }
+    return exec(st, "PRAGMA user_version = " DMF_STR(DMF_SCHEMA_VERSION), err, n);
+}
+
+int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
+{
+    *out = NULL;
+    dmf_store *st = calloc(1, sizeof *st);
+    if (!st) return snprintf(err, n, "out of memory"), -1;
+    snprintf(st->path, sizeof st->path, "%s", path);
+    this_process(&st->me);
+    /* One connection per thread of ours: no need for SQLite's mutexes. */
+    int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
+    if (sqlite3_open_v2(path, &st->db, flags, NULL) != SQLITE_OK) {
+        store_fail(st, err, n, "cannot open");
+        dmf_store_close(st);
+        return -1;
+    }
+    sqlite3_busy_timeout(st->db, BUSY_TIMEOUT_MS);
+    sqlite3_extended_result_codes(st->db, 1);
+    int version;
+    if (user_version(st, &version, err, n) != 0) goto bad;
+    if (version > DMF_SCHEMA_VERSION) {
+        snprintf(err, n, "database %s has schema version %d, newer than this dymoflaps knows "
+                 "(%d): use a newer dymoflaps; the file is left untouched", path, version,
+                 DMF_SCHEMA_VERSION);
+        goto bad;
+    }
+    /* Sample rows are ~170 bytes: larger pages mean fewer of them (takes
+     * effect only while the file is still empty). */
+    if (version == 0 && exec(st, "PRAGMA page_size = 16384", err, n) != 0) goto bad;
+    /* A deleted run's pages go back to the file at once (dmf_store_delete_run). */
+    if (version == 0 && exec(st, "PRAGMA auto_vacuum = INCREMENTAL", err, n) != 0) goto bad;
+    if (strcmp(path, ":memory:") != 0 && exec_retry(st, "PRAGMA journal_mode = WAL", err, n) != 0) goto bad;
+    /* In WAL mode NORMAL keeps the database consistent after a crash or a
+     * kill (a power cut may lose the last transactions, never corrupt). */
+    if (exec(st, "PRAGMA synchronous = NORMAL; PRAGMA cache_size = -32768", err, n) != 0) goto bad;
+    remember_file(st);
+    /* Foreign keys off while a migration rebuilds a table (runs, 2 -> 3;
+     * samples, 3 -> 4): dropping the old table must not delete its rows'
+     * children. */
+    if (version < DMF_SCHEMA_VERSION && (exec(st, "PRAGMA foreign_keys = OFF", err, n) != 0 ||
+                                         write_tx(st, migrate_body, NULL, err, n) != 0))
+        goto bad;
+    if (exec(st, "PRAGMA foreign_keys = ON", err, n) != 0) goto bad;
+    if (prepare_samples(st, err, n) != 0) goto bad;
+    if (sqlite3_db_readonly(st->db, "main") != 1 && mark_orphans(st, err, n) != 0) goto bad;
+    *out = st;
+    return 0;
+bad:
+    dmf_store_close(st);
+    return -1;
+}
+
+void dmf_store_close(dmf_store *st)
+{
+    if (!st) return;
+    sqlite3_close(st->db);
+    free(st);
+}
+
 /* The one integer a query returns, or -1. */
 static long long query_int(dmf_store *st, const char *sql)
 {
@@ -222,11 +526,12 @@ static long count(dmf_store *st, const char *table)
 int dmf_store_get_info(dmf_store *st, dmf_store_info *info, char *err, size_t n)
 {
     memset(info, 0, sizeof *info);
+    if (check_file(st, err, n) != 0) return -1; /* not the figures of a file that is gone */
     if (user_version(st, &info->schema_version, err, n) != 0) return -1;
     info->vehicles = count(st, "vehicles");
     info->cases = count(st, "cases");
     info->runs = count(st, "runs");
-    info->samples = count(st, "samples");
+    info->samples = count(st, "sample_state");
     long long pages = query_int(st, "PRAGMA page_count"), size = query_int(st, "PRAGMA page_size"),
               free_pages = query_int(st, "PRAGMA freelist_count");
     if (info->vehicles < 0 || info->runs < 0 || info->samples < 0 || pages < 0 || size < 0 || free_pages < 0)
@@ -234,7 +539,7 @@ int dmf_store_get_info(dmf_store *st, dmf_store_info *info, char *err, size_t n)
     info->bytes = (double)pages * (double)size;
     info->free_bytes = (double)free_pages * (double)size;
     sqlite3_stmt *s;
-    if (store_prepare(st, "SELECT run, count(*) FROM samples GROUP BY run ORDER BY 2 DESC, 1 "
+    if (store_prepare(st, "SELECT run, count(*) FROM sample_state GROUP BY run ORDER BY 2 DESC, 1 "
                       "LIMIT " DMF_STR(DMF_STORE_LARGEST), &s, err, n) != 0)
         return -1;
     int rc;
@@ -331,29 +636,36 @@ static int load_params(dmf_store *st, sqlite3_stmt *s, dmf_param_target t, char 
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read parameters");
 }
 
+typedef struct {
+    const char *table, *ptable, *owner_col, *name;
+    dmf_scope scope;
+    dmf_param_target t;
+} saved_object;
+
+static int save_object_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const saved_object *o = ctx;
+    sqlite3_stmt *s;
+    int b;
+    if (prepare_f(st, &s, err, n, "DELETE FROM %s WHERE name = ?1", o->table) != 0) return -1;
+    b = sqlite3_bind_text(s, 1, o->name, -1, SQLITE_TRANSIENT);
+    if (step_done(st, s, b, err, n, "cannot replace") != 0) return -1;
+    if (prepare_f(st, &s, err, n, "INSERT INTO %s (name) VALUES (?1)", o->table) != 0) return -1;
+    b = sqlite3_bind_text(s, 1, o->name, -1, SQLITE_TRANSIENT);
+    if (step_done(st, s, b, err, n, "cannot save") != 0) return -1;
+    int64_t id = sqlite3_last_insert_rowid(st->db);
+    char *sql = sqlite3_mprintf("INSERT INTO %s (%s, name, value, unit, text, si) "
+                                "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", o->ptable, o->owner_col);
+    int rc = sql ? insert_params(st, sql, id, 0, o->scope, o->t, err, n) : (snprintf(err, n, "out of memory"), -1);
+    sqlite3_free(sql);
+    return rc;
+}
+
 static int save_object(dmf_store *st, const char *table, const char *ptable, const char *owner_col,
                        const char *name, dmf_scope scope, dmf_param_target t, char *err, size_t n)
 {
-    if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
-    sqlite3_stmt *s;
-    int b;
-    if (prepare_f(st, &s, err, n, "DELETE FROM %s WHERE name = ?1", table) != 0) goto rollback;
-    b = sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
-    if (step_done(st, s, b, err, n, "cannot replace") != 0) goto rollback;
-    if (prepare_f(st, &s, err, n, "INSERT INTO %s (name) VALUES (?1)", table) != 0) goto rollback;
-    b = sqlite3_bind_text(s, 1, name, -1, SQLITE_TRANSIENT);
-    if (step_done(st, s, b, err, n, "cannot save") != 0) goto rollback;
-    int64_t id = sqlite3_last_insert_rowid(st->db);
-    char *sql = sqlite3_mprintf("INSERT INTO %s (%s, name, value, unit, text, si) "
-                                "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", ptable, owner_col);
-    int rc = sql ? insert_params(st, sql, id, 0, scope, t, err, n) : (snprintf(err, n, "out of memory"), -1);
-    sqlite3_free(sql);
-    if (rc != 0) goto rollback;
-    if (exec(st, "COMMIT", err, n) != 0) goto rollback;
-    return 0;
-rollback:
-    sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
-    return -1;
+    saved_object o = {table, ptable, owner_col, name, scope, t};
+    return write_tx(st, save_object_body, &o, err, n);
 }
 
 static int load_object(dmf_store *st, const char *table, const char *ptable, const char *owner_col,
@@ -449,49 +761,77 @@ static void build_identity(char *buf, size_t n)
     snprintf(buf, n, "%s; kernel %s; host %s", cc, dmf_uvlm_kernel_isa(), host);
 }
 
-int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *settings,
-                        int64_t *run_id, char *err, size_t n)
+typedef struct {
+    const dmf_sim *sim;
+    const dmf_settings *settings;
+    double store_dt_auto;
+    int64_t *run_id;
+} run_start;
+
+/* The interval between samples the run keeps, NAN where store_every rules. */
+static double stored_interval(const run_start *r)
 {
-    if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
+    if (r->settings->store_every > 0) return NAN;
+    return isnan(r->settings->store_dt) ? r->store_dt_auto : r->settings->store_dt;
+}
+
+static int run_begin_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const run_start *r = ctx;
+    const dmf_sim *sim = r->sim;
     sqlite3_stmt *s;
     if (store_prepare(st, "INSERT INTO runs (case_name, vehicle_name, stepper, aero, dt, t_end, steps, "
-                "store_every, status, version, build) "
-                "VALUES (?1, ?2, ?3, ?4, ?5, 0, 0, ?6, 'running', ?7, ?8)", &s, err, n) != 0)
-        goto rollback;
+                "store_every, store_dt, status, version, build, writer_pid, writer_host, writer_boot, "
+                "writer_start) VALUES (?1, ?2, ?3, ?4, ?5, 0, 0, ?6, ?7, 'running', ?8, ?9, ?10, ?11, "
+                "?12, ?13)", &s, err, n) != 0)
+        return -1;
     char build[256];
     build_identity(build, sizeof build);
+    double store_dt = stored_interval(r);
+    const dmf_run_writer *me = &st->me;
     int b = sqlite3_bind_text(s, 1, sim->cas.name, -1, SQLITE_TRANSIENT);
     b |= sqlite3_bind_text(s, 2, sim->vehicle.name, -1, SQLITE_TRANSIENT);
     b |= sqlite3_bind_text(s, 3, sim->stepper->name, -1, SQLITE_STATIC);
     b |= sqlite3_bind_text(s, 4, sim->aero_type->name, -1, SQLITE_STATIC);
     b |= sqlite3_bind_double(s, 5, sim->cas.dt);
     b |= sqlite3_bind_int64(s, 6, sim->record_every);
-    b |= sqlite3_bind_text(s, 7, DMF_VERSION, -1, SQLITE_STATIC);
-    b |= sqlite3_bind_text(s, 8, build, -1, SQLITE_TRANSIENT);
-    if (step_done(st, s, b, err, n, "cannot record the run") != 0) goto rollback;
-    *run_id = sqlite3_last_insert_rowid(st->db);
+    b |= isnan(store_dt) ? sqlite3_bind_null(s, 7) : sqlite3_bind_double(s, 7, store_dt);
+    b |= sqlite3_bind_text(s, 8, DMF_VERSION, -1, SQLITE_STATIC);
+    b |= sqlite3_bind_text(s, 9, build, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_int64(s, 10, me->pid);
+    b |= sqlite3_bind_text(s, 11, me->host, -1, SQLITE_STATIC);
+    b |= me->boot[0] ? sqlite3_bind_text(s, 12, me->boot, -1, SQLITE_STATIC) : sqlite3_bind_null(s, 12);
+    b |= me->start >= 0 ? sqlite3_bind_int64(s, 13, me->start) : sqlite3_bind_null(s, 13);
+    if (step_done(st, s, b, err, n, "cannot record the run") != 0) return -1;
+    *r->run_id = sqlite3_last_insert_rowid(st->db);
     dmf_vehicle v = sim->vehicle;
     dmf_case c = sim->cas;
-    dmf_settings set = *settings;
+    dmf_settings set = *r->settings;
     const char *sql = "INSERT INTO run_params (run, scope, name, value, unit, text, si) "
                       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)";
     for (dmf_scope sc = DMF_SCOPE_VEHICLE; sc <= DMF_SCOPE_SETTINGS; sc++)
-        if (insert_params(st, sql, *run_id, 1, sc, target_for(&v, &c, &set), err, n) != 0) goto rollback;
-    if (exec(st, "COMMIT", err, n) != 0) goto rollback;
+        if (insert_params(st, sql, *r->run_id, 1, sc, target_for(&v, &c, &set), err, n) != 0) return -1;
     return 0;
-rollback:
-    sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
-    return -1;
+}
+
+int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *settings,
+                        double store_dt_auto, int64_t *run_id, char *err, size_t n)
+{
+    run_start r = {sim, settings, store_dt_auto, run_id};
+    return write_tx(st, run_begin_body, &r, err, n);
 }
 
 static int write_samples(dmf_store *st, int64_t run, const dmf_sim *sim, size_t from, char *err,
                          size_t n)
 {
+    /* The stored variables only: the view samples derives the others. */
     sqlite3_str *q = sqlite3_str_new(st->db);
-    sqlite3_str_appendall(q, "INSERT OR REPLACE INTO samples (run, step");
-    for (int i = 0; i < DMF_NVARS; i++) sqlite3_str_appendf(q, ", \"%w\"", dmf_var_at(i)->name);
+    sqlite3_str_appendall(q, "INSERT OR REPLACE INTO sample_state (run, step");
+    for (int i = 0; i < DMF_NVARS; i++)
+        if (st->stored[i]) sqlite3_str_appendf(q, ", \"%w\"", dmf_var_at(i)->name);
     sqlite3_str_appendall(q, ") VALUES (?, ?");
-    for (int i = 0; i < DMF_NVARS; i++) sqlite3_str_appendall(q, ", ?");
+    for (int i = 0; i < DMF_NVARS; i++)
+        if (st->stored[i]) sqlite3_str_appendall(q, ", ?");
     sqlite3_str_appendall(q, ")");
     char *sql = sqlite3_str_finish(q);
     if (!sql) return snprintf(err, n, "out of memory"), -1;
@@ -507,7 +847,8 @@ static int write_samples(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
         sqlite3_reset(s);
         b |= sqlite3_bind_int64(s, 1, run);
         b |= sqlite3_bind_int64(s, 2, llround(smp->t / sim->cas.dt));
-        for (int i = 0; i < DMF_NVARS; i++) b |= sqlite3_bind_double(s, 3 + i, var[i]);
+        for (int i = 0, k = 3; i < DMF_NVARS; i++)
+            if (st->stored[i]) b |= sqlite3_bind_double(s, k++, var[i]);
         if (bind_failed(st, s, b, err, n) != 0) return -1;
         if (sqlite3_step(s) != SQLITE_DONE) {
             sqlite3_finalize(s);
@@ -555,38 +896,48 @@ static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *si
     return 0;
 }
 
-int dmf_store_run_update(dmf_store *st, int64_t run, const dmf_sim *sim, size_t *written,
-                         const char *status, const char *message, double wall, char *err, size_t n)
+typedef struct {
+    int64_t run;
+    const dmf_sim *sim;
+    size_t written;
+    const char *status, *message;
+    double wall;
+} run_progress;
+
+static int run_update_body(dmf_store *st, void *ctx, char *err, size_t n)
 {
-    if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
+    const run_progress *r = ctx;
     /* The row first: if it is gone (another session deleted it; its id is
      * never given out again), nothing is written and the caller is told. */
     sqlite3_stmt *s;
     if (store_prepare(st, "UPDATE runs SET t_end = ?2, steps = ?3, status = ?4, message = ?5, "
                 "wall_time = coalesce(wall_time, 0) + ?6, "
                 "finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1", &s, err, n) != 0)
-        goto rollback;
-    int b = sqlite3_bind_int64(s, 1, run);
-    b |= sqlite3_bind_double(s, 2, sim->now.t);
-    b |= sqlite3_bind_int64(s, 3, sim->step);
-    b |= sqlite3_bind_text(s, 4, status, -1, SQLITE_STATIC);
-    if (message) b |= sqlite3_bind_text(s, 5, message, -1, SQLITE_TRANSIENT);
+        return -1;
+    int b = sqlite3_bind_int64(s, 1, r->run);
+    b |= sqlite3_bind_double(s, 2, r->sim->now.t);
+    b |= sqlite3_bind_int64(s, 3, r->sim->step);
+    b |= sqlite3_bind_text(s, 4, r->status, -1, SQLITE_STATIC);
+    if (r->message) b |= sqlite3_bind_text(s, 5, r->message, -1, SQLITE_TRANSIENT);
     else b |= sqlite3_bind_null(s, 5);
-    b |= sqlite3_bind_double(s, 6, wall);
-    if (step_done(st, s, b, err, n, "cannot update the run") != 0) goto rollback;
+    b |= sqlite3_bind_double(s, 6, r->wall);
+    if (step_done(st, s, b, err, n, "cannot update the run") != 0) return -1;
     if (sqlite3_changes(st->db) == 0) {
         snprintf(err, n, "database %s: run %lld is no longer there (deleted by another session?): "
-                 "this run is no longer stored", st->path, (long long)run);
-        goto rollback;
+                 "this run is no longer stored", st->path, (long long)r->run);
+        return -1;
     }
-    if (write_samples(st, run, sim, *written, err, n) != 0) goto rollback;
-    if (write_state_and_metrics(st, run, sim, err, n) != 0) goto rollback;
-    if (exec(st, "COMMIT", err, n) != 0) goto rollback;
+    if (write_samples(st, r->run, r->sim, r->written, err, n) != 0) return -1;
+    return write_state_and_metrics(st, r->run, r->sim, err, n);
+}
+
+int dmf_store_run_update(dmf_store *st, int64_t run, const dmf_sim *sim, size_t *written,
+                         const char *status, const char *message, double wall, char *err, size_t n)
+{
+    run_progress r = {run, sim, *written, status, message, wall};
+    if (write_tx(st, run_update_body, &r, err, n) != 0) return -1;
     *written = sim->trace.n;
     return 0;
-rollback:
-    sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
-    return -1;
 }
 
 int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *err, size_t n)
@@ -626,33 +977,41 @@ int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *er
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read the run's state");
 }
 
+typedef struct {
+    int64_t run;
+    long samples;
+} run_deletion;
+
+static int delete_run_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    run_deletion *d = ctx;
+    sqlite3_stmt *s;
+    if (store_prepare(st, "SELECT count(*) FROM sample_state WHERE run = ?1", &s, err, n) != 0) return -1;
+    if (bind_failed(st, s, sqlite3_bind_int64(s, 1, d->run), err, n) != 0) return -1;
+    d->samples = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : 0;
+    sqlite3_finalize(s);
+    if (store_prepare(st, "DELETE FROM runs WHERE id = ?1", &s, err, n) != 0) return -1;
+    int b = sqlite3_bind_int64(s, 1, d->run);
+    if (step_done(st, s, b, err, n, "cannot delete") != 0) return -1;
+    if (sqlite3_changes(st->db) == 0) {
+        snprintf(err, n, "database %s has no run %lld", st->path, (long long)d->run);
+        return -1;
+    }
+    return 0;
+}
+
 int dmf_store_delete_run(dmf_store *st, int64_t run, long *samples, char *err, size_t n)
 {
-    sqlite3_stmt *s;
-    if (exec(st, "BEGIN IMMEDIATE", err, n) != 0) return -1;
-    if (store_prepare(st, "SELECT count(*) FROM samples WHERE run = ?1", &s, err, n) != 0) goto rollback;
-    if (bind_failed(st, s, sqlite3_bind_int64(s, 1, run), err, n) != 0) goto rollback;
-    long count_samples = sqlite3_step(s) == SQLITE_ROW ? (long)sqlite3_column_int64(s, 0) : 0;
-    sqlite3_finalize(s);
-    if (store_prepare(st, "DELETE FROM runs WHERE id = ?1", &s, err, n) != 0) goto rollback;
-    int b = sqlite3_bind_int64(s, 1, run);
-    if (step_done(st, s, b, err, n, "cannot delete") != 0) goto rollback;
-    if (sqlite3_changes(st->db) == 0) {
-        snprintf(err, n, "database %s has no run %lld", st->path, (long long)run);
-        goto rollback;
-    }
-    if (exec(st, "COMMIT", err, n) != 0) goto rollback;
-    if (samples) *samples = count_samples;
+    run_deletion d = {run, 0};
+    if (write_tx(st, delete_run_body, &d, err, n) != 0) return -1;
+    if (samples) *samples = d.samples;
     /* The freed pages leave the file (a file made before auto_vacuum was on
      * keeps them until `db vacuum`). */
-    return exec(st, "PRAGMA incremental_vacuum", err, n);
-rollback:
-    sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
-    return -1;
+    return exec_retry(st, "PRAGMA incremental_vacuum", err, n);
 }
 
 /* VACUUM also turns on incremental auto-vacuum in a file made without it. */
 int dmf_store_vacuum(dmf_store *st, char *err, size_t n)
 {
-    return exec(st, "PRAGMA auto_vacuum = INCREMENTAL; VACUUM", err, n);
+    return exec_retry(st, "PRAGMA auto_vacuum = INCREMENTAL; VACUUM", err, n);
 }

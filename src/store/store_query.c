@@ -160,7 +160,8 @@ static int rows_with_int(dmf_store *st, const char *sql, int64_t v, size_t size,
 /* ---- runs ------------------------------------------------------------------ */
 
 #define RECORD_COLUMNS "id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, " \
-                       "status, message, wall_time, version, started_at, finished_at"
+                       "status, message, wall_time, version, started_at, finished_at, store_dt, " \
+                       "writer_pid, writer_start, writer_host, writer_boot"
 
 static void record_row(sqlite3_stmt *s, void *out)
 {
@@ -180,6 +181,20 @@ static void record_row(sqlite3_stmt *s, void *out)
     col_text(s, 12, r->version, sizeof r->version);
     col_text(s, 13, r->started_at, sizeof r->started_at);
     col_text(s, 14, r->finished_at, sizeof r->finished_at);
+    r->store_dt = col_real(s, 15);
+    r->writer.pid = col_int(s, 16);
+    r->writer.start = col_int(s, 17);
+    col_text(s, 18, r->writer.host, sizeof r->writer.host);
+    col_text(s, 19, r->writer.boot, sizeof r->writer.boot);
+}
+
+/* A 'running' run whose writer is gone reads as what it is, interrupted
+ * (dmf_store_open marks it so in a file it may write). */
+static void present(const dmf_store *st, dmf_run_record *r, size_t nr)
+{
+    for (size_t i = 0; i < nr; i++)
+        if (strcmp(r[i].status, "running") == 0 && store_writer_gone(st, &r[i].writer, r[i].message, sizeof r[i].message))
+            snprintf(r[i].status, sizeof r[i].status, "interrupted");
 }
 
 int dmf_store_list_runs(dmf_store *st, const char *case_name, int64_t last, dmf_run_record **runs,
@@ -188,15 +203,17 @@ int dmf_store_list_runs(dmf_store *st, const char *case_name, int64_t last, dmf_
     sqlite3_stmt *s;
     if (store_prepare(st, "SELECT * FROM (SELECT id, case_name, vehicle_name, stepper, aero, dt, t_end, "
                       "steps, store_every, status, message, round(wall_time, 4), version, started_at, "
-                      "finished_at FROM runs WHERE ?1 = '' OR case_name = ?1 ORDER BY id DESC "
-                      "LIMIT ?2) ORDER BY id", &s, err, n) != 0)
+                      "finished_at, store_dt, writer_pid, writer_start, writer_host, writer_boot FROM runs "
+                      "WHERE ?1 = '' OR case_name = ?1 ORDER BY id DESC LIMIT ?2) ORDER BY id", &s, err, n) != 0)
         return -1;
     if (bind_text(st, s, 1, case_name ? case_name : "", err, n) != 0 ||
         bind_id(st, s, 2, last > 0 ? last : -1, err, n) != 0) {
         sqlite3_finalize(s);
         return -1;
     }
-    return collect(st, s, sizeof **runs, record_row, (void **)runs, nruns, err, n);
+    if (collect(st, s, sizeof **runs, record_row, (void **)runs, nruns, err, n) != 0) return -1;
+    present(st, *runs, *nruns);
+    return 0;
 }
 
 int dmf_store_get_run(dmf_store *st, int64_t run, dmf_run_record *out, char *err, size_t n)
@@ -206,6 +223,7 @@ int dmf_store_get_run(dmf_store *st, int64_t run, dmf_run_record *out, char *err
     if (rows_with_int(st, "SELECT " RECORD_COLUMNS " FROM runs WHERE id = ?1", run, sizeof *r, record_row,
                       (void **)&r, &nr, err, n) != 0)
         return -1;
+    present(st, r, nr);
     if (nr == 1) *out = *r;
     free(r);
     return nr == 1 ? 0 : run_missing(st, run, err, n);
@@ -353,10 +371,12 @@ int dmf_store_samples(dmf_store *st, int64_t run, const char *const *vars, int n
         sqlite3_free(sqlite3_str_finish(q));
         return -1;
     }
-    /* Every k-th row, so that at most max_rows come back. */
-    sqlite3_str_appendall(q, " FROM (SELECT *, row_number() OVER (ORDER BY step) AS k_ FROM samples "
-                          "WHERE run = ?1) WHERE (k_ - 1) % (1 + (SELECT count(*) FROM samples "
-                          "WHERE run = ?1) / ?2) = 0 ORDER BY step");
+    /* Every k-th row, so that at most max_rows come back: picked in
+     * sample_state, which is cheap to count and number. */
+    sqlite3_str_appendall(q, " FROM samples WHERE run = ?1 AND step IN (SELECT step FROM (SELECT step, "
+                          "row_number() OVER (ORDER BY step) AS k_ FROM sample_state WHERE run = ?1) "
+                          "WHERE (k_ - 1) % (1 + (SELECT count(*) FROM sample_state WHERE run = ?1) / ?2) = 0) "
+                          "ORDER BY step");
     sqlite3_stmt *s;
     if (prepare_built(st, q, &s, err, n) != 0) return -1;
     if (bind_id(st, s, 1, run, err, n) != 0 || bind_id(st, s, 2, max_rows > 0 ? max_rows : INT64_MAX, err, n) != 0) {

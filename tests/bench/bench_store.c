@@ -26,7 +26,7 @@ static double timed_run(const dmf_vehicle *v, const dmf_case *c, long steps, lon
     dmf_store *st = NULL;
     int64_t id = 0;
     if (db && (dmf_store_open(&st, db, err, sizeof err) != 0 ||
-               dmf_store_run_begin(st, sim, &set, &id, err, sizeof err) != 0)) {
+               dmf_store_run_begin(st, sim, &set, NAN, &id, err, sizeof err) != 0)) {
         fprintf(stderr, "%s\n", err);
         exit(1);
     }

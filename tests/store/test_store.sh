@@ -94,7 +94,7 @@ rows=$(($(wc -l < "$TMPD/sp.csv") - 1))
 assert_close "CSV: one row per sample (5000 steps every 10: 501)" "$rows" 501 0
 run_dmf --db "$DB" -c 'db delete run 2; db vacuum; db info'
 assert_match "db info: file" "$OUT" "^file .*runs.db$"
-assert_match "db info: schema version" "$OUT" "^schema version 3$"
+assert_match "db info: schema version" "$OUT" "^schema version 4$"
 assert_match "db info: two runs left" "$OUT" "^runs 2$"
 n=$(sqlite3 "$DB" "SELECT count(*) FROM samples WHERE run = 2")
 assert_close "db delete run: its samples go too" "$n" 0 0
@@ -106,7 +106,7 @@ vars=$("$DMF" -c 'help variables' | awk '{ print $1 }' | sort | tr '\n' ' ')
 cols=$(sqlite3 "$DB" "SELECT name FROM pragma_table_info('samples') WHERE name NOT IN ('run', 'step')" | sort | tr '\n' ' ')
 assert_match "samples has one column per variable, and no other" "$cols" "^$vars$"
 v=$(sqlite3 "$DB" "PRAGMA user_version")
-assert_close "PRAGMA user_version is the schema version" "$v" 3 0
+assert_close "PRAGMA user_version is the schema version" "$v" 4 0
 jm=$(sqlite3 "$DB" "PRAGMA journal_mode")
 assert_match "WAL journal" "$jm" "^wal$"
 
@@ -125,22 +125,22 @@ ok "commands that store nothing run without a database"
 # of version 1); a newer database is refused and left untouched.
 : > "$TMPD/v0.db"
 run_dmf --db "$TMPD/v0.db" -c 'db info'
-assert_match "migration 0 -> 3" "$OUT" "^schema version 3$"
+assert_match "migration 0 -> 4" "$OUT" "^schema version 4$"
 sqlite3 "$TMPD/v1.db" < tests/store/schema_v1.sql && sqlite3 "$TMPD/v1.db" "PRAGMA user_version = 1;
     INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
     VALUES (1, 'old', 'old', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');
-    INSERT INTO samples (run, step, t, uB) VALUES (1, 10, 1.0, -3.5);"
+    INSERT INTO samples (run, step, t, x) VALUES (1, 10, 1.0, -3.5);"
 run_dmf --db "$TMPD/v1.db" "$J" -c 'run 1; db info'
-assert_match "migration 1 -> 3: the database is at version 3" "$OUT" "^schema version 3$"
+assert_match "migration 1 -> 4: the database is at version 4" "$OUT" "^schema version 4$"
 assert_match "migration 1 -> 2: the old run is kept and a new one stored" "$OUT" "^runs 2$"
 assert_match "migration 1 -> 2: old samples intact, new columns empty" \
-    "$(sqlite3 "$TMPD/v1.db" "SELECT t, uB, CLw IS NULL FROM samples WHERE run = 1")" "^1.0\|-3.5\|1$"
+    "$(sqlite3 "$TMPD/v1.db" "SELECT t, x, CLw IS NULL FROM samples WHERE run = 1")" "^1.0\|-3.5\|1$"
 assert_match "migration 1 -> 2: new runs fill the new columns" \
     "$(sqlite3 "$TMPD/v1.db" "SELECT count(CXB) > 0 FROM samples WHERE run = 2")" "^1$"
 assert_match "a linear run leaves the vortex-lattice outputs NULL (that model did not fly)" \
     "$(sqlite3 "$TMPD/v1.db" "SELECT count(*) > 0, count(CLw) FROM samples WHERE run = 2")" "^1\|0$"
 assert_match "opening adds the sample columns of variables the file lacks (Fconst)" \
-    "$(sqlite3 "$TMPD/v1.db" "SELECT count(*) FROM pragma_table_info('samples') WHERE name = 'Fconst'")" "^1$"
+    "$(sqlite3 "$TMPD/v1.db" "SELECT count(*) FROM pragma_table_info('sample_state') WHERE name = 'Fconst'")" "^1$"
 after=$(sqlite3 "$TMPD/v1.db" .schema | grep -c 'CLw')
 fresh=$(sqlite3 "$TMPD/v0.db" .schema | grep -c 'CLw')
 assert_close "migrated and new databases both have the wing columns" "$after" "$fresh" 0
@@ -150,13 +150,13 @@ sqlite3 "$TMPD/v2.db" < tests/store/schema_v2.sql && sqlite3 "$TMPD/v2.db" "PRAG
     INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
     VALUES (1, 'a', 'a', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0'),
            (2, 'b', 'b', 'ab2', 'none', 0.1, 1, 10, 1, 'interrupted', '0.1.0');
-    INSERT INTO samples (run, step, t, uB) VALUES (1, 10, 1.0, -3.5), (2, 10, 1.0, -4.5);
+    INSERT INTO samples (run, step, t, x) VALUES (1, 10, 1.0, -3.5), (2, 10, 1.0, -4.5);
     INSERT INTO metrics (run, name, value, unit) VALUES (2, 'final_t', 1.0, 's');
     INSERT INTO run_state (run, i, value) VALUES (2, 0, 7.5);"
 run_dmf --db "$TMPD/v2.db" -c 'db delete run 2; db info'
-assert_match "migration 2 -> 3: the database is at version 3" "$OUT" "^schema version 3$"
+assert_match "migration 2 -> 4: the database is at version 4" "$OUT" "^schema version 4$"
 assert_eq "migration 2 -> 3: the other run and its rows are kept" \
-    "$(sqlite3 "$TMPD/v2.db" "SELECT r.id, s.uB, length(r.uuid) FROM runs r JOIN samples s ON s.run = r.id")" "1|-3.5|32"
+    "$(sqlite3 "$TMPD/v2.db" "SELECT r.id, s.x, length(r.uuid) FROM runs r JOIN samples s ON s.run = r.id")" "1|-3.5|32"
 assert_eq "migration 2 -> 3: the deleted run's rows went with it (foreign keys on again)" \
     "$(sqlite3 "$TMPD/v2.db" "SELECT (SELECT count(*) FROM samples WHERE run = 2) + (SELECT count(*) FROM metrics WHERE run = 2) + (SELECT count(*) FROM run_state WHERE run = 2)")" "0"
 run_dmf --db "$TMPD/v2.db" "$J" -c 'run 0.01'
@@ -169,7 +169,7 @@ sqlite3 "$TMPD/new.db" "CREATE TABLE future(x); PRAGMA user_version = 9"
 before=$(cksum < "$TMPD/new.db")
 run_dmf --db "$TMPD/new.db" -c 'db info'
 assert_rc "a newer database is refused" 1
-assert_match "newer database: one line naming file and versions" "$ERR" "new.db has schema version 9, newer than this dymoflaps knows \(3\)"
+assert_match "newer database: one line naming file and versions" "$ERR" "new.db has schema version 9, newer than this dymoflaps knows \(4\)"
 [ "$before" = "$(cksum < "$TMPD/new.db")" ] && ok "newer database left untouched" || not_ok "newer database left untouched"
 
 # Broken databases: one line naming the file and the cause; the session goes on.

@@ -24,7 +24,7 @@ static int64_t store_shot(dmf_store *st, const char *case_name, double dt, long 
     dmf_sim *sim = test_sim(&v, &c, every);
     int64_t id;
     size_t written = 0;
-    assert_int_equal(dmf_store_run_begin(st, sim, &set, &id, err, sizeof err), 0);
+    assert_int_equal(dmf_store_run_begin(st, sim, &set, NAN, &id, err, sizeof err), 0);
     test_advance(sim, steps);
     assert_int_equal(dmf_store_run_update(st, id, sim, &written, "complete", NULL, 0.25, err, sizeof err), 0);
     dmf_sim_free(sim);
