@@ -269,21 +269,29 @@ static int mark_orphans(dmf_store *st, char *err, size_t n)
                       "WHERE status = 'running' AND writer_host = ?1", &s, err, n) != 0)
         return -1;
     if (bind_failed(st, s, sqlite3_bind_text(s, 1, st->me.host, -1, SQLITE_STATIC), err, n) != 0) return -1;
+    /* Found first, written after: a write while the query holds its
+     * snapshot could not wait for another writer. */
+    orphan *found = NULL;
+    size_t nfound = 0;
     int rc;
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
         dmf_run_writer w = {sqlite3_column_int64(s, 1), sqlite3_column_type(s, 2) == SQLITE_NULL ? -1
                             : sqlite3_column_int64(s, 2), "", ""};
         snprintf(w.host, sizeof w.host, "%s", (const char *)sqlite3_column_text(s, 3));
-        snprintf(w.boot, sizeof w.boot, "%s", sqlite3_column_text(s, 4) ? (const char *)sqlite3_column_text(s, 4) : "");
+        const char *boot = (const char *)sqlite3_column_text(s, 4);
+        snprintf(w.boot, sizeof w.boot, "%s", boot ? boot : "");
         orphan o = {sqlite3_column_int64(s, 0), ""};
-        /* Written while the query is open: WAL readers see their own writes. */
-        if (store_writer_gone(st, &w, o.why, sizeof o.why) && write_tx(st, mark_orphans_body, &o, err, n) != 0) {
-            sqlite3_finalize(s);
-            return -1;
-        }
+        if (!store_writer_gone(st, &w, o.why, sizeof o.why)) continue;
+        orphan *more = realloc(found, (nfound + 1) * sizeof *found);
+        if (!more) break;
+        found = more;
+        found[nfound++] = o;
     }
     sqlite3_finalize(s);
-    return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read runs");
+    rc = rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read runs");
+    for (size_t i = 0; rc == 0 && i < nfound; i++) rc = write_tx(st, mark_orphans_body, &found[i], err, n);
+    free(found);
+    return rc;
 }
 
 /* ---- the sample columns and the view samples ------------------------------------ */
@@ -294,11 +302,19 @@ typedef struct {
     char name[STORE_MAX_COLUMNS][64];
 } column_list;
 
-/* The result columns of a query (prepared, not run). */
+/* The result columns of a query.  It is run (for no row): that checks the
+ * schema, which another process may have changed since it was read. */
 static int columns_of(dmf_store *st, const char *sql, column_list *c, char *err, size_t n)
 {
     sqlite3_stmt *s;
-    if (store_prepare(st, sql, &s, err, n) != 0) return -1;
+    char *q = sqlite3_mprintf("SELECT * FROM (%s) LIMIT 0", sql);
+    int rc = q ? store_prepare(st, q, &s, err, n) : (snprintf(err, n, "out of memory"), -1);
+    sqlite3_free(q);
+    if (rc != 0) return -1;
+    if (sqlite3_step(s) != SQLITE_DONE) {
+        sqlite3_finalize(s);
+        return store_fail(st, err, n, "cannot read the sample columns");
+    }
     c->n = 0;
     for (int i = 0; i < sqlite3_column_count(s) && c->n < STORE_MAX_COLUMNS; i++)
         snprintf(c->name[c->n++], sizeof c->name[0], "%s", sqlite3_column_name(s, i));
@@ -481,7 +497,6 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
     /* In WAL mode NORMAL keeps the database consistent after a crash or a
      * kill (a power cut may lose the last transactions, never corrupt). */
     if (exec(st, "PRAGMA synchronous = NORMAL; PRAGMA cache_size = -32768", err, n) != 0) goto bad;
-    remember_file(st);
     /* Foreign keys off while a migration rebuilds a table (runs, 2 -> 3;
      * samples, 3 -> 4): dropping the old table must not delete its rows'
      * children. */
@@ -491,6 +506,7 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
     if (exec(st, "PRAGMA foreign_keys = ON", err, n) != 0) goto bad;
     if (prepare_samples(st, err, n) != 0) goto bad;
     if (sqlite3_db_readonly(st->db, "main") != 1 && mark_orphans(st, err, n) != 0) goto bad;
+    remember_file(st); /* now: a new file's -wal appears with its first write */
     *out = st;
     return 0;
 bad:

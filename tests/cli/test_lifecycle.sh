@@ -75,7 +75,7 @@ kill -9 $PID
 { wait $PID; } 2>/dev/null
 run_dmf --db "$db" -c 'rerun 1'
 assert_rc "rerun of a run that stopped before its first stored step: an error" 1
-assert_match "and says why" "$ERR" "^-c:1: run 1 has no steps to run again \(status running: it stopped before its first step was stored\)$"
+assert_match "and says why" "$ERR" "^-c:1: run 1 has no steps to run again \(status interrupted: it stopped before its first step was stored\)$"
 
 # Another session deletes this session's run: its id is never given out
 # again, and the next update says the run is gone instead of writing into
