@@ -25,8 +25,11 @@ typedef struct {
     int ncases, cas;
     dmf_settings settings;
     dmf_sim *sim;                 /* current run, NULL until needed */
-    int sim_stale;                /* vehicle or case changed since sim was built; 2: said so */
+    int sim_stale;                /* vehicle, case or settings changed since sim was built */
     int sim_switched;             /* another vehicle or case is current: the next run is new */
+    dmf_vehicle began_vehicle;    /* the current vehicle and case as they were when the */
+    dmf_case began_case;          /* current run began: what `set` changed since (dmf_ws_edits) */
+    int edits_noted;              /* the prompt said that this run's edits wait for a reset */
     dmf_store *store;             /* NULL until first needed, or when it cannot open */
     char db_path[1024];           /* --db, DYMOFLAPS_DB, or ./dymoflaps.db */
     int db_failed;                /* do not retry until dmf_ws_open_db */
@@ -59,18 +62,29 @@ int dmf_ws_delete(dmf_workspace *w, dmf_kind k, int i, char *err, size_t n);
 dmf_vehicle *dmf_ws_vehicle(const dmf_workspace *w);
 dmf_case *dmf_ws_case(const dmf_workspace *w);
 dmf_param_target dmf_ws_target(dmf_workspace *w);
-/* The current vehicle or case was edited or switched. */
+/* The current vehicle, case or a setting was edited or switched. */
 void dmf_ws_changed(dmf_workspace *w);
 
 /* The current run: rebuilt from the current vehicle and case when there is
  * none, when another vehicle or case became current (a run belongs to one
- * of each), or when they were edited and it has not taken a step.  A run in
- * progress whose vehicle or case was edited is kept; *edits_wait (may be
- * NULL) is set to 1 the first time its edits wait for dmf_ws_reset.  NULL
- * with err when it cannot be built. */
-dmf_sim *dmf_ws_sim(dmf_workspace *w, int *edits_wait, char *err, size_t n);
+ * of each), or when they or the settings were edited and it has not taken
+ * a step.  A run in progress whose vehicle or case was edited is kept (the
+ * edits wait for dmf_ws_reset; dmf_ws_edits names them).  NULL with err
+ * when it cannot be built. */
+dmf_sim *dmf_ws_sim(dmf_workspace *w, char *err, size_t n);
 /* A new run from the current vehicle and case at t = 0. */
 dmf_sim *dmf_ws_reset(dmf_workspace *w, char *err, size_t n);
+/* Make sim (built by the caller) the current run, a new one: nothing
+ * stored yet, nothing waiting; the current vehicle and case are what its
+ * edits are counted from. */
+void dmf_ws_new_sim(dmf_workspace *w, dmf_sim *sim);
+/* The parameters of the current vehicle and case whose values differ from
+ * when the run in progress began (or `load run`, `rerun` made it current):
+ * their count, and in buf (may be NULL) e.g. "vehicle 'default' (m, Ix) and
+ * case 'default' (g)".  0 when no run is in progress (none, or no step
+ * yet) or the next run is a new one (another vehicle or case is current).
+ * Settings are never edits of a run. */
+int dmf_ws_edits(dmf_workspace *w, char *buf, size_t n);
 
 /* ---- the database (workspace.c) ---- */
 /* Open the workspace's database if it is not; NULL with err (the session

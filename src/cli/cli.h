@@ -46,7 +46,8 @@ typedef int (*dmf_cmd_fn)(dmf_session *S, int argc, char **argv);
 /* What tab completion offers for an argument. */
 typedef enum {
     COMP_NONE, COMP_SUB, COMP_VEHICLE, COMP_CASE, COMP_PARAM, COMP_SHOW, COMP_VALUE,
-    COMP_VAR, COMP_MODE, COMP_SYSTEM, COMP_COMMAND, COMP_FILE, COMP_HELP, COMP_COMPARE
+    COMP_VAR, COMP_MODE, COMP_SYSTEM, COMP_COMMAND, COMP_FILE, COMP_HELP, COMP_COMPARE,
+    COMP_RUN /* `continue` (and `show` for run) */
 } dmf_comp;
 
 struct dmf_command {
@@ -79,8 +80,8 @@ void session_report(dmf_session *S);
 dmf_vehicle *cur_vehicle(dmf_session *S);
 dmf_case *cur_case(dmf_session *S);
 dmf_param_target cur_target(dmf_session *S);
-dmf_sim *ensure_sim(dmf_session *S);      /* NULL with S->err set */
-void session_changed(dmf_session *S);     /* vehicle/case edited or switched */
+dmf_sim *ensure_sim(dmf_session *S);      /* NULL with S->err set; notes edits that wait */
+void session_changed(dmf_session *S);     /* vehicle, case or settings edited */
 dmf_store *session_store(dmf_session *S); /* NULL with S->err set */
 
 /* Command handlers. */

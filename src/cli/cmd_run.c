@@ -102,14 +102,41 @@ int session_advance(dmf_session *S, long nsteps)
     }
 }
 
+/* The dispatcher's message, for the words after `continue`. */
+static int too_many_words(dmf_session *S, const char *cmd)
+{
+    return cli_error(S, "%s: wrong number of arguments; usage: %s", cmd, session_command(S, cmd)->usage);
+}
+
+/* `run` and `step` go on with a run in progress only as it began: after
+ * edits to its vehicle or case they refuse, unless `continue` (the first
+ * word, taken off argc/argv here) says to go on without the edits. */
+static int refused(dmf_session *S, int *argc, char ***argv)
+{
+    const char *cmd = (*argv)[0];
+    if (*argc >= 2 && strcmp((*argv)[1], "continue") == 0) {
+        (*argc)--;
+        (*argv)++;
+        return 0;
+    }
+    char what[768];
+    if (dmf_ws_edits(&S->ws, what, sizeof what) == 0) return 0;
+    S->ws.edits_noted = 1; /* this says it all */
+    cli_error(S, "%s: %s changed since this run started; `reset` starts again with the changes, "
+              "`%s continue` goes on without them", cmd, what, cmd);
+    return 1;
+}
+
 int cmd_run(dmf_session *S, int argc, char **argv)
 {
     if (argc >= 2 && strcmp(argv[1], "show") == 0) {
         if (argc != 3) return cli_error(S, "usage: run show ID");
         return run_show(S, argv[2]);
     }
+    if (refused(S, &argc, &argv)) return CMD_ERROR;
     dmf_sim *sim = ensure_sim(S);
     if (!sim) return CMD_ERROR;
+    if (argc > 3) return too_many_words(S, "run");
     long nsteps;
     double dt = sim->cas.dt;
     if (argc >= 2) {
@@ -145,6 +172,8 @@ int cmd_rerun(dmf_session *S, int argc, char **argv)
 
 int cmd_step(dmf_session *S, int argc, char **argv)
 {
+    if (refused(S, &argc, &argv)) return CMD_ERROR;
+    if (argc > 2) return too_many_words(S, "step");
     long n = 1;
     if (argc == 2) {
         char *end;

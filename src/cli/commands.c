@@ -94,7 +94,7 @@ const dmf_command dmf_commands[] = {
      "inertial and body axes; `show coeffs` CL, CD, CM, CXI, CZI; `show derivatives` the "
      "non-dimensional and dimensional option-1 derivatives.",
      {COMP_SHOW, COMP_SHOW, COMP_SHOW}},
-    {"run", NULL, 0, 2, cmd_run, "run [TIME [s]] | run show ID",
+    {"run", NULL, 0, 3, cmd_run, "run [continue] [TIME [s]] | run show ID",
      "advance the simulation by TIME, or up to the case's tend; or show a stored run",
      "A run longer than about a second shows a progress bar on a terminal; Ctrl-C stops "
      "it and keeps what was computed (SIGTERM and SIGHUP too, then the program exits with "
@@ -102,13 +102,22 @@ const dmf_command dmf_commands[] = {
      "With store.runs on, the run is stored (every store.every-th step and the last) and "
      "brought up to date after each run or step, until `reset` starts a new one (so does "
      "making another vehicle or case current: a run belongs to one of each). "
+     "After a `set` that changed the current vehicle or case while a run is in progress, "
+     "`run` refuses and names what changed: `reset` starts again from the case's initial "
+     "state with the changes, `run continue` goes on with the run as it began (the changes "
+     "still wait for `reset`); setting a value back, or to what it is, changes nothing. "
+     "Before the first step an edit applies at once; settings (store.*, plot.*) never stop a run. "
      "`run show ID` prints a stored run: its record, metrics and parameter snapshot.",
-     {COMP_NONE, COMP_NONE, COMP_NONE}},
-    {"step", NULL, 0, 1, cmd_step, "step [N]", "advance the simulation by N steps (default 1)",
-     "Takes N time steps of the case's stepper and prints the watched variables.",
-     {COMP_NONE, COMP_NONE, COMP_NONE}},
+     {COMP_RUN, COMP_NONE, COMP_NONE}},
+    {"step", NULL, 0, 2, cmd_step, "step [continue] [N]",
+     "advance the simulation by N steps (default 1)",
+     "Takes N time steps of the case's stepper and prints the watched variables. After an "
+     "edit of the run's vehicle or case it refuses as `run` does; `step continue` goes on "
+     "without the edit.",
+     {COMP_RUN, COMP_NONE, COMP_NONE}},
     {"reset", NULL, 0, 0, cmd_reset, "reset", "restart from the case's initial state",
-     "Rebuilds the run from the current vehicle and case at t = 0, applying any edits.",
+     "Rebuilds the run from the current vehicle and case at t = 0, applying any edits; "
+     "the next `run` or `step` stores a new run.",
      {COMP_NONE, COMP_NONE, COMP_NONE}},
     {"print", NULL, 1, -1, cmd_print, "print VAR...",
      "print current values of variables, tab-separated, full precision",

@@ -44,12 +44,18 @@ dmf_case *cur_case(dmf_session *S) { return dmf_ws_case(&S->ws); }
 dmf_param_target cur_target(dmf_session *S) { return dmf_ws_target(&S->ws); }
 void session_changed(dmf_session *S) { dmf_ws_changed(&S->ws); }
 
+/* The first use of a run in progress after edits says, once, that they wait. */
 dmf_sim *ensure_sim(dmf_session *S)
 {
-    int edits_wait;
-    dmf_sim *sim = dmf_ws_sim(&S->ws, &edits_wait, S->err, sizeof S->err);
-    if (edits_wait)
-        fprintf(stderr, "note: parameters changed since this run started; `reset` applies them\n");
+    dmf_workspace *w = &S->ws;
+    dmf_sim *sim = dmf_ws_sim(w, S->err, sizeof S->err);
+    char what[768];
+    if (sim && !w->edits_noted && dmf_ws_edits(w, what, sizeof what) > 0) {
+        w->edits_noted = 1;
+        fprintf(stderr, "note: %s changed since this run started: the edits wait for `reset` "
+                "(until then `run` and `step` refuse; `run continue`, `step continue` go on "
+                "without them)\n", what);
+    }
     return sim;
 }
 

@@ -99,6 +99,10 @@ static void collect(dmf_comp kind, const dmf_command *cmd, char **words, int nwo
     case COMP_COMPARE:
         add_candidate("linear");
         break;
+    case COMP_RUN:
+        add_candidate("continue");
+        if (cmd->fn == cmd_run) add_candidate("show");
+        break;
     case COMP_NONE:
     case COMP_FILE:
         break;

@@ -71,7 +71,7 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
 {
     memset(res, 0, sizeof *res);
     res->status = DMF_RUN_ERROR;
-    dmf_sim *sim = dmf_ws_sim(w, NULL, res->message, sizeof res->message);
+    dmf_sim *sim = dmf_ws_sim(w, res->message, sizeof res->message);
     if (!sim) return -1;
     res->status = DMF_RUN_OK;
     if (nsteps <= 0) return 0;
@@ -124,13 +124,7 @@ static int sim_from_run(dmf_workspace *w, int64_t id, const dmf_stored_run *r, c
         snprintf(err, n, "run %lld: %s", (long long)id, why);
         return -1;
     }
-    dmf_sim_free(w->sim);
-    w->sim = sim;
-    w->sim_stale = 0;
-    w->sim_switched = 0;
-    w->run_id = 0;
-    w->run_written = 0;
-    w->aero_warned = 0;
+    dmf_ws_new_sim(w, sim);
     return 0;
 }
 

@@ -1,5 +1,6 @@
 /* workspace.c - the session's vehicles and cases (one generic list for
  * both), the current run and the database it is stored in. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -168,10 +169,8 @@ void dmf_ws_changed(dmf_workspace *w) { w->sim_stale = 1; }
 
 /* ---- the current run ------------------------------------------------------- */
 
-static dmf_sim *rebuild(dmf_workspace *w, char *err, size_t n)
+void dmf_ws_new_sim(dmf_workspace *w, dmf_sim *sim)
 {
-    dmf_sim *sim = dmf_sim_create(dmf_ws_vehicle(w), dmf_ws_case(w), w->settings.store_every, err, n);
-    if (!sim) return NULL;
     dmf_sim_free(w->sim);
     w->sim = sim;
     w->sim_stale = 0;
@@ -180,19 +179,22 @@ static dmf_sim *rebuild(dmf_workspace *w, char *err, size_t n)
     w->aero_warned = 0;
     w->run_written = 0;
     w->sim_detached = 0;
+    w->began_vehicle = *dmf_ws_vehicle(w);
+    w->began_case = *dmf_ws_case(w);
+    w->edits_noted = 0;
+}
+
+static dmf_sim *rebuild(dmf_workspace *w, char *err, size_t n)
+{
+    dmf_sim *sim = dmf_sim_create(dmf_ws_vehicle(w), dmf_ws_case(w), w->settings.store_every, err, n);
+    if (sim) dmf_ws_new_sim(w, sim);
     return sim;
 }
 
-dmf_sim *dmf_ws_sim(dmf_workspace *w, int *edits_wait, char *err, size_t n)
+dmf_sim *dmf_ws_sim(dmf_workspace *w, char *err, size_t n)
 {
-    if (edits_wait) *edits_wait = 0;
     if (w->sim && !w->sim_stale) return w->sim;
-    if (w->sim && w->sim->step > 0 && !w->sim_switched) {
-        /* Keep a run in progress; edits wait for a reset (said once). */
-        if (edits_wait) *edits_wait = w->sim_stale == 1;
-        w->sim_stale = 2;
-        return w->sim;
-    }
+    if (w->sim && w->sim->step > 0 && !w->sim_switched) return w->sim; /* edits wait for a reset */
     return rebuild(w, err, n);
 }
 
@@ -202,6 +204,43 @@ dmf_sim *dmf_ws_reset(dmf_workspace *w, char *err, size_t n)
     w->sim = NULL;
     w->sim_stale = 0;
     return rebuild(w, err, n);
+}
+
+/* The same value: exactly (SI), or both auto, or the same text. */
+static int same_value(const dmf_param *p, dmf_param_target a, dmf_param_target b)
+{
+    if (p->type == DMF_P_TEXT) return strcmp(dmf_param_text(p, a), dmf_param_text(p, b)) == 0;
+    double x = dmf_param_get_si(p, a), y = dmf_param_get_si(p, b);
+    return x == y || (isnan(x) && isnan(y));
+}
+
+int dmf_ws_edits(dmf_workspace *w, char *buf, size_t n)
+{
+    static const struct { dmf_kind kind; dmf_scope scope; } parts[] = {
+        {DMF_VEHICLES, DMF_SCOPE_VEHICLE}, {DMF_CASES, DMF_SCOPE_CASE}};
+    if (buf && n) buf[0] = '\0';
+    if (!w->sim || w->sim->step == 0 || w->sim_switched) return 0;
+    dmf_param_target now = dmf_ws_target(w), began = {&w->began_vehicle, &w->began_case, &w->settings};
+    int count = 0;
+    size_t len = 0; /* of buf's text: "vehicle 'NAME' (P, P) and case 'NAME' (P)" */
+    for (int k = 0; k < 2; k++) {
+        int in_part = 0;
+        for (int i = 0; i < dmf_param_count(); i++) {
+            const dmf_param *p = dmf_param_at(i);
+            if (p->scope != parts[k].scope || same_value(p, now, began)) continue;
+            if (buf && len < n && in_part)
+                len += (size_t)snprintf(buf + len, n - len, ", %s", p->name);
+            else if (buf && len < n)
+                len += (size_t)snprintf(buf + len, n - len, "%s%s '%s' (%s", count ? ") and " : "",
+                                        dmf_kind_name(parts[k].kind),
+                                        (char *)dmf_ws_item(w, parts[k].kind, dmf_ws_current(w, parts[k].kind)),
+                                        p->name);
+            in_part++;
+            count++;
+        }
+    }
+    if (buf && count && len < n) snprintf(buf + len, n - len, ")");
+    return count;
 }
 
 /* ---- the database ------------------------------------------------------------ */

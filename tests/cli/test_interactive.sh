@@ -164,11 +164,14 @@ assert_eq "an error prints 'error: ...' and the session goes on" "$AT" \
 at a "source $D/inner_error.dmf" 'show m'
 assert_eq "an error in a script sourced at the prompt names FILE:LINE; the prompt goes on" "$AT" \
     "inner-1${NL}$D/inner_error.dmf:3: m: -5 is out of range; allowed: 0 < value <= 1e+09 kg${NL}m = 42 kg"
-at a 'set aero none' 'set dt 0.1' 'step 2' 'set m 3' 'step 1' 'step 1' 'print t'
-assert_match "an edit during a run: a note that reset applies it" "$AT" \
-    "^note: .* changed since this run started; \`reset\` applies"
-assert_lines "an edit during a run: the note comes once" "$AT" 2
-assert_eq "an edit during a run: the run goes on as it was" "$(printf '%s\n' "$AT" | tail -1)" "0.40000000000000002"
+at a 'set aero none' 'set dt 0.1' 'step 2' 'set m 3' 'step 1' 'step continue 1' 'print t'
+assert_eq "an edit during a run: step refuses with one error line, step continue goes on as it was" "$AT" \
+    "error: step: vehicle 'keep' (m) changed since this run started; \`reset\` starts again with the changes, \`step continue\` goes on without them${NL}0.30000000000000004"
+seg_begin a; keys a -l 'step cont'; keys a Tab; enter a; send a 'print t'; seg_end a
+assert_match "Tab completes step cont -> step continue" "$SEG" "^dymoflaps> step continue $"
+assert_eq "Tab-completed step continue ran" "$AT" "0.40000000000000002"
+seg_begin a; keys a -l 'run '; keys a Tab; keys a Tab; keys a C-u; seg_end a
+assert_match "Tab Tab after run lists continue and show" "$AT" "^continue +show *$"
 assert_alive a "the session is still there"
 send a 'quit'
 if ended a; then ok "quit leaves the prompt"; else not_ok "quit leaves the prompt" "$(screen a | tail -5)"; fi

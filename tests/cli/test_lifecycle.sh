@@ -3,8 +3,8 @@
 # (new, use, copy, load, or a sourced script that defines them) starts the
 # next `run` from the case's initial state as a new stored run, instead of
 # continuing the old one (which printed a plausible state of the wrong
-# vehicle).  Edits with `set` keep the documented rule: they wait for
-# `reset`, with a note.
+# vehicle).  Edits with `set` wait for `reset`: until then `run` and `step`
+# refuse, and `run continue` / `step continue` go on without them.
 . tests/lib.sh
 D=data
 runs_in() { sqlite3 "$1" "SELECT count(*) FROM runs"; }
@@ -35,10 +35,76 @@ done
 run_dmf --db "$TMPD/u.db" -c 'set g 0; run 1; vehicle use default; run 1; print t'
 assert_close "vehicle use of the current one: the run goes on (t = 2 s)" "$OUT" 2 1e-12
 assert_eq "one run stored" "$(runs_in "$TMPD/u.db")" 1
-# An edit with set waits for reset, and says so (in scripts too).
-run_dmf --db "$TMPD/e.db" -c 'set g 0; run 1; set g 9.81; run 1; print t'
-assert_close "set during a run: the run goes on (t = 2 s)" "$OUT" 2 1e-12
-assert_match "set during a run: the note on stderr" "$ERR" "^note: parameters changed since this run started; \`reset\` applies them$"
+
+# An edit with `set` of the current vehicle or case (a value that differs
+# from the one the run began with) while a run is in progress waits for
+# `reset`: `run` and `step` refuse with one line naming what changed;
+# `run continue` and `step continue` go on without the edits.  The Jetstar
+# after `excite phugoid` is in motion, so m and g change the state.
+STATE='t x y z uI vI wI p q r q1 q2 q3 q4'
+J="$D/jetstar.dmf"
+REFUSED="changed since this run started; \`reset\` starts again with the changes"
+run_dmf --db "$TMPD/e.db" "$J" -c 'excite phugoid; run 1; set m 20000; set g 9.7; run 1; echo not-reached'
+assert_rc "an edit during a run: run refuses, exit status 1" 1
+assert_eq "run refuses with one line naming the vehicle, the case and the parameters" "$ERR" \
+    "-c:5: run: vehicle 'jetstar' (m) and case 'jetstar-cruise' (g) $REFUSED, \`run continue\` goes on without them"
+assert_eq "the script stops there" "$OUT" ""
+run_dmf --db "$TMPD/e.db" "$J" -c 'excite phugoid; run 1; set g 9.7; step 3'
+assert_eq "step refuses the same way" "$ERR" \
+    "-c:4: step: case 'jetstar-cruise' (g) $REFUSED, \`step continue\` goes on without them"
+
+run_dmf --db "$TMPD/plain.db" "$J" -c "excite phugoid; run 1; run 1; step 10; print $STATE"
+plain=$OUT
+run_dmf --db "$TMPD/c.db" "$J" -c "excite phugoid; run 1; set m 20000; set g 9.7; run continue 1; step continue 10; print $STATE"
+assert_rc "run continue, step continue: exit 0" 0
+assert_eq "run continue goes on bit for bit as a run that was never edited" "$OUT" "$plain"
+assert_eq "the same stored run goes on (one run of 2010 steps)" \
+    "$(sqlite3 "$TMPD/c.db" "SELECT count(*) || ' ' || max(steps) FROM runs")" "1 2010"
+assert_eq "the note that the edits wait comes once, naming them" "$ERR" \
+    "note: vehicle 'jetstar' (m) and case 'jetstar-cruise' (g) changed since this run started: the edits wait for \`reset\` (until then \`run\` and \`step\` refuse; \`run continue\`, \`step continue\` go on without them)"
+
+run_dmf --db "$TMPD/r.db" "$J" -c "excite phugoid; run 1; set m 20000; set g 9.7; reset; run 2; print $STATE"
+reset_state=$OUT
+run_dmf "$J" -c "excite phugoid; set m 20000; set g 9.7; run 2; print $STATE"
+assert_eq "reset applies the edits: bit for bit a run that began with them" "$reset_state" "$OUT"
+assert_no_match "and the edits change the state (the test can tell)" "$reset_state" "^$plain$"
+assert_eq "reset: no note, a second stored run" "$ERR$(runs_in "$TMPD/r.db")" "2"
+
+# What is no edit: session settings; a value equal to the current one; a
+# value set back; an edit before the first step (the run is rebuilt).
+run_dmf "$J" -c 'run 1; set store.every 7; set plot.logx on; set store.runs off; set plot.gnuplot gp; run 1; print t'
+assert_eq "settings do not stop a run in progress, and need no note" "$OUT|$ERR" "2|"
+run_dmf "$J" -c 'run 1; set m 17329 kg; set aero linear; set m 3; set g 1; set m 17329; set g 9.81; run 1; print t'
+assert_eq "a value equal to the current one, or set back, is no edit" "$OUT|$ERR" "2|"
+run_dmf "$J" -c "excite phugoid; print t; set m 20000; set g 9.7; run 2; print $STATE"
+assert_eq "an edit before the first step applies at once, without a note" "$(printf '%s\n' "$OUT" | tail -1)|$ERR" "$reset_state|"
+
+# Another vehicle or case, rerun and load run: a new run, nothing refused.
+run_dmf --db "$TMPD/sw.db" "$J" -c 'run 1; set m 3; vehicle new v2; run 1; print t'
+assert_eq "an edit then a switch: the next run is new (t = 1 s)" "$OUT|$ERR" "1|"
+run_dmf --db "$TMPD/rl.db" "$J" -c 'run 1; set m 20000; rerun 1; run 1; print t; set m 17329; load run 1; run 1; print t'
+assert_eq "rerun and load run are not refused, and what they run can go on" "$(echo $OUT)|$ERR" "2 run 1 (jetstar-cruise, jetstar) loaded at t = 1 s after 1000 steps 2|"
+
+# Scripts: the refusal stops a script file, a sourced one and standard
+# input with exit status 1; the note comes once per run on stderr.
+printf 'source %s\nexcite phugoid\nrun 1\nset m 20000\nrun 1\necho not-reached\n' "$TOP/$J" >"$TMPD/edit.dmf"
+run_dmf "$TMPD/edit.dmf"
+assert_eq "a script file: exit status 1, FILE:LINE: the refusal" "$RC|$OUT|$ERR" \
+    "1||$TMPD/edit.dmf:5: run: vehicle 'jetstar' (m) $REFUSED, \`run continue\` goes on without them"
+run_dmf -c "source $TMPD/edit.dmf; echo not-reached"
+assert_eq "a sourced script: exit status 1, its FILE:LINE" "$RC|$OUT|$ERR" \
+    "1||$TMPD/edit.dmf:5: run: vehicle 'jetstar' (m) $REFUSED, \`run continue\` goes on without them"
+STDIN=$(cat "$TMPD/edit.dmf") run_dmf
+assert_eq "standard input: exit status 1, <stdin>:LINE" "$RC|$OUT|$ERR" \
+    "1||<stdin>:5: run: vehicle 'jetstar' (m) $REFUSED, \`run continue\` goes on without them"
+NOTE="^note: vehicle 'jetstar' \(m\) changed since this run started: the edits wait for \`reset\`"
+for how in file stdin; do
+    printf 'source %s\nrun 1\nset m 20000\nprint t\nrun continue 1\nset m 20001\nshow state\nstep continue\nreset\nrun 1\nset m 3\nprint t\n' \
+        "$TOP/$J" >"$TMPD/note.dmf"
+    if [ $how = file ]; then run_dmf "$TMPD/note.dmf"; else STDIN=$(cat "$TMPD/note.dmf") run_dmf; fi
+    assert_eq "$how: the note comes once per run on stderr (two runs: twice)" \
+        "$RC $(printf '%s\n' "$ERR" | grep -Ec "$NOTE") $(printf '%s\n' "$ERR" | grep -c '')" "0 2 2"
+done
 
 # SIGTERM and SIGHUP stop a run as Ctrl-C does: state kept and stored,
 # marked interrupted; then the program exits with 128 + the signal.

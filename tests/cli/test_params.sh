@@ -100,8 +100,8 @@ assert_eq "set changes the current vehicle or case only" "$OUT" \
     "m = 1 kg${NL}dt = 0.001 s${NL}m = 3 kg${NL}dt = 0.5 s"
 
 # --- edits during a run wait for reset -----------------------------------------------
-run_dmf -c 'set aero none; set dt 0.1; step 1; set dt 0.5; step 1; print t; reset; step 1; print t'
-assert_eq "set dt during a run applies at reset" "$OUT" "0.20000000000000001${NL}0.5"
+run_dmf -c 'set aero none; set dt 0.1; step 1; set dt 0.5; step continue 1; print t; reset; step 1; print t'
+assert_eq "set dt during a run applies at reset (step continue goes on with the old one)" "$OUT" "0.20000000000000001${NL}0.5"
 run_dmf -c 'set dt 0.1; set dt 0.2; step 1; print t'
 assert_eq "set before the first step applies at once" "$OUT" "0.20000000000000001"
 

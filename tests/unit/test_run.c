@@ -97,7 +97,7 @@ static void test_error_is_stored_as_error(void **state)
     dmf_workspace w;
     jetstar_workspace(&w);
     char err[256];
-    dmf_sim *sim = dmf_ws_sim(&w, NULL, err, sizeof err);
+    dmf_sim *sim = dmf_ws_sim(&w, err, sizeof err);
     assert_non_null(sim);
     sim->aero_type->destroy(sim->aero);
     sim->aero_type = &failing_type;
@@ -152,6 +152,52 @@ static void test_objects(void **state)
     dmf_ws_free(&w);
 }
 
+/* `set NAME VALUE` as the prompt does it. */
+static void set(dmf_workspace *w, const char *name, const char *value)
+{
+    char err[256];
+    assert_int_equal(dmf_param_set(dmf_param_find(name), dmf_ws_target(w), value, err, sizeof err), 0);
+    dmf_ws_changed(w);
+}
+
+/* What a run in progress counts as edits: values of the current vehicle
+ * and case that differ from when it began; none before the first step,
+ * after a switch, after a reset, or for settings. */
+static void test_edits(void **state)
+{
+    (void)state;
+    dmf_workspace w;
+    jetstar_workspace(&w);
+    w.settings.store_runs = 0;
+    char err[256], what[256];
+    dmf_run_result res;
+    assert_non_null(dmf_ws_sim(&w, err, sizeof err));
+    set(&w, "m", "2");
+    assert_int_equal(dmf_ws_edits(&w, what, sizeof what), 0); /* no step yet */
+    assert_int_equal(dmf_ws_advance(&w, 10, NULL, 0, NULL, &res), 0);
+    assert_true(w.sim->vehicle.m == 2); /* rebuilt with it */
+    set(&w, "m", "2");
+    set(&w, "store.every", "5");
+    assert_int_equal(dmf_ws_edits(&w, what, sizeof what), 0); /* the same value; a setting */
+    set(&w, "rho", "1");
+    set(&w, "m", "3");
+    set(&w, "g", "9");
+    assert_int_equal(dmf_ws_edits(&w, what, sizeof what), 3);
+    assert_string_equal(what, "vehicle 'test' (m, rho) and case 'test' (g)");
+    assert_int_equal(dmf_ws_edits(&w, what, 12), 3); /* truncated, terminated */
+    assert_string_equal(what, "vehicle 'te");
+    set(&w, "g", "9.81");
+    assert_int_equal(dmf_ws_edits(&w, NULL, 0), 2); /* g set back */
+    assert_non_null(dmf_ws_reset(&w, err, sizeof err));
+    assert_int_equal(dmf_ws_advance(&w, 10, NULL, 0, NULL, &res), 0);
+    assert_int_equal(dmf_ws_edits(&w, NULL, 0), 0);
+    set(&w, "m", "4");
+    assert_int_equal(dmf_ws_add(&w, DMF_VEHICLES, "other", NULL, err, sizeof err), 1);
+    dmf_ws_use(&w, DMF_VEHICLES, 1);
+    assert_int_equal(dmf_ws_edits(&w, NULL, 0), 0); /* the next run is a new one */
+    dmf_ws_free(&w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -160,6 +206,7 @@ int main(void)
         cmocka_unit_test(test_error_is_stored_as_error),
         cmocka_unit_test(test_unstored_run_warns),
         cmocka_unit_test(test_objects),
+        cmocka_unit_test(test_edits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
