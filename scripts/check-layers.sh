@@ -35,6 +35,7 @@ wing.h aero
 uvlm.h aero
 model.h model
 param.h model
+units.h model
 sim.h sim
 vars.h sim
 analysis.h analysis

@@ -27,6 +27,12 @@ typedef struct {
  * offending token and what is allowed; nothing is changed then. */
 int dmf_param_set(const dmf_param *p, dmf_param_target t, const char *text, char *err,
                   size_t errlen);
+/* The same; when the text's unit is neither the parameter's own nor its
+ * SI unit (rad, rad/s for angles and rates), note receives "m =
+ * 0.45359237 kg (from 1 lb)", else "".  Units: those of udunits2 (units.h), angles in any
+ * angle unit, rates in any angular rate (deg/s, rad/s, rpm). */
+int dmf_param_set_noted(const dmf_param *p, dmf_param_target t, const char *text, char *note,
+                        size_t notelen, char *err, size_t errlen);
 
 /* Value as text with its unit ("136.33 m/s", "2.5 deg", "ab2", "auto"). */
 void dmf_param_format(const dmf_param *p, dmf_param_target t, char *buf, size_t n);
@@ -50,8 +56,9 @@ void dmf_param_describe_range(const dmf_param *p, char *buf, size_t n);
 /* Set every parameter of a scope to its default. */
 void dmf_param_defaults(dmf_scope scope, void *object);
 
-/* Parse a real number with an optional unit suffix into SI/rad, for a
- * quantity of the given type and unit.  Used by `set` and by commands that
+/* Parse a real number with an optional unit suffix (any unit of the same
+ * quantity, converted) into SI/rad, for a quantity of the given type and
+ * unit.  Used by `set` and by commands that
  * take a time or an angle.  Returns 0, or -1 with a message. */
 int dmf_parse_quantity(const char *text, dmf_ptype type, const char *unit, double *out,
                        char *err, size_t errlen);

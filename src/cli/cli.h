@@ -75,6 +75,9 @@ int session_run_stream(dmf_session *S, FILE *f, const char *name);
 int session_run_file(dmf_session *S, const char *path);
 void session_report(dmf_session *S);
 
+/* Words (words.c): the words joined by blanks into buf, truncated to n. */
+void join_words(char *buf, size_t n, int count, char **words);
+
 /* Helpers shared by the command files. */
 dmf_vehicle *cur_vehicle(dmf_session *S);
 dmf_case *cur_case(dmf_session *S);

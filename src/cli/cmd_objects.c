@@ -86,9 +86,11 @@ int cmd_set(dmf_session *S, int argc, char **argv)
 {
     const dmf_param *p = need_param(S, argv[1]);
     if (!p) return CMD_ERROR;
-    char text[256];
-    snprintf(text, sizeof text, "%s%s%s", argv[2], argc > 3 ? " " : "", argc > 3 ? argv[3] : "");
-    if (dmf_param_set(p, cur_target(S), text, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    char text[DMF_LINE_MAX + 1], note[256];
+    join_words(text, sizeof text, argc - 2, argv + 2); /* set Ix 4 kg m^2 */
+    if (dmf_param_set_noted(p, cur_target(S), text, note, sizeof note, S->err, sizeof S->err) != 0)
+        return CMD_ERROR;
+    if (note[0] && !S->quiet) fprintf(stderr, "%s\n", note); /* m = 0.45359237 kg (from 1 lb) */
     session_changed(S); /* applies to the next run (at once if the current one has not begun) */
     return CMD_OK;
 }

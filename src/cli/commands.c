@@ -77,10 +77,14 @@ const dmf_command dmf_commands[] = {
      "A case holds the aerodynamic model, the stepper, the time step, the end time, "
      "gravity and the initial state. Subcommands as for `vehicle`.",
      {COMP_SUB, COMP_CASE, COMP_CASE}},
-    {"set", NULL, 2, 3, cmd_set, "set NAME VALUE [UNIT]",
+    {"set", NULL, 2, -1, cmd_set, "set NAME VALUE [UNIT]",
      "set a parameter of the current vehicle, case or session",
-     "Angles are in degrees unless followed by rad (`set init.theta 0.1 rad`), rates in "
-     "deg/s unless rad/s; other units, when given, must be the parameter's own. "
+     "Angles are in degrees unless followed by another angle unit (`set init.theta 0.1 rad`), "
+     "rates in deg/s unless another rate (rad/s, rpm). Any unit of the parameter's quantity "
+     "is converted with udunits2's factors (kt, ft, ft/min, nmi, mph, lb, slug, lbf, "
+     "`set Ix 4 slug ft^2`: blanks need no quotes; g is standard gravity on an acceleration) "
+     "and the converted value is said on stderr; a unit of another quantity is an error. "
+     "The decimal separator is a point. "
      "Dimensional derivatives take `auto` to go back to the computed value. "
      "`help parameters` lists every parameter with its unit and range.",
      {COMP_PARAM, COMP_VALUE, COMP_NONE}},

@@ -1,5 +1,6 @@
 /* param.c - the parameter table (the core's rows and every model's) and
  * its parsing, formatting and checks. */
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -7,6 +8,7 @@
 #include <string.h>
 #include "dmf/aero.h"
 #include "dmf/param.h"
+#include "dmf/units.h"
 
 static const char *const motion_names[] = {"free", "captive", NULL};
 
@@ -173,10 +175,52 @@ void dmf_param_describe_range(const dmf_param *p, char *buf, size_t n)
             len += (size_t)snprintf(buf + len, n - len, " %s", p->choices[i]);
         return;
     }
-    const char *unit = p->unit[0] ? p->unit : "";
-    snprintf(buf, n, "%s%g %s value <= %g%s%s%s", p->type == DMF_P_AUTO ? "auto, or " : "",
-             p->lo, p->lo_open ? "<" : "<=", p->hi, unit[0] ? " " : "", unit,
+    /* integers in full (1000000000, not 1e+09) */
+    const char *bound = p->type == DMF_P_INT ? "%.0f" : "%g";
+    char lo[32], hi[32];
+    snprintf(lo, sizeof lo, bound, p->lo);
+    snprintf(hi, sizeof hi, bound, p->hi);
+    snprintf(buf, n, "%s%s %s value <= %s%s%s%s", p->type == DMF_P_AUTO ? "auto, or " : "", lo,
+             p->lo_open ? "<" : "<=", hi, p->unit[0] ? " " : "", p->unit,
              p->type == DMF_P_INT ? " (an integer)" : "");
+}
+
+/* x in the unit `given` (not empty) into the storage unit of a quantity
+ * entered in `unit`: SI, rad for angles, rad/s for rates. */
+static const char *si_unit(dmf_ptype type, const char *unit)
+{
+    return type == DMF_P_ANGLE ? "rad" : type == DMF_P_RATE ? "rad/s" : unit;
+}
+
+static int convert_unit(const char *text, double x, const char *given, dmf_ptype type,
+                        const char *unit, double *out, char *err, size_t errlen)
+{
+    const char *si = si_unit(type, unit);
+    if (!unit[0]) {
+        snprintf(err, errlen, "'%.40s': unit '%.20s' not accepted here (no unit is taken)", text, given);
+        return -1;
+    }
+    if (strcmp(given, unit) == 0 || strcmp(given, si) == 0) { /* no udunits2 needed */
+        *out = strcmp(given, unit) == 0 ? x * to_si(type) : x;
+        return 0;
+    }
+    switch (dmf_unit_convert(x, given, si, out)) {
+    case DMF_UNIT_OK: return 0;
+    case DMF_UNIT_UNKNOWN:
+        snprintf(err, errlen, "'%.40s': unknown unit '%.20s'", text, given);
+        break;
+    case DMF_UNIT_FOREIGN:
+        snprintf(err, errlen, "'%.40s': unit '%.20s' not accepted here (use %s)", text, given, unit);
+        break;
+    case DMF_UNIT_MISMATCH:
+        snprintf(err, errlen, "'%.40s': unit '%.20s' cannot be converted to %s", text, given, unit);
+        break;
+    case DMF_UNIT_NO_DB:
+        snprintf(err, errlen, "'%.40s': unit '%.20s' cannot be converted to %s: the udunits2 "
+                 "database did not load (UDUNITS2_XML_PATH)", text, given, unit);
+        break;
+    }
+    return -1;
 }
 
 int dmf_parse_quantity(const char *text, dmf_ptype type, const char *unit, double *out,
@@ -200,21 +244,17 @@ int dmf_parse_quantity(const char *text, dmf_ptype type, const char *unit, doubl
             return -1;
         }
     }
-    while (*end == ' ') end++;
-    double factor = to_si(type);
-    if (*end) {
-        int angle = type == DMF_P_ANGLE, rate = type == DMF_P_RATE;
-        if ((angle && strcmp(end, "rad") == 0) || (rate && strcmp(end, "rad/s") == 0))
-            factor = 1;
-        else if (strcmp(end, unit) != 0 || !unit[0]) {
-            snprintf(err, errlen, "'%.40s': unit '%.20s' not accepted here (%s%s%s)", text, end,
-                     unit[0] ? "use " : "no unit is taken", unit,
-                     angle ? " or rad" : rate ? " or rad/s" : "");
-            return -1;
-        }
+    if (end[0] == ',' && isdigit((unsigned char)end[1])) {
+        snprintf(err, errlen, "'%.40s': the decimal separator is a point (%.*s.%.30s)", text,
+                 (int)(end - text), text, end + 1);
+        return -1;
     }
-    *out = x * factor;
-    return 0;
+    while (*end == ' ') end++;
+    if (!*end) {
+        *out = x * to_si(type);
+        return 0;
+    }
+    return convert_unit(text, x, end, type, unit, out, err, errlen);
 }
 
 /* Range-check x (SI) and store it; text is how the user wrote it. */
@@ -223,7 +263,11 @@ static int store_checked(const dmf_param *p, char *obj, double x, const char *te
 {
     double shown = x / to_si(p->type);
     int below = p->lo_open ? !(shown > p->lo) : !(shown >= p->lo);
-    if (below || shown > p->hi || (p->type == DMF_P_INT && shown != floor(shown))) {
+    if (p->type == DMF_P_INT && shown != floor(shown)) {
+        snprintf(err, errlen, "%s: %.40s is not an integer; allowed: %s", p->name, text, range);
+        return -1;
+    }
+    if (below || shown > p->hi) {
         snprintf(err, errlen, "%s: %.40s is out of range; allowed: %s", p->name, text, range);
         return -1;
     }
@@ -232,8 +276,8 @@ static int store_checked(const dmf_param *p, char *obj, double x, const char *te
     return 0;
 }
 
-int dmf_param_set(const dmf_param *p, dmf_param_target t, const char *text, char *err,
-                  size_t errlen)
+static int set_text(const dmf_param *p, dmf_param_target t, const char *text, char *err,
+                    size_t errlen)
 {
     char *obj = target_object(p, t);
     char range[256];
@@ -260,12 +304,42 @@ int dmf_param_set(const dmf_param *p, dmf_param_target t, const char *text, char
         return 0;
     }
     double x;
-    char why[200];
+    char why[300];
     if (dmf_parse_quantity(text, p->type, p->unit, &x, why, sizeof why) != 0) {
         snprintf(err, errlen, "%s: %s; allowed: %s", p->name, why, range);
         return -1;
     }
     return store_checked(p, obj, x, text, range, err, errlen);
+}
+
+/* A number in a unit other than the parameter's own and its SI one (rad
+ * and rad/s were always taken, silently). */
+static int unit_converted(const dmf_param *p, const char *text)
+{
+    if (p->type == DMF_P_CHOICE || p->type == DMF_P_TEXT) return 0;
+    char *end;
+    strtod(text, &end);
+    while (*end == ' ') end++;
+    return *end && strcmp(end, p->unit) != 0 && strcmp(end, si_unit(p->type, p->unit)) != 0;
+}
+
+int dmf_param_set_noted(const dmf_param *p, dmf_param_target t, const char *text, char *note,
+                        size_t notelen, char *err, size_t errlen)
+{
+    if (note && notelen) note[0] = '\0';
+    if (set_text(p, t, text, err, errlen) != 0) return -1;
+    if (note && unit_converted(p, text)) {
+        char value[128];
+        dmf_param_format(p, t, value, sizeof value);
+        snprintf(note, notelen, "%s = %s (from %.60s)", p->name, value, text);
+    }
+    return 0;
+}
+
+int dmf_param_set(const dmf_param *p, dmf_param_target t, const char *text, char *err,
+                  size_t errlen)
+{
+    return dmf_param_set_noted(p, t, text, NULL, 0, err, errlen);
 }
 
 int dmf_param_set_si(const dmf_param *p, dmf_param_target t, double si, char *err,

@@ -193,7 +193,7 @@ assert_match "help parameters: aero choices" "$OUT" "^  aero +case +aerodynamic 
 assert_match "help parameters: auto derivatives" "$OUT" \
     "^  Zw +vehicle .*auto = computed from Czw; auto, or -1e\+12 <= value <= 1e\+12 kg/s$"
 assert_match "help parameters: record.every (or store.every) is an integer setting" "$OUT" \
-    "^  (record|store).every +session .*0 <= value <= 1e\+09 \(an integer\)$"
+    "^  (record|store).every +session .*0 <= value <= 1000000000 \(an integer\)$"
 assert_match "help parameters: init.theta in deg" "$OUT" "^  init.theta +case .*-90 <= value <= 90 deg$"
 # The same parameters as `show all`, in the same order.
 params=$(printf '%s\n' "$OUT" | awk '{ print $1 }')

@@ -18,7 +18,7 @@ assert_match "help aero: the constant model" "$OUT" "^  constant +a constant for
 run_dmf -c 'show constant.Fx constant.Fz'
 assert_eq "defaults from the model's descriptors" "$OUT" "constant.Fx = 0 N${NL}constant.Fz = 0 N"
 run_dmf -c 'set constant.Fx 3 m'
-assert_match "a model's parameter checks its unit" "$ERR" "constant\.Fx: .*unit 'm' not accepted"
+assert_match "a model's parameter checks its unit" "$ERR" "constant\.Fx: .*unit 'm' cannot be converted to N"
 
 # Constant body force, no gravity, no rotation: a = F/m exactly, and rk4 is
 # exact for a quadratic x(t): x = F t^2 / (2 m), u = F t / m (round-off only).

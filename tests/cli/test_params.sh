@@ -90,7 +90,7 @@ run_dmf -c "set $EVERY 3; show $EVERY; set $EVERY 1e2; show $EVERY"
 assert_eq "$EVERY: integers, also written 1e2" "$OUT" "$EVERY = 3${NL}$EVERY = 100"
 run_dmf -c "set $EVERY 1.5"
 assert_eq "$EVERY 1.5" "$ERR" \
-    "-c:1: $EVERY: 1.5 is out of range; allowed: 0 <= value <= 1e+09 (an integer)"
+    "-c:1: $EVERY: 1.5 is not an integer; allowed: 0 <= value <= 1000000000 (an integer)"
 run_dmf -c "set $EVERY 5; case new other; vehicle new other; show $EVERY"
 assert_eq "$EVERY belongs to the session, not to a case" "$OUT" "$EVERY = 5"
 

@@ -106,16 +106,16 @@ static void test_wrong_units_rejected(void **state)
 {
     (void)state;
     objects *o = fresh();
-    set_bad(o, "u0", "20 km/h", "km/h");
+    set_bad(o, "u0", "20 kg", "kg");
     set_bad(o, "u0", "20 deg", "deg");
     set_bad(o, "theta0", "5 m/s", "m/s");
     set_bad(o, "theta0", "5 deg/s", "deg/s");
     set_bad(o, "init.p", "0.5 rad", "rad");      /* a rate needs rad/s */
     set_bad(o, "init.p", "5 deg", "deg");
-    set_bad(o, "m", "5 lb", "lb");
+    set_bad(o, "m", "5 lbf", "lbf");
     set_bad(o, "Cxu", "0.1 kg", "kg");            /* non-dimensional: no unit */
     set_bad(o, "store.every", "5 s", "s");
-    set_bad(o, "dt", "2 min", "min");
+    set_bad(o, "dt", "2 m", "m");
     set_bad(o, "Zw", "-21884 kg", "kg");          /* unit is kg/s */
 }
 
@@ -376,8 +376,10 @@ static void test_parse_quantity(void **state)
     assert_true(x == 1);
     assert_int_equal(dmf_parse_quantity("90 deg/s", DMF_P_RATE, "deg/s", &x, err, sizeof err), 0);
     assert_close(x, M_PI / 2, DBL_EPSILON);
-    assert_int_equal(dmf_parse_quantity("5 h", DMF_P_REAL, "s", &x, err, sizeof err), -1);
-    assert_non_null(strstr(err, "'5 h'"));
+    assert_int_equal(dmf_parse_quantity("5 h", DMF_P_REAL, "s", &x, err, sizeof err), 0);
+    assert_true(x == 18000);
+    assert_int_equal(dmf_parse_quantity("5 m", DMF_P_REAL, "s", &x, err, sizeof err), -1);
+    assert_non_null(strstr(err, "'5 m'"));
 }
 
 int main(void)
