@@ -75,8 +75,19 @@ int session_run_stream(dmf_session *S, FILE *f, const char *name);
 int session_run_file(dmf_session *S, const char *path);
 void session_report(dmf_session *S);
 
-/* Words (words.c): the words joined by blanks into buf, truncated to n. */
+/* Words (words.c): the words joined by blanks into buf, truncated to n;
+ * the nearest names to a mistyped word, offered one by one, as the text
+ * "; did you mean X, Y or Z?" (or "" when none is near). */
 void join_words(char *buf, size_t n, int count, char **words);
+#define DMF_SUGGEST_MAX 3
+typedef struct {
+    const char *word;
+    const char *name[DMF_SUGGEST_MAX];
+    int score[DMF_SUGGEST_MAX], n;
+} dmf_suggestion;
+void suggest_start(dmf_suggestion *s, const char *word);
+void suggest_offer(dmf_suggestion *s, const char *name);
+const char *suggest_text(const dmf_suggestion *s, char *buf, size_t n);
 
 /* Helpers shared by the command files. */
 dmf_vehicle *cur_vehicle(dmf_session *S);

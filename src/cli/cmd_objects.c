@@ -78,7 +78,14 @@ int cmd_case(dmf_session *S, int argc, char **argv) { return object_cmd(S, DMF_C
 static const dmf_param *need_param(dmf_session *S, const char *name)
 {
     const dmf_param *p = dmf_param_find(name);
-    if (!p) cli_error(S, "unknown parameter '%.60s' (`help parameters` lists them)", name);
+    if (!p) {
+        dmf_suggestion near;
+        char hint[200];
+        suggest_start(&near, name);
+        for (int i = 0; i < dmf_param_count(); i++) suggest_offer(&near, dmf_param_at(i)->name);
+        cli_error(S, "unknown parameter '%.60s'%s (`help parameters` lists them)", name,
+                  suggest_text(&near, hint, sizeof hint));
+    }
     return p;
 }
 

@@ -102,7 +102,14 @@ int session_exec_line(dmf_session *S, const char *line)
     if (argc <= 0) return argc < 0 ? CMD_ERROR : CMD_OK;
 
     const dmf_command *c = session_command(S, argv[0]);
-    if (!c) return cli_error(S, "unknown command '%.40s' (`help` lists the commands)", argv[0]);
+    if (!c) {
+        dmf_suggestion near;
+        char hint[200];
+        suggest_start(&near, argv[0]);
+        for (int i = 0; i < S->ncommands; i++) suggest_offer(&near, S->commands[i].name);
+        return cli_error(S, "unknown command '%.40s'%s (`help` lists the commands)", argv[0],
+                         suggest_text(&near, hint, sizeof hint));
+    }
     int nargs = argc - 1;
     if (nargs < c->min_args || (c->max_args >= 0 && nargs > c->max_args))
         return cli_error(S, "%s: wrong number of arguments; usage: %s", c->name, c->usage);

@@ -2,7 +2,7 @@
 # set with units of other systems (the factors: tests/unit/test_units.c):
 # the note on stderr and nothing on stdout, -q, units with blanks unquoted,
 # the errors (another quantity, a decimal comma, integers out of range)
-# and a time with a unit for run.
+# and "did you mean" for a mistyped command or parameter.
 . tests/lib.sh
 NL='
 '
@@ -56,5 +56,23 @@ assert_eq "not an integer: said so" "$ERR" \
 # --- a time with a unit: run ----------------------------------------------------------
 run_dmf -c 'set dt 0.01; run 0.5 min; print t'
 assert_close "run 0.5 min runs 30 s" "$OUT" 30 1e-9
+
+# --- did you mean -------------------------------------------------------------------------
+run_dmf -c 'sett dt 1'
+assert_eq "sett: did you mean set" "$ERR" \
+    "-c:1: unknown command 'sett'; did you mean set? (\`help\` lists the commands)"
+run_dmf -c 'plto t'
+assert_match "plto: a swap of two letters is one edit" "$ERR" "did you mean plot\?"
+run_dmf -c 'set theta 3'
+assert_match "set theta: init.theta first" "$ERR" "^-c:1: unknown parameter 'theta'; did you mean init\.theta, theta0"
+run_dmf -c 'show IX'
+assert_match "show IX: case does not count" "$ERR" "did you mean Ix\?"
+run_dmf -c 'set gnuplot x'
+assert_match "set gnuplot: the last part of a name" "$ERR" "did you mean plot\.gnuplot\?"
+run_dmf -c 'set farw on'
+assert_match "set farw: a name that contains it" "$ERR" "did you mean uvlm\.farwake\?"
+run_dmf -c 'frobnicate'
+assert_eq "nothing near: no suggestion" "$ERR" \
+    "-c:1: unknown command 'frobnicate' (\`help\` lists the commands)"
 
 done_testing
