@@ -319,6 +319,7 @@ static int unit_converted(const dmf_param *p, const char *text)
     if (p->type == DMF_P_CHOICE || p->type == DMF_P_TEXT) return 0;
     char *end;
     strtod(text, &end);
+    if (end == text) return 0; /* auto */
     while (*end == ' ') end++;
     return *end && strcmp(end, p->unit) != 0 && strcmp(end, si_unit(p->type, p->unit)) != 0;
 }

@@ -17,6 +17,8 @@ assert_eq "knots, rpm and revolutions: one note each, in the parameter's unit" "
     "u0 = 128.6111111 m/s (from 250 kt)${NL}init.q = 180 deg/s (from 30 rpm)${NL}init.psi = 90 deg (from 0.25 rev)"
 run_dmf -c 'set m 2 kg; set init.theta 3; set dt 1e-3 s; set Ix 4 "kg m^2"; set init.theta 0.1 rad; set init.q 1 rad/s'
 assert_eq "a value in the parameter's own unit, its SI unit (rad, rad/s) or none: no note" "$ERR" ""
+run_dmf -c 'set Xu auto; set Xu 3 slug/s; set Xu auto'
+assert_eq "auto: no note; a derivative in slug/s: one" "$ERR" "Xu = 43.78170881 kg/s (from 3 slug/s)"
 run_dmf -q -c 'set m 1 lb'
 assert_eq "-q: no note" "$ERR" ""
 run_dmf -c 'set g 1 g; set m 500 g; show g m'
