@@ -1,6 +1,7 @@
 /* cmd_plot.c - `plot`, `replot` and live plots: variables of the current run
  * or of stored runs, sent to gnuplot as inline datablocks. */
 #include <errno.h>
+#include <fcntl.h>
 #include <inttypes.h>
 #include <stdlib.h>
 #include <string.h>
@@ -435,18 +436,35 @@ static int fill(dmf_session *S, const plot_request *p, dmf_plot_spec *spec, plot
     return CMD_OK;
 }
 
-/* Send a finished script to gnuplot, starting it when needed. */
-static int send(dmf_session *S, const char *script, size_t len, int text_out)
+/* How long gnuplot may take over one plot, its reading included. */
+static double plot_timeout(void)
+{
+    const char *e = getenv("DYMOFLAPS_PLOT_TIMEOUT");
+    char *end;
+    double t = e ? strtod(e, &end) : 0;
+    return e && *e && !*end && t > 0 ? t : 60;
+}
+
+/* The session's gnuplot, started when needed (again after it died). */
+static dmf_gnuplot *gnuplot(dmf_session *S)
 {
     dmf_plot_state *ps = state(S);
-    if (!ps) return cli_error(S, "out of memory");
+    if (!ps) return cli_error(S, "out of memory"), NULL;
     if (ps->gp && !dmf_gp_alive(ps->gp)) {
         dmf_gp_stop(ps->gp);
         ps->gp = NULL;
     }
-    if (!ps->gp && !(ps->gp = dmf_gp_start(S->ws.settings.gnuplot, S->err, sizeof S->err))) return CMD_ERROR;
-    fwrite(script, 1, len, dmf_gp_stream(ps->gp));
-    int rc = dmf_gp_sync(ps->gp, text_out ? stdout : NULL, 60, S->err, sizeof S->err);
+    if (!ps->gp) ps->gp = dmf_gp_start(S->ws.settings.gnuplot, S->err, sizeof S->err);
+    return ps->gp;
+}
+
+/* Run a script in the session's gnuplot; a gnuplot that died or missed the
+ * deadline is stopped, and the next plot starts a fresh one. */
+static int send(dmf_session *S, const char *script, size_t len, FILE *out)
+{
+    dmf_plot_state *ps = state(S);
+    if (!gnuplot(S)) return CMD_ERROR;
+    int rc = dmf_gp_run(ps->gp, script, len, out, plot_timeout(), S->err, sizeof S->err);
     fflush(stdout);
     if (rc < 0) {
         if (!dmf_gp_alive(ps->gp)) { dmf_gp_stop(ps->gp); ps->gp = NULL; }
@@ -461,6 +479,16 @@ static int send(dmf_session *S, const char *script, size_t len, int text_out)
 static int render(dmf_session *S, const dmf_plot_spec *spec, const dmf_plot_data *data, int ndata,
                   int text_out, const char *script_path)
 {
+    /* gnuplot says neither which file it could not open nor, at once, that it
+     * failed (it then writes the plot to its standard output): try first. */
+    int created = 0;
+    if (!script_path && spec->output[0]) {
+        int fd = open(spec->output, O_WRONLY | O_CREAT | O_EXCL, 0666);
+        if (fd >= 0) created = 1;
+        else if (errno == EEXIST) fd = open(spec->output, O_WRONLY);
+        if (fd < 0) return cli_error(S, "plot: cannot open '%s': %s", spec->output, strerror(errno));
+        close(fd);
+    }
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
@@ -477,9 +505,12 @@ static int render(dmf_session *S, const dmf_plot_spec *spec, const dmf_plot_data
         }
         if (bad) rc = cli_error(S, "plot: cannot write '%s': %s", script_path, strerror(errno));
     } else {
-        rc = send(S, buf, len, text_out);
+        rc = send(S, buf, len, text_out ? stdout : NULL);
     }
     free(buf);
+    struct stat sb;
+    /* A plot gnuplot refused leaves an empty file: do not leave it behind. */
+    if (rc != CMD_OK && created && stat(spec->output, &sb) == 0 && sb.st_size == 0) unlink(spec->output);
     return rc;
 }
 
@@ -494,9 +525,6 @@ static int plot_exec(dmf_session *S, const plot_request *p, long max_points)
     if (!p->script[0] || p->to[0]) rc = terminal(S, p->to, spec, &text_out);
     if (rc == CMD_OK) rc = fill(S, p, spec, &pd, max_points);
     if (rc == CMD_OK) rc = render(S, spec, pd.d, pd.n, text_out, p->script[0] ? p->script : NULL);
-    struct stat sb;
-    /* A plot gnuplot refused leaves an empty file: do not leave it behind. */
-    if (rc != CMD_OK && !p->script[0] && p->to[0] && stat(p->to, &sb) == 0 && sb.st_size == 0) unlink(p->to);
     free_data(&pd);
     free(spec);
     return rc;

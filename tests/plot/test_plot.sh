@@ -73,16 +73,22 @@ assert_match "gnuplot's own message is shown" "$ERR" "^-c:3: gnuplot: line [0-9]
 run_dmf --db "$TMPD/p.db" "$J" -c 'run 1; set plot.gnuplot /no/such/gnuplot; plot uB; set plot.gnuplot gnuplot; plot uB to later.png'
 assert_match "missing gnuplot: install hint" "$ERR" "gnuplot not found as '/no/such/gnuplot': install it \(apt-get install gnuplot-nox\) or \`set plot.gnuplot PATH\`"
 assert_rc "missing gnuplot: a script stops" 1
-# At the prompt the session goes on, and a later plot works once gnuplot is there.
-if command -v tmux >/dev/null; then
-    sock="$TMPD/tmux.sock"
-    tmux -S "$sock" new-session -d -x 150 -y 40 "cd '$TMPD' && '$DMF' --db '$TMPD/p.db' -q '$J' -i -c 'run 1'; sleep 5"
-    tmux -S "$sock" send-keys 'set plot.gnuplot /no/such/gnuplot' Enter 'plot uB to first.png' Enter \
-        'set plot.gnuplot gnuplot' Enter 'plot uB to later.png' Enter 'echo done-here' Enter
-    i=0; while [ $i -lt 50 ] && ! tmux -S "$sock" capture-pane -p | grep -q '^done-here'; do sleep 0.1; i=$((i + 1)); done
+# at_prompt NAME PREFIX COMMANDS KEYS...: a session at the prompt under tmux
+# (PREFIX before the binary: variables, timeout; COMMANDS its -c), the keys
+# typed, then `echo done-here`; sets screen to what it showed.
+at_prompt() {
+    sock="$TMPD/$1.sock"; prefix=$2; commands=$3; shift 3
+    tmux -S "$sock" new-session -d -x 150 -y 40 "cd '$TMPD' && $prefix '$DMF' --db '$TMPD/p.db' -q '$J' -i -c '$commands'; sleep 5"
+    tmux -S "$sock" send-keys "$@" 'echo done-here' Enter
+    i=0; while [ $i -lt 100 ] && ! tmux -S "$sock" capture-pane -p | grep -q '^done-here'; do sleep 0.1; i=$((i + 1)); done
     screen=$(tmux -S "$sock" capture-pane -p)
     tmux -S "$sock" send-keys 'quit' Enter
     tmux -S "$sock" kill-server 2>/dev/null
+}
+# At the prompt the session goes on, and a later plot works once gnuplot is there.
+if command -v tmux >/dev/null; then
+    at_prompt tmux "" "run 1" 'set plot.gnuplot /no/such/gnuplot' Enter 'plot uB to first.png' Enter \
+        'set plot.gnuplot gnuplot' Enter 'plot uB to later.png' Enter
     assert_match "prompt: missing gnuplot is one error line" "$screen" "^error: gnuplot not found as '/no/such/gnuplot'"
     [ -f later.png ] && [ ! -e first.png ] && ok "a later plot works once gnuplot is there" || not_ok "a later plot works once gnuplot is there" "$screen"
 else
@@ -120,6 +126,84 @@ assert_rc "plot live" 0
 frames=$(printf '%s\n' "$OUT" | grep -c 't \[s\]')
 assert_lt "live: at least the final frame, and throttled (fewer than 10 frames in a short run)" "$frames" 10
 assert_match "live: drawn" "$OUT" "uB, drone-glide"
+# A misbehaving gnuplot must never hang a plot.  bounded: run_dmf under
+# `timeout 15` (the old reader spun for 60 s, the old writer forever); SECS
+# is how long it took, CPU the user and system time it used.
+printf '#!/bin/sh\nexec timeout 15 "%s" "$@"\n' "$DMF" > "$TMPD/bounded" && chmod +x "$TMPD/bounded"
+cpu_total() { times > "$TMPD/times"; awk 'NR == 2 { gsub(/[ms]/, " "); print $1 * 60 + $2 + $3 * 60 + $4 }' "$TMPD/times"; }
+bounded() {
+    dmf=$DMF; DMF=$TMPD/bounded
+    t0=$(date +%s.%N); c0=$(cpu_total)
+    run_dmf "$@"
+    SECS=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+    CPU=$(awk -v a="$c0" -v b="$(cpu_total)" 'BEGIN { print b - a }')
+    DMF=$dmf
+}
+# A missing directory: said at once, naming the file and why.
+bounded -q --db "$TMPD/p.db" "$J" -c 'run 1; plot z to nodir/f.png'
+assert_eq "to a missing directory: one line naming the file and why" "$ERR" \
+    "-c:2: plot: cannot open 'nodir/f.png': No such file or directory"
+assert_lt "to a missing directory: at once" "$SECS" 3
+# gnuplot itself failing to open the file (here: it runs elsewhere) writes
+# the PNG, NUL bytes and all, to its standard output before the sync mark.
+mkdir sub elsewhere
+printf '#!/bin/sh\ncd "%s/elsewhere" && exec gnuplot\n' "$TMPD" > away.sh && chmod +x away.sh
+bounded -q --db "$TMPD/p.db" "$J" -c "run 1; set plot.gnuplot $TMPD/away.sh; plot z to sub/f.png"
+assert_eq "gnuplot cannot open the file: its message, with why" "$ERR" \
+    "-c:3: gnuplot: line 0: cannot open file; output not changed (No such file or directory)"
+assert_lt "gnuplot cannot open the file: binary output does not hide the sync mark" "$SECS" 3
+# A gnuplot whose stdout stays open but silent, and whose stderr has more
+# after its mark (the second mark, late): the reader waits for the deadline
+# asleep in poll, not spinning on the finished channel (a spinning process
+# is always runnable: state R).
+cat > mute.sh <<'EOS'
+#!/bin/sh
+exec 3>&1
+sed -u 's/^set print "-"$/pause 0.3\n&/' | gnuplot 1>&2
+EOS
+chmod +x mute.sh
+export DYMOFLAPS_PLOT_TIMEOUT=2
+"$DMF" -q --db "$TMPD/p.db" "$J" -c "run 1; set plot.gnuplot $TMPD/mute.sh; plot z to m.svg" </dev/null >/dev/null 2>mute.err &
+mpid=$!
+# From its gnuplot's start and past the pause: the plot's wait.
+i=0; while [ $i -lt 100 ] && ! pgrep -P $mpid >/dev/null; do sleep 0.05; i=$((i + 1)); done
+sleep 0.4
+running=0
+for i in 1 2 3 4 5 6 7 8 9 10; do
+    [ "$(awk '{ print $3 }' "/proc/$mpid/stat" 2>/dev/null)" = R ] && running=$((running + 1))
+    sleep 0.1
+done
+i=0; while [ $i -lt 100 ] && kill -0 $mpid 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+kill $mpid 2>/dev/null
+wait $mpid
+assert_lt "silent stdout: no busy wait (samples running, of 10)" "$running" 3
+assert_eq "silent stdout: the deadline's message" "$(cat mute.err)" \
+    "-c:3: gnuplot did not answer within 2 s; stopped it: the next plot starts a fresh one"
+# A gnuplot that does not read: the data (400 KB) overflow the pipe; the
+# write times out too, the stuck process is stopped.
+printf '#!/bin/sh\necho $$ > "%s/deaf.pid"\nexec sleep 30\n' "$TMPD" > deaf.sh && chmod +x deaf.sh
+bounded -q --db "$TMPD/p.db" "$J" -c "run 100; set plot.gnuplot $TMPD/deaf.sh; plot uB,wB,theta to deaf.png"
+assert_eq "gnuplot not reading: one line, at the deadline" "$ERR" \
+    "-c:3: gnuplot did not read the plot within 2 s; stopped it: the next plot starts a fresh one"
+assert_lt "gnuplot not reading: the write timed out" "$SECS" 6
+kill -0 "$(cat deaf.pid)" 2>/dev/null && not_ok "the stuck gnuplot was stopped" || ok "the stuck gnuplot was stopped"
+[ ! -e deaf.png ] && ok "gnuplot not reading: no empty file left behind" || not_ok "gnuplot not reading: no empty file left behind"
+if command -v tmux >/dev/null; then
+    at_prompt tmux3 "DYMOFLAPS_PLOT_TIMEOUT=2 timeout --foreground 30" "run 100" "set plot.gnuplot $TMPD/deaf.sh" Enter \
+        'plot uB,wB,theta to deaf.png' Enter 'set plot.gnuplot gnuplot' Enter 'plot uB to fresh.png' Enter
+    assert_match "prompt: gnuplot not reading is one error line" "$screen" "^error: gnuplot did not read the plot within 2 s"
+    [ -f fresh.png ] && ok "after a stuck gnuplot the next plot starts a fresh one" || not_ok "after a stuck gnuplot the next plot starts a fresh one" "$screen"
+fi
+unset DYMOFLAPS_PLOT_TIMEOUT
+# plot.gnuplot that is no program: say what it is.
+bounded -q --db "$TMPD/p.db" "$J" -c "run 1; set plot.gnuplot $TMPD/sub; plot uB to d.png"
+assert_eq "plot.gnuplot a directory: said so" "$ERR" "-c:3: plot.gnuplot '$TMPD/sub' is a directory, not a program"
+printf 'set terminal dumb\n' > notexec.sh
+bounded -q --db "$TMPD/p.db" "$J" -c "run 1; set plot.gnuplot $TMPD/notexec.sh; plot uB to d.png"
+assert_eq "plot.gnuplot not executable: said so" "$ERR" \
+    "-c:3: plot.gnuplot '$TMPD/notexec.sh' is not executable (chmod +x, or another PATH)"
+bounded -q --db "$TMPD/p.db" "$J" -c "run 1; set plot.gnuplot nosuch-gnuplot; plot uB to d.png"
+assert_match "plot.gnuplot not on PATH: said so" "$ERR" "^-c:3: gnuplot not found as 'nosuch-gnuplot' on PATH: install it"
 # The thesis figures: nine PNG files.
 mkdir figs && ( cd figs && "$DMF" -q "$TOP/scripts/thesis-figures.dmf" >/dev/null 2>"$TMPD/figs.err" ); rc=$?
 assert_close "thesis-figures.dmf runs" "$rc" 0 0
