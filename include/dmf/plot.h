@@ -52,7 +52,7 @@ typedef struct {
     char script[1024];      /* the script's own file, "" none: a first comment says how to run it */
     /* The terminal: "" none (a standalone script without output file), png,
      * svg, pdf (width x height pixels; pdf at 100 per inch), dumb (characters),
-     * window (the first of qt, wxt, x11 this gnuplot has) or another terminal. */
+     * or another terminal (qt, wxt, x11: the caller asks gnuplot which it has). */
     char term[16];
     long width, height;
     char output[1024];      /* "" the terminal itself */

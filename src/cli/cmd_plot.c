@@ -42,6 +42,9 @@ typedef struct {
 
 struct dmf_plot_state {
     dmf_gnuplot *gp;
+    int window_known;            /* this gnuplot was asked for a window terminal */
+    char window[8];              /* its answer: qt, wxt, x11, or "" none */
+    int told_no_window;
     plot_request last;
     int have_last;
     plot_request live;
@@ -337,8 +340,21 @@ static void texts_label(char *text, size_t size, const plot_request *p)
         snprintf(text + strlen(text), size - strlen(text), "%s%s", j ? ", " : "", p->y[j].text);
 }
 
+/* Text in characters: the terminal's size when it is ours, else 79 x 24. */
+static void text_size(dmf_plot_spec *spec, int to_terminal)
+{
+    spec->width = 79;
+    spec->height = 24;
+    struct winsize ws;
+    if (to_terminal && isatty(STDOUT_FILENO) && ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20) {
+        spec->width = ws.ws_col - 1;
+        spec->height = ws.ws_row > 10 ? ws.ws_row - 2 : spec->height;
+    }
+}
+
 /* The terminal from plot.term and `to` (""); sets *text_out when gnuplot's
- * standard output is the plot (dumb). */
+ * standard output is the plot (dumb).  "window" (auto with a display) is
+ * settled when gnuplot runs: see pick_window. */
 static int terminal(dmf_session *S, const char *to, dmf_plot_spec *spec, int *text_out)
 {
     const dmf_settings *set = &S->ws.settings;
@@ -351,13 +367,7 @@ static int terminal(dmf_session *S, const char *to, dmf_plot_spec *spec, int *te
     spec->width = set->plot_width;
     spec->height = set->plot_height;
     if (!strcmp(term, "dumb")) {
-        spec->width = 79;
-        spec->height = 24;
-        struct winsize ws;
-        if (!to[0] && isatty(STDOUT_FILENO) && ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 20) {
-            spec->width = ws.ws_col - 1;
-            spec->height = ws.ws_row > 10 ? ws.ws_row - 2 : spec->height;
-        }
+        text_size(spec, !to[0]);
         *text_out = !to[0];
     }
     snprintf(spec->term, sizeof spec->term, "%s", term);
@@ -454,7 +464,10 @@ static dmf_gnuplot *gnuplot(dmf_session *S)
         dmf_gp_stop(ps->gp);
         ps->gp = NULL;
     }
-    if (!ps->gp) ps->gp = dmf_gp_start(S->ws.settings.gnuplot, S->err, sizeof S->err);
+    if (!ps->gp) {
+        ps->window_known = 0; /* plot.gnuplot may name another one now */
+        ps->gp = dmf_gp_start(S->ws.settings.gnuplot, S->err, sizeof S->err);
+    }
     return ps->gp;
 }
 
@@ -474,11 +487,52 @@ static int send(dmf_session *S, const char *script, size_t len, FILE *out)
     return CMD_OK;
 }
 
+/* plot.term auto with a display: the first window terminal this gnuplot
+ * has, or (gnuplot-nox has none) text on our standard output, where the
+ * user looks. */
+static int pick_window(dmf_session *S, dmf_plot_spec *spec, int *text_out)
+{
+    dmf_plot_state *ps = state(S);
+    if (!gnuplot(S)) return CMD_ERROR;
+    if (!ps->window_known) {
+        static const char ask[] = "set print \"-\"\nprint ' ', GPVAL_TERMINALS, ' '\nset print\n";
+        char *terms = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&terms, &len);
+        if (!f) return cli_error(S, "out of memory");
+        int rc = send(S, ask, sizeof ask - 1, f);
+        fclose(f);
+        ps->window[0] = '\0';
+        for (const char *const *w = (const char *const[]){" qt ", " wxt ", " x11 ", NULL}; *w && rc == CMD_OK; w++)
+            if (strstr(terms, *w)) {
+                snprintf(ps->window, sizeof ps->window, "%.*s", (int)strlen(*w) - 2, *w + 1);
+                break;
+            }
+        free(terms);
+        if (rc != CMD_OK) return rc;
+        ps->window_known = 1;
+    }
+    if (ps->window[0]) {
+        snprintf(spec->term, sizeof spec->term, "%s", ps->window);
+        return CMD_OK;
+    }
+    if (!ps->told_no_window && !S->quiet)
+        fprintf(stderr, "note: DISPLAY is set but this gnuplot has no window terminal (qt, wxt, x11): "
+                        "plots are drawn as text\n");
+    ps->told_no_window = 1;
+    snprintf(spec->term, sizeof spec->term, "dumb");
+    text_size(spec, 1);
+    *text_out = 1;
+    return CMD_OK;
+}
+
 /* Write the script of spec and data, then send it to gnuplot, or with
  * script_path write it to that file. */
-static int render(dmf_session *S, const dmf_plot_spec *spec, const dmf_plot_data *data, int ndata,
+static int render(dmf_session *S, dmf_plot_spec *spec, const dmf_plot_data *data, int ndata,
                   int text_out, const char *script_path)
 {
+    if (!script_path && !strcmp(spec->term, "window") && pick_window(S, spec, &text_out) != CMD_OK)
+        return CMD_ERROR;
     /* gnuplot says neither which file it could not open nor, at once, that it
      * failed (it then writes the plot to its standard output): try first. */
     int created = 0;

@@ -190,7 +190,7 @@ const dmf_command dmf_commands[] = {
      "plots metrics (final_VAR, or expressions of them) of stored runs against one of "
      "their parameters, one point per run: convergence studies on log axes. `to FILE` picks the terminal from the extension (.png, "
      ".svg, .pdf, .txt); otherwise plot.term decides (auto: a window when there is a "
-     "display, else text sized to the terminal). "
+     "display and gnuplot has a window terminal, else text sized to the terminal). "
      "gnuplot has DYMOFLAPS_PLOT_TIMEOUT seconds (60) to read and draw a plot. `script FILE.gp` writes a standalone "
      "gnuplot script with its data instead. `plot traj` draws the trajectory in the "
      "inertial x-z plane with equal axes. `plot live` redraws while `run` advances, at "

@@ -26,13 +26,7 @@ static void terminal(FILE *f, const dmf_plot_spec *p)
     else if (!strcmp(t, "svg")) fprintf(f, "set terminal svg size %ld,%ld noenhanced\n", w, h);
     else if (!strcmp(t, "pdf")) fprintf(f, "set terminal pdfcairo size %gin,%gin noenhanced\n", w / 100.0, h / 100.0);
     else if (!strcmp(t, "dumb")) fprintf(f, "set terminal dumb size %ld,%ld noenhanced\n", w, h);
-    else if (!strcmp(t, "window")) {
-        fputs("set terminal (strstrt(GPVAL_TERMINALS, ' qt ') ? 'qt' : "
-              "strstrt(GPVAL_TERMINALS, ' wxt ') ? 'wxt' : strstrt(GPVAL_TERMINALS, ' x11 ') ? 'x11' : 'dumb')\n", f);
-        fputs("set termoption noenhanced\n", f);
-    } else {
-        fprintf(f, "set terminal %s noenhanced\n", t);
-    }
+    else fprintf(f, "set terminal %s noenhanced\n", t);
 }
 
 static void datablock(FILE *f, int k, const dmf_plot_data *d)

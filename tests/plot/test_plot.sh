@@ -204,6 +204,19 @@ assert_eq "plot.gnuplot not executable: said so" "$ERR" \
     "-c:3: plot.gnuplot '$TMPD/notexec.sh' is not executable (chmod +x, or another PATH)"
 bounded -q --db "$TMPD/p.db" "$J" -c "run 1; set plot.gnuplot nosuch-gnuplot; plot uB to d.png"
 assert_match "plot.gnuplot not on PATH: said so" "$ERR" "^-c:3: gnuplot not found as 'nosuch-gnuplot' on PATH: install it"
+# A display but a gnuplot without window terminals (gnuplot-nox): text on
+# our standard output, and a note once.
+if gnuplot -e 'exit status ((strstrt(GPVAL_TERMINALS, " qt ") || strstrt(GPVAL_TERMINALS, " wxt ") || strstrt(GPVAL_TERMINALS, " x11 ")) ? 1 : 0)' 2>/dev/null; then
+    export DISPLAY=:99
+    bounded --db "$TMPD/p.db" "$J" -c 'excite phugoid 0.01; run 100; plot uB; plot wB'
+    unset DISPLAY
+    assert_match "DISPLAY, no window terminal: the plot as text" "$OUT" '\*\*\*'
+    assert_match "DISPLAY, no window terminal: both plots" "$OUT" "wB, jetstar-cruise"
+    n=$(printf '%s\n' "$ERR" | grep -c "^note: DISPLAY is set but this gnuplot has no window terminal")
+    assert_close "DISPLAY, no window terminal: said once" "$n" 1 0
+else
+    ok "# skip: this gnuplot has a window terminal"
+fi
 # The thesis figures: nine PNG files.
 mkdir figs && ( cd figs && "$DMF" -q "$TOP/scripts/thesis-figures.dmf" >/dev/null 2>"$TMPD/figs.err" ); rc=$?
 assert_close "thesis-figures.dmf runs" "$rc" 0 0

@@ -98,7 +98,6 @@ static void test_terminals(void **state)
         {"pdf", "set terminal pdfcairo size 8in,6in noenhanced"},
         {"dumb", "set terminal dumb size 800,600 noenhanced"},
         {"qt", "set terminal qt noenhanced"},
-        {"window", "set termoption noenhanced"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         char *s = script(new_spec(cases[i].term, 800, 600), NULL, 0);
