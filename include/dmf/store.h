@@ -64,6 +64,11 @@ int dmf_store_run_update(dmf_store *st, int64_t run_id, const dmf_sim *sim, size
                          const char *status, const char *message, double wall_time,
                          char *err, size_t errlen);
 
+/* A run whose samples could not be written (a full disk): only its row,
+ * status 'error' with the reason, which needs far less room; a best effort. */
+int dmf_store_run_failed(dmf_store *st, int64_t run_id, const char *message, char *err,
+                         size_t errlen);
+
 /* Rebuild the vehicle, case and settings a run started from, and its
  * final state (t, step count, U). */
 typedef struct {

@@ -100,6 +100,9 @@ static void store_update(dmf_workspace *w, double wall, dmf_run_result *res,
                              message, wall, err, sizeof err) != 0) {
         warn(res, hooks, "run %lld not brought up to date: %s", (long long)w->run_id, err);
         res->store_failed = 1;
+        char why[1100], ignored[256];
+        snprintf(why, sizeof why, "its samples could not be stored: %.1000s", err);
+        dmf_store_run_failed(w->store, w->run_id, why, ignored, sizeof ignored);
         return;
     }
     res->stored_run = w->run_id;

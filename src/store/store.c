@@ -962,6 +962,29 @@ int dmf_store_run_update(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
     return 0;
 }
 
+typedef struct {
+    int64_t run;
+    const char *message;
+} run_failure;
+
+static int run_failed_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const run_failure *f = ctx;
+    sqlite3_stmt *s;
+    if (store_prepare(st, "UPDATE runs SET status = 'error', message = ?2, "
+                      "finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1", &s, err, n) != 0)
+        return -1;
+    int b = sqlite3_bind_int64(s, 1, f->run);
+    b |= sqlite3_bind_text(s, 2, f->message, -1, SQLITE_TRANSIENT);
+    return step_done(st, s, b, err, n, "cannot mark the run");
+}
+
+int dmf_store_run_failed(dmf_store *st, int64_t run, const char *message, char *err, size_t n)
+{
+    run_failure f = {run, message};
+    return write_tx(st, run_failed_body, &f, err, n);
+}
+
 int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *err, size_t n)
 {
     sqlite3_stmt *s;

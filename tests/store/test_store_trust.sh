@@ -127,6 +127,19 @@ for how in rm mv wal; do
     assert_line "$how: db info says so too" "$ERR" "<stdin>:5: $line"
     assert_eq "$how: the session exits non-zero (db info failed)" "$RC" 1
 done
+# Without the db info: the run that could not be stored alone makes the script fail.
+db=$TMPD/gone-only.db
+rm -f "$TMPD/fifo"; mkfifo "$TMPD/fifo"
+"$DMF" -q --db "$db" -i "$J" < "$TMPD/fifo" >"$TMPD/out" 2>"$TMPD/err" &
+pid=$!
+exec 3>"$TMPD/fifo"
+printf 'set store.every 10\nrun 1\n' >&3
+i=0; while [ $i -lt 100 ] && [ "$(sqlite3 "$db" "SELECT status FROM runs" 2>/dev/null)" != complete ]; do sleep 0.05; i=$((i + 1)); done
+rm -f "$db" "$db-wal" "$db-shm"
+printf 'reset\nrun 1\nprint t\n' >&3
+exec 3>&-
+wait $pid; RC=$?
+assert_eq "deleted database: the script goes on (t = 1 s) and exits 1, its run not stored" "$RC $(cat "$TMPD/out")" "1 1"
 # (The first run may show in it: the old -wal is still named after it.)
 assert_eq "mv: the second run was not written into the file put in its place" \
     "$(sqlite3 "$TMPD/gone-mv.db" 'SELECT count(*) FROM runs WHERE id > 1')" 0

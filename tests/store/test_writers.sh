@@ -35,4 +35,23 @@ last=$(sqlite3 "$db" 'SELECT max(id) FROM runs')
 run_dmf -q --db "$db" -c "db delete run $last"
 run_dmf -q --db "$db" "$J" -c 'run 1'
 assert_eq "a deleted id is not given out again" "$(sqlite3 "$db" 'SELECT max(id) FROM runs')" "$((last + 1))"
+# kill -9 five seconds into a stored 200-s option-2 flight: the chunks
+# written every half second keep all but about the last second; the next
+# session shows the run as interrupted, its samples kept.
+db="$TMPD/kill-uvlm.db"
+"$DMF" -q --db "$db" "$TOP/data/drone.dmf" -c 'set aero uvlm; run 200' >/dev/null 2>&1 &
+pid=$!
+i=0; while [ $i -lt 100 ] && [ "$(sqlite3 "$db" 'SELECT count(*) FROM runs' 2>/dev/null)" != 1 ]; do sleep 0.05; i=$((i + 1)); done
+sleep 5
+kill -9 $pid
+{ wait $pid; } 2>/dev/null
+assert_eq "kill -9 at 5 s: at least 4 s of the run's wall time is in the file" \
+    "$(sqlite3 "$db" 'SELECT wall_time >= 4 AND steps > 0 FROM runs')" 1
+assert_eq "kill -9 at 5 s: the samples reach the stored state (within one store.dt)" \
+    "$(sqlite3 "$db" 'SELECT t_end - (SELECT max(t) FROM samples) <= store_dt + 1e-9 FROM runs')" 1
+assert_eq "kill -9 at 5 s: integrity ok" "$(sqlite3 "$db" 'PRAGMA integrity_check')" ok
+run_dmf -q --db "$db" -c 'runs'
+assert_match "kill -9 at 5 s: the next session shows the run interrupted" "$OUT" "[[:space:]]interrupted[[:space:]]"
+assert_eq "kill -9 at 5 s: and says why in the file" \
+    "$(sqlite3 "$db" "SELECT status, message LIKE '%ended without finishing it%' FROM runs")" "interrupted|1"
 done_testing
