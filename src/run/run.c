@@ -58,30 +58,44 @@ static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hoo
  * and the status 'running' go in one short transaction every half second
  * of wall time or every 4096 samples, whichever comes first, so that a
  * killed process loses at most that much and other processes storing into
- * the same file never wait long for it.  A write that fails is tried again
- * at the next chunk (another writer may have held the file); the final
- * update reports what still fails. */
+ * the same file never wait long for it.  A write that fails (the store
+ * has already waited out a busy file) stops the chunks of this advance:
+ * the final update tries once more and reports what still fails. */
 #define CHUNK_WALL 0.5      /* s */
 #define CHUNK_SAMPLES 4096
-#define CHUNK_CHECK_EVERY 256 /* steps between looks at the clock */
+#define CHUNK_LOOK 0.01     /* s between looks at the clock, about */
 
 typedef struct {
     dmf_workspace *w;
-    double mark;  /* wall clock of the last write */
-    double spent; /* s spent writing chunks */
+    double mark;      /* wall clock of the last write */
+    double spent;     /* s spent writing chunks */
+    double last_look; /* wall clock and step of the last look at the clock */
+    long look_step, countdown;
+    int failed;
 } store_chunks;
 
+/* Called every step: the clock is read about every CHUNK_LOOK s, the steps
+ * in between counted down, whatever a step costs (0.1 us with option 1,
+ * 0.2 ms with option 2, far more on a loaded machine). */
 static int store_chunk_sink(void *ctx, dmf_sim *sim)
 {
     store_chunks *c = ctx;
+    if (c->failed || --c->countdown > 0) return 0;
     dmf_workspace *w = c->w;
     double now = dmf_clock_seconds();
+    double per_step = (now - c->last_look) / (double)(sim->step - c->look_step + (sim->step == c->look_step));
+    double ahead = per_step > 0 ? CHUNK_LOOK / per_step : 4096;
+    c->countdown = ahead < 1 ? 1 : ahead > 4096 ? 4096 : (long)ahead;
+    c->last_look = now;
+    c->look_step = sim->step;
     if (now - c->mark < CHUNK_WALL && sim->trace.n - w->run_written < CHUNK_SAMPLES) return 0;
     if (dmf_sim_current_loads(sim) != 0) return 0; /* the loop stops on it and says why */
     char err[1024];
     if (dmf_store_run_update(w->store, w->run_id, sim, &w->run_written, "running", NULL,
                              now - c->mark, err, sizeof err) == 0)
         c->mark = now;
+    else
+        c->failed = 1;
     c->spent += dmf_clock_seconds() - now;
     return 0;
 }
@@ -132,8 +146,8 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     if (nsinks > DMF_RUN_MAX_SINKS) nsinks = DMF_RUN_MAX_SINKS;
     memcpy(all, sinks, sizeof *all * (size_t)nsinks);
     double start = dmf_clock_seconds();
-    store_chunks chunks = {w, start, start - before_begin};
-    if (w->run_id != 0 && w->store) all[nsinks++] = (dmf_sink){&chunks, CHUNK_CHECK_EVERY, store_chunk_sink};
+    store_chunks chunks = {w, start, start - before_begin, start, sim->step, 1, 0};
+    if (w->run_id != 0 && w->store) all[nsinks++] = (dmf_sink){&chunks, 1, store_chunk_sink};
 
     struct sigaction sa, old[NSTOP];
     memset(&sa, 0, sizeof sa);

@@ -105,14 +105,17 @@ static int user_version(dmf_store *st, int *v, char *err, size_t n)
 
 /* ---- the file opened, and writes that wait their turn --------------------- */
 
-static int file_id(const char *path, dev_t *dev, ino_t *ino)
+static int file_id_size(const char *path, dev_t *dev, ino_t *ino, off_t *size)
 {
     struct stat sb;
     if (stat(path, &sb) != 0) return -1;
     *dev = sb.st_dev;
     *ino = sb.st_ino;
+    if (size) *size = sb.st_size;
     return 0;
 }
+
+static int file_id(const char *path, dev_t *dev, ino_t *ino) { return file_id_size(path, dev, ino, NULL); }
 
 static void wal_name(const dmf_store *st, char *buf, size_t n)
 {
@@ -128,12 +131,23 @@ static void remember_file(dmf_store *st)
     st->has_file = st->file[0] && file_id(st->file, &st->dev, &st->ino) == 0;
     char wal[1100];
     wal_name(st, wal, sizeof wal);
-    st->has_wal = st->has_file && file_id(wal, &st->wal_dev, &st->wal_ino) == 0;
+    st->has_wal = st->has_file && file_id_size(wal, &st->wal_dev, &st->wal_ino, &st->wal_size) == 0;
+}
+
+/* After a write of ours: the -wal's size now, the least it can have until
+ * the next one (SQLite reuses it from the start, it does not shrink it). */
+static void remember_wal_size(dmf_store *st)
+{
+    char wal[1100];
+    wal_name(st, wal, sizeof wal);
+    dev_t dev;
+    ino_t ino;
+    if (st->has_wal) file_id_size(wal, &dev, &ino, &st->wal_size);
 }
 
 /* Before a write: does the name still lead to the file opened, and its
- * -wal to the WAL this connection writes?  (A -wal truncated in place
- * keeps its inode: that is not seen here.) */
+ * -wal to the WAL this connection writes, no shorter than it left it?
+ * (A -wal truncated in place keeps its inode, not its size.) */
 static int check_file(dmf_store *st, char *err, size_t n)
 {
     if (!st->gone[0] && st->has_file) {
@@ -146,6 +160,9 @@ static int check_file(dmf_store *st, char *err, size_t n)
         else if (dev != st->dev || ino != st->ino) why = "the name now leads to another file";
         else if (st->has_wal && file_id(wal, &dev, &ino) != 0) why = "its -wal file is gone";
         else if (st->has_wal && (dev != st->wal_dev || ino != st->wal_ino)) why = "its -wal file was replaced";
+        off_t size;
+        if (!why && st->has_wal && file_id_size(wal, &dev, &ino, &size) == 0 && size < st->wal_size)
+            why = "its -wal file was truncated";
         if (why)
             snprintf(st->gone, sizeof st->gone, "database %s was deleted or replaced during the session "
                      "(%s): nothing more is stored in it; `db open %s` to start a new one",
@@ -177,7 +194,10 @@ static int with_retry(dmf_store *st, int tx, store_body body, void *ctx, char *e
         int rc = tx ? exec(st, "BEGIN IMMEDIATE", err, n) : 0;
         if (rc == 0) rc = body(st, ctx, err, n);
         if (rc == 0 && tx) rc = exec(st, "COMMIT", err, n);
-        if (rc == 0) return 0;
+        if (rc == 0) {
+            remember_wal_size(st);
+            return 0;
+        }
         int code = sqlite3_extended_errcode(st->db) & 0xff;
         if (tx) sqlite3_exec(st->db, "ROLLBACK", NULL, NULL, NULL);
         if ((code != SQLITE_BUSY && code != SQLITE_LOCKED) || waited > BUSY_RETRY_MS) return -1;

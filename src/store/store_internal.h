@@ -13,12 +13,14 @@ struct dmf_store {
     sqlite3 *db;
     char path[1024];
     /* The file opened and its -wal (dev, ino; has_*: known): a write first
-     * checks that the name still leads to them.  gone: why not, once it
+     * checks that the name still leads to them, and that the -wal did not
+     * shrink (only a truncation from outside does that while we are open).  gone: why not, once it
      * does not; every write fails with it from then on. */
     char file[1024];
     int has_file, has_wal;
     dev_t dev, wal_dev;
     ino_t ino, wal_ino;
+    off_t wal_size;        /* the -wal's size after this connection's last write */
     char gone[2600];
     int stored[DMF_NVARS]; /* the variables with a column in sample_state; the view derives the others */
     dmf_run_writer me;     /* this process, the writer of the runs it begins */

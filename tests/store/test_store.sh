@@ -186,13 +186,13 @@ assert_match "truncated database: one line naming the file" "$ERR" "^-c:1: datab
 run_dmf --db "$TMPD/no/such/dir/x.db" "$J" -c 'run 1; print t'
 assert_match "missing directory: the session goes on" "$OUT" "^1$"
 assert_match "missing directory: names the file" "$ERR" "^warning: run not stored: database .*no/such/dir/x.db: cannot open: unable to open database file"
-( ulimit -f 64; "$DMF" --db "$TMPD/full.db" "$J" -c 'run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
+( ulimit -f 64; timeout 60 "$DMF" --db "$TMPD/full.db" "$J" -c 'run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
 assert_close "full disk (ulimit -f): the script exits 1, the run not stored" "$RC" 1 0
 assert_match "full disk: the state is there" "$(cat "$TMPD/out")" "^30$"
 assert_match "full disk: one line naming the file" "$(cat "$TMPD/err")" "^warning: run (1 not brought up to date|not stored): database .*full.db: .*(disk I/O error|database or disk is full)"
 # Room for the run's row and some chunks, not for all its samples: the row
 # says so (status error, the reason), the chunks written are kept.
-( ulimit -f 2000; "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
+( ulimit -f 2000; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
 assert_eq "full disk mid-run: the script exits 1, the state is there" "$RC $(cat "$TMPD/out")" "1 30"
 assert_match "full disk mid-run: the run is marked error with the reason, its chunks kept" \
     "$(sqlite3 "$TMPD/full2.db" "SELECT status, message, (SELECT count(*) FROM samples) > 100 FROM runs")" \

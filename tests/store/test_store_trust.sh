@@ -104,7 +104,7 @@ assert_line() {
 }
 # Commands come through a FIFO (one a line), so the file can change between
 # two of them.
-for how in rm mv wal; do
+for how in rm mv wal truncate; do
     db=$TMPD/gone-$how.db
     rm -f "$TMPD/fifo"; mkfifo "$TMPD/fifo"
     "$DMF" --db "$db" -i "$J" < "$TMPD/fifo" >"$TMPD/out" 2>"$TMPD/err" &
@@ -116,6 +116,7 @@ for how in rm mv wal; do
     rm) rm -f "$db" "$db-wal" "$db-shm"; why="no file has that name now" ;;
     mv) "$DMF" --db "$TMPD/other.db" -c 'db info' >/dev/null 2>&1; mv "$TMPD/other.db" "$db"; why="the name now leads to another file" ;;
     wal) rm -f "$db-wal"; why="its -wal file is gone" ;;
+    truncate) : >"$db-wal"; why="its -wal file was truncated" ;;
     esac
     printf 'reset\nrun 1\n' >&3
     echo 'db info' >&3
