@@ -144,6 +144,18 @@ static int refused(dmf_session *S, int *argc, char ***argv)
     return 1;
 }
 
+/* Steps to reach T at dt, refused (before any conversion to an integer
+ * could overflow) beyond 1e11 steps, with TIME as the user wrote it. */
+#define MAX_STEPS 1e11
+static int steps_to(dmf_session *S, double T, double dt, const char *what, long *nsteps)
+{
+    if (!(T / dt <= MAX_STEPS))
+        return cli_error(S, "run: %s is %.3g steps of %g s: too many (at most %.0e; a larger dt or "
+                         "a shorter time)", what, T / dt, dt, MAX_STEPS);
+    *nsteps = dmf_steps_for(T, dt);
+    return 0;
+}
+
 int cmd_run(dmf_session *S, int argc, char **argv)
 {
     if (argc >= 2 && strcmp(argv[1], "show") == 0) {
@@ -154,7 +166,7 @@ int cmd_run(dmf_session *S, int argc, char **argv)
     dmf_sim *sim = ensure_sim(S);
     if (!sim) return CMD_ERROR;
     if (argc > 3) return too_many_words(S, "run");
-    long nsteps;
+    long nsteps = 0;
     double dt = sim->cas.dt;
     if (argc >= 2) {
         char text[128];
@@ -164,10 +176,12 @@ int cmd_run(dmf_session *S, int argc, char **argv)
         if (dmf_parse_quantity(text, DMF_P_REAL, "s", &T, why, sizeof why) != 0)
             return cli_error(S, "run: %s", why);
         if (T < 0) return cli_error(S, "run: TIME %s is negative; a time >= 0 s is expected", text);
-        if (T / dt > 1e11) return cli_error(S, "run: %s is %.3g steps of %g s: too many", text, T / dt, dt);
-        nsteps = dmf_steps_for(T, dt);
+        if (steps_to(S, T, dt, text, &nsteps) != 0) return CMD_ERROR;
     } else {
-        nsteps = dmf_steps_for(sim->cas.tend, dt) - sim->step;
+        char what[64];
+        snprintf(what, sizeof what, "tend = %g s", sim->cas.tend);
+        if (steps_to(S, sim->cas.tend, dt, what, &nsteps) != 0) return CMD_ERROR;
+        nsteps -= sim->step;
         if (nsteps <= 0) {
             printf("t = %.6g s is already at tend = %.6g s (`run TIME` goes further)\n",
                    sim->now.t, sim->cas.tend);
@@ -181,7 +195,7 @@ int cmd_rerun(dmf_session *S, int argc, char **argv)
 {
     (void)argc;
     int64_t id;
-    long nsteps;
+    long nsteps = 0;
     if (parse_run_id(S, argv[1], &id) != 0) return CMD_ERROR;
     if (dmf_ws_rerun_prepare(&S->ws, id, &nsteps, S->err, sizeof S->err) != 0) return CMD_ERROR;
     return session_advance(S, nsteps);

@@ -1,4 +1,5 @@
 /* main.c - options, then scripts, -c commands, standard input or the prompt. */
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -115,8 +116,12 @@ int main(int argc, char **argv)
             rc = session_run_stream(&S, stdin, "<stdin>");
         }
     }
-    fflush(stdout);
+    /* What was printed must have arrived: a full disk or a closed pipe is
+     * an error, not a silent success. */
+    int out_failed = fflush(stdout) != 0 || ferror(stdout);
+    if (out_failed) fprintf(stderr, "dymoflaps: cannot write the standard output: %s\n", strerror(errno));
     session_plot_free(&S);
     session_free(&S);
-    return S.exit_status ? S.exit_status : rc == CMD_ERROR ? 1 : 0;
+    if (S.exit_status) return S.exit_status;
+    return rc == CMD_ERROR || out_failed ? 1 : 0;
 }

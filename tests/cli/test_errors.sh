@@ -137,4 +137,16 @@ assert_match "compare linear of a loaded run: says why and what to do" "$ERR" \
 run_dmf -c 'vehicle new a; vehicle use default; vehicle delete a; vehicle use a'
 assert_eq "a deleted vehicle is gone" "$ERR" "-c:4: no vehicle named 'a' (\`vehicle list\` shows them)"
 
+# `run` without TIME has the same step limit as `run TIME` (it started 1e17
+# steps, and dt 1e-300 reached a float-to-long overflow).
+run_dmf --db :memory: -c 'set dt 1e-9; set tend 1e8; run'
+assert_eq "run to tend: the step limit applies" "$RC$ERR" \
+    "1-c:3: run: tend = 1e+08 s is 1e+17 steps of 1e-09 s: too many (at most 1e+11; a larger dt or a shorter time)"
+run_dmf --db :memory: -c 'set dt 1e-300; run'
+assert_eq "run with dt 1e-300: refused before any conversion" "$RC$ERR" \
+    "1-c:2: run: tend = 10 s is 1e+301 steps of 1e-300 s: too many (at most 1e+11; a larger dt or a shorter time)"
+# Standard output that cannot be written is an error (it exited 0).
+"$DMF" --db :memory: -c 'print t' >/dev/full 2>"$TMPD/err"; RC=$?
+assert_eq "print to a full standard output: exit 1, one line saying so" "$RC$(cat "$TMPD/err")" \
+    "1dymoflaps: cannot write the standard output: No space left on device"
 done_testing
