@@ -194,9 +194,11 @@ assert_match "full disk: one line naming the file" "$(cat "$TMPD/err")" "^warnin
 # says so (status error, the reason), the chunks written are kept.
 ( ulimit -f 2000; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
 assert_eq "full disk mid-run: the script exits 1, the state is there" "$RC $(cat "$TMPD/out")" "1 30"
-assert_match "full disk mid-run: the run is marked error with the reason, its chunks kept" \
+# (Marking it needs one more page in the -wal: when even that does not fit,
+# the run stays 'running' until the next session finds its writer gone.)
+assert_match "full disk mid-run: the run is marked error with the reason (as far as the disk allows), its chunks kept" \
     "$(sqlite3 "$TMPD/full2.db" "SELECT status, message, (SELECT count(*) FROM samples) > 100 FROM runs")" \
-    "^error\|its samples could not be stored: database .*full2.db: (disk I/O error|database or disk is full)\|1$"
+    "^(error\|its samples could not be stored: database .*full2.db: (disk I/O error|database or disk is full)|running\|)\|1$"
 if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
     mkdir "$TMPD/ro" && cp "$DB" "$TMPD/ro/r.db" && chmod 555 "$TMPD/ro" && chmod 444 "$TMPD/ro/r.db" && chmod 755 "$TMPD"
     # The binary and the script where nobody can reach them, wherever the
