@@ -152,10 +152,20 @@ int dmf_sim_reserve(dmf_sim *sim, long nsteps)
     size_t need = sim->trace.n + more > DMF_TRACE_MAX ? 0 : sim->trace.n + (size_t)more;
     dmf_sample *s = need == 0 ? NULL : realloc(sim->trace.s, need * sizeof *s);
     if (!s) {
-        double fit = (double)nsteps * sim->cas.dt / ((double)DMF_TRACE_MAX / 2);
-        snprintf(sim->err, sizeof sim->err, "%ld steps would hold %.3g samples in memory (at most "
-                 "%.3g): `set store.dt %.3g` or more (s between samples)", nsteps,
-                 (double)sim->trace.n + more, (double)DMF_TRACE_MAX, fit);
+        /* What would keep half the limit: a store.dt when it rules, else a
+         * store.every within its range (or store.dt instead). */
+        double fit_dt = (double)nsteps * sim->cas.dt / ((double)DMF_TRACE_MAX / 2);
+        double fit_every = ceil((double)nsteps / ((double)DMF_TRACE_MAX / 2));
+        char advice[128];
+        if (r->every > 0 && fit_every <= 1e9)
+            snprintf(advice, sizeof advice, "`set store.every %.0f` or more, or `set store.every 0` "
+                     "and a store.dt of %.3g s or more", fit_every, fit_dt);
+        else
+            snprintf(advice, sizeof advice, "%s`set store.dt %.3g` or more (s between samples)",
+                     r->every > 0 ? "`set store.every 0` and " : "", fit_dt);
+        snprintf(sim->err, sizeof sim->err, "%ld steps would keep %.3g samples in memory, more than "
+                 "the %.3g a run may: %s", nsteps, (double)sim->trace.n + more, (double)DMF_TRACE_MAX,
+                 advice);
         return -1;
     }
     sim->trace.s = s;

@@ -149,4 +149,12 @@ assert_eq "run with dt 1e-300: refused before any conversion" "$RC$ERR" \
 "$DMF" --db :memory: -c 'print t' >/dev/full 2>"$TMPD/err"; RC=$?
 assert_eq "print to a full standard output: exit 1, one line saying so" "$RC$(cat "$TMPD/err")" \
     "1dymoflaps: cannot write the standard output: No space left on device"
+# A run too long to keep in memory: the advice fits the setting that rules
+# and stays within its range.
+run_dmf --db :memory: -q -c 'set store.every 1; set dt 1e-6; run 100'
+assert_eq "too many samples with store.every: advise a store.every in range, or store.dt" "$RC$ERR" \
+    "1-c:3: 100000000 steps would keep 1e+08 samples in memory, more than the 1e+07 a run may: \`set store.every 20\` or more, or \`set store.every 0\` and a store.dt of 2e-05 s or more"
+run_dmf --db :memory: -q -c 'set store.dt 1e-6; set dt 1e-6; run 100'
+assert_eq "too many samples with store.dt: advise a store.dt" "$RC$ERR" \
+    "1-c:3: 100000000 steps would keep 1e+08 samples in memory, more than the 1e+07 a run may: \`set store.dt 2e-05\` or more (s between samples)"
 done_testing
