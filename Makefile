@@ -24,7 +24,8 @@ LIB      := $(BUILD)/libdmf.a
 BIN      := $(BUILD)/dymoflaps
 UNIT_SRC := $(wildcard tests/unit/test_*.c)
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%)
-SH_TESTS := $(wildcard tests/cli/*.sh tests/validation/*.sh tests/store/*.sh tests/plot/*.sh) \
+SH_TESTS := $(wildcard tests/cli/*.sh tests/validation/*.sh tests/store/*.sh tests/plot/*.sh \
+              tests/fuzz/*.sh) \
             scripts/check-layers.sh
 # The slowest first, so that `make -j2 check` runs the others beside them.
 SLOW_TESTS := tests/validation/uvlm.sh $(BUILD)/tests/test_uvlm_unsteady tests/cli/test_interactive.sh
@@ -38,7 +39,7 @@ LOGDIR   := $(BUILD)/test-logs
 BENCH_SRC := $(wildcard tests/bench/*.c)
 BENCH_BIN := $(BENCH_SRC:tests/bench/%.c=$(BUILD)/bench/%)
 
-.PHONY: all deps run check test sanitize bench install clean man man-check FORCE
+.PHONY: all deps run check test sanitize san-bin fuzz bench install clean man man-check FORCE
 
 all: $(BIN)
 
@@ -99,10 +100,26 @@ $(LOGDIR)/%.log: % $(BIN) FORCE
 
 $(foreach t,$(TESTS),$(if $(filter $(ALL_TESTS),$t),,$(error T=$(T): no test $t; the tests are $(ALL_TESTS))))
 
+# The sanitizer build (make sanitize, make fuzz, tests/fuzz/test_fuzz.sh).
+SAN_CFLAGS  := -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+SAN_LDFLAGS := -fsanitize=address,undefined
 sanitize: deps
 	@$(MAKE) --no-print-directory BUILD=build-san \
-	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
-	  LDFLAGS="-fsanitize=address,undefined" test
+	  CFLAGS="$(SAN_CFLAGS)" LDFLAGS="$(SAN_LDFLAGS)" test
+
+# The sanitizer build of the program alone.
+san-bin:
+	@$(MAKE) --no-print-directory BUILD=build-san CFLAGS="$(SAN_CFLAGS)" LDFLAGS="$(SAN_LDFLAGS)" \
+	  build-san/dymoflaps
+
+# N generated command scripts (tests/fuzz/fuzz.py) against the sanitizer
+# build, each under timeout; failing scripts are kept in
+# build-san/fuzz-failures/.  FUZZ_SEED picks the scripts (default 1).
+N ?= 1000
+FUZZ_SEED ?= 1
+fuzz: deps san-bin
+	@python3 tests/fuzz/fuzz.py build-san/dymoflaps -n $(N) --seed $(FUZZ_SEED) \
+	  --failures build-san/fuzz-failures
 
 bench: deps $(BENCH_BIN) $(BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done

@@ -10,7 +10,7 @@
 # `make -j2 check` runs them in parallel), then `--summary`.  A TEST is
 #   a unit test        a cmocka binary, $BUILD/tests/test_* (TAP: "ok N - name")
 #   a shell test       tests/cli/*.sh, tests/validation/*.sh, tests/store/*.sh,
-#                      tests/plot/*.sh, scripts/check-layers.sh (TAP: "ok - name";
+#                      tests/plot/*.sh, tests/fuzz/*.sh, scripts/check-layers.sh (TAP: "ok - name";
 #                      tests/lib.sh), each with a temporary directory of its own
 #   man/dymoflaps.1    groff lint and the generated tables being up to date
 # A test that exits nonzero without a failing line counts as one failure.
@@ -85,7 +85,7 @@ case "$1" in
 esac
 
 [ $# -gt 0 ] || set -- $(ls "$BUILD"/tests/test_* | grep -v '\.d$') tests/cli/*.sh tests/validation/*.sh \
-    tests/store/*.sh tests/plot/*.sh scripts/check-layers.sh man/dymoflaps.1
+    tests/store/*.sh tests/plot/*.sh tests/fuzz/*.sh scripts/check-layers.sh man/dymoflaps.1
 logs=$(mktemp -d)
 trap 'rm -rf "$logs"' EXIT
 for t in "$@"; do [ -e "$t" ] && run_one "$t" "$logs/$t.log"; done
