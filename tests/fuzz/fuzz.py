@@ -31,7 +31,11 @@ import re
 import shutil
 import subprocess
 import sys
+import select
 import tempfile
+import threading
+import tty
+import time
 
 TOP = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ASAN_RC, UBSAN_RC = 86, 87
@@ -367,7 +371,39 @@ class Gen:
                 w = w[:r.randint(0, len(w))]
         return " ".join(w)
 
+    def valid_line(self):
+        """A line that is likely to work, so that a script gets past it."""
+        r, t = self.r, self.t
+        v = lambda: r.choice(t.vars)
+        i = lambda: str(r.randint(1, 3))
+        return r.choice([
+            "run", "run", "run continue", "step", "step 3", "step continue 2", "reset",
+            "run %r" % r.choice([0.01, 0.02]), "print " + " ".join(v() for _ in range(3)),
+            "watch %s %s every %d" % (v(), v(), r.randint(1, 5)), "watch off",
+            "show state", "show forces", "show coeffs", "show derivatives", "show all",
+            "show " + r.choice(["store.*", "flap.*", "init.*", "*"]), "show vehicle",
+            "show case", "show euler", "show quat", "show rotation", "modes",
+            "modes " + r.choice(["long", "lat", "full"]), "excite " + r.choice(t.modes[:5]),
+            "compare linear", "compare linear long to cmp.txt", "runs", "runs last 2",
+            "run show " + i(), "rerun " + i(), "load run " + i(), "compare %s %s" % (i(), i()),
+            "db info", "db export %s out.csv" % i(), "db delete run " + i(), "db vacuum",
+            "save vehicle", "save case", "save vehicle sv", "load vehicle sv",
+            "load case " + r.choice(["c", "jetstar-cruise", "drone-glide"]),
+            "plot %s vs %s to p.%s" % (v(), v(), r.choice(["png", "svg", "txt"])),
+            "plot %s,%s run %s to p.txt" % (v(), v(), i()), "plot traj to t.txt",
+            "plot runs final_%s vs %s last 3 to r.txt" % (v(), r.choice(t.pnames)),
+            "plot %s script p.gp" % v(), "plot live %s every 2" % v(), "plot live off",
+            "replot", "vehicle list", "case list", "vehicle copy v v2", "case copy c c2",
+            "vehicle use v", "case use c", "db open other.db", "db close",
+            "set store.runs on", "set store.every 2", "set plot.term dumb",
+            "set aero " + r.choice(t.aeros), "set stepper " + r.choice(t.steppers),
+            "set motion " + r.choice(["free", "captive"]), "help " + r.choice(list(t.commands)),
+        ])
+
     def line(self):
+        k = self.r.random()
+        if k < 0.35:
+            return self.valid_line()
         k = self.r.random()
         if k < 0.82:
             return self.command_line()
@@ -418,7 +454,14 @@ def make_case(tables, mutable, seed, i):
     rng = random.Random("%s:%d" % (seed, i))
     g = Gen(tables, rng, mutable)
     lines = g.script()
-    how = rng.choice(["file"] * 6 + ["-c"] * 2 + ["stdin", "-i"])
+    how = rng.choice(["file"] * 12 + ["-c"] * 4 + ["stdin"] * 2 + ["-i"] * 2 + ["pty"])
+    if how == "pty":                            # the prompt: readline with completion
+        lines = [l + rng.choice(["", "", "\t", "\t\t", " \t\t"]) if rng.random() < 0.3 else l
+                 for l in lines]
+        for _ in range(rng.randint(0, 3)):
+            j = rng.randrange(len(lines))
+            cut = rng.randint(0, len(lines[j]))
+            lines.insert(j, lines[j][:cut] + "\t\t\x15")   # complete, then kill the line
     db = rng.choice([":memory:"] * 3 + ["tmp"])
     return lines, how, db
 
@@ -426,6 +469,16 @@ def make_case(tables, mutable, seed, i):
 def run_case(binary, tables, mutable, seed, i, timeout, failures):
     lines, how, db = make_case(tables, mutable, seed, i)
     text = "\n".join(lines) + "\n"
+    shape = random.Random("%s:%d:shape" % (seed, i)).random()
+    if shape < 0.03:                            # CRLF line ends
+        text = text.replace("\n", "\r\n")
+    elif shape < 0.06:                          # no newline at the end
+        text = text[:-1]
+    elif shape < 0.08:                          # a very long line
+        text += "echo " + "x" * random.Random(i).choice([4095, 4096, 65536, 1 << 20]) + "\n"
+    elif shape < 0.10:                          # raw bytes
+        rb = random.Random("%s:%d:bytes" % (seed, i))
+        text += "".join(chr(rb.randrange(256)) for _ in range(rb.randint(1, 300)))
     d = tempfile.mkdtemp(prefix="dmf-fuzz-")
     try:
         with open(os.path.join(d, "script.dmf"), "w", encoding="latin-1") as f:
@@ -455,9 +508,12 @@ def run_case(binary, tables, mutable, seed, i, timeout, failures):
                "LC_ALL": "C", "TERM": "dumb"}
         cmd = [TIMEOUT, "-k", "2", str(timeout)] + args
         try:
-            p = subprocess.run(cmd, cwd=d, env=env, stdin=stdin, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, timeout=timeout + 10)
-            rc, err = p.returncode, p.stderr
+            if how == "pty":
+                rc, err = run_pty(cmd, d, env, text, timeout)
+            else:
+                p = subprocess.run(cmd, cwd=d, env=env, stdin=stdin, stdout=subprocess.DEVNULL,
+                                   stderr=subprocess.PIPE, timeout=timeout + 10)
+                rc, err = p.returncode, p.stderr
         except subprocess.TimeoutExpired:
             rc, err = 124, b""
         finally:
@@ -486,6 +542,49 @@ def run_case(binary, tables, mutable, seed, i, timeout, failures):
         return i, kind, errs
     finally:
         shutil.rmtree(d, ignore_errors=True)
+
+
+def run_pty(cmd, cwd, env, text, timeout):
+    """Runs cmd with a terminal as standard input and output (the prompt),
+    typing text (and end of input) at it; stderr apart."""
+    master, slave = os.openpty()
+    tty.setraw(slave)       # as readline has it: typed ahead, the line editing is its own
+    env = dict(env, TERM="dumb", COLUMNS="80", LINES="24")
+    p = subprocess.Popen(cmd, cwd=cwd, env=env, stdin=slave, stdout=slave,
+                         stderr=subprocess.PIPE)
+    os.close(slave)
+    # Typed, a control character or meta key is a readline command (^R
+    # searches, ^V quotes, ESC prefixes): kept to tab, newline and ^U.  The
+    # end works however the line is left: n answers "Display all ...
+    # possibilities?" and --More--, else ^U kills it.  (Not ^G: aborting the
+    # question leaks readline 8.2's copy of the line, rl_complete_internal.)
+    typed = "".join(c if c in "\t\n\x15" or " " <= c < "\x7f" else "?" for c in text)
+    data = (typed + "n\x15\nquit\n\x04").encode("latin-1")
+    err = []
+    t = threading.Thread(target=lambda: err.append(p.stderr.read()))
+    t.start()
+    deadline = time.time() + timeout + 10
+    while True:                                 # type and drain the echo and output
+        r, w, _ = select.select([master], [master] if data else [], [], 0.2)
+        try:
+            if r:
+                os.read(master, 65536)
+            if w and data:
+                n = os.write(master, data[:256])
+                data = data[n:]
+        except OSError:                         # the program has gone
+            break
+        if p.poll() is not None or time.time() > deadline:
+            break
+    try:
+        rc = p.wait(timeout=max(1, deadline - time.time()))
+    except subprocess.TimeoutExpired:
+        p.kill()
+        rc = p.wait()
+        rc = 124
+    t.join()
+    os.close(master)
+    return rc, err[0] if err else b""
 
 
 def rng_choice(seed, i):
