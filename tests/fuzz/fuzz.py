@@ -11,13 +11,16 @@ the steppers and aero models (`--man-table steppers|aero`).  Each script is
 a preamble (a shipped vehicle, or a new one, with a small dt and tend) and
 a few lines: expansions of a command's usage line with random values and
 units, mutated lines of the shipped scripts (data/, scripts/), random
-bytes.  It runs under `timeout` through a script file, `-c` or standard
-input, with the sanitizers' reports fatal (exit 86 for ASan/LSan, 87 for
-UBSan), in a temporary directory of its own with `--db :memory:` or a
-temporary database.
+bytes.  It runs under `timeout` through a script file, `-c`, standard
+input or typed at the prompt on a pseudo-terminal (Tab completion), with
+the sanitizers' reports fatal (exit 86 for ASan/LSan, 87 for UBSan), in a
+temporary directory of its own with `--db :memory:` or a temporary
+database.
 
 A failure is a sanitizer report, a hang (no exit within --timeout), or an
-exit status other than 0 and 1.  Each failing script is kept in
+exit status other than 0 and 1 (or 2, an option error, in the few runs
+whose command-line options are fuzzed too; or 128 + the signal in the few
+sent SIGINT, SIGTERM or SIGHUP at a random moment).  Each failing script is kept in
 DIR/SEED-I/ (script.dmf, how it was run, its stderr); script I of seed S is
 made again, alone, by `--seed S --only I` (`--print` writes it out).
 Ends with one line "fuzz: N executions, K failures (sanitizer reports: A,
@@ -29,6 +32,7 @@ import os
 import random
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import select
@@ -492,6 +496,16 @@ def run_case(binary, tables, mutable, seed, i, timeout, failures):
         args = [binary, "--db", ":memory:" if db == ":memory:" else "fuzz.db"]
         if i % 3:
             args.append("-q")
+        allowed = (0, 1)
+        ro = random.Random("%s:%d:argv" % (seed, i))
+        if ro.random() < 0.04:                  # the options themselves
+            for _ in range(ro.randint(1, 3)):
+                args += ro.choice([["--db"], ["-c"], ["--bogus"], ["-q"], ["-i"], ["--version"],
+                                   ["--help"], ["--man-table"], ["--man-table", "nosuch"],
+                                   ["--man-table", "commands"], ["-"], [""], ["nosuch.dmf"],
+                                   ["--db", "/nonexistent/dir/x.db"], ["--db", ""], ["-c", ""],
+                                   ["-c", "echo x"], ["--db", "script.dmf"], ["-x"], ["--"]])
+            allowed = (0, 1, 2)                 # 2: an unknown option or one without its argument
         stdin = subprocess.DEVNULL
         if how == "file":
             args.append("script.dmf")
@@ -510,6 +524,18 @@ def run_case(binary, tables, mutable, seed, i, timeout, failures):
         try:
             if how == "pty":
                 rc, err = run_pty(cmd, d, env, text, timeout)
+            elif ro.random() < 0.04:            # a signal at a random moment
+                sig = ro.choice([signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
+                allowed += (128 + sig,)
+                p = subprocess.Popen(cmd, cwd=d, env=env, stdin=stdin,
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                t = threading.Timer(ro.uniform(0, 0.15), lambda: p.poll() is None and
+                                    os.kill(p.pid, sig))    # timeout passes it on
+                t.start()
+                err = p.communicate(timeout=timeout + 10)[1]
+                t.cancel()
+                rc = p.returncode
+                args.append("(then signal %d at a random moment)" % sig)
             else:
                 p = subprocess.run(cmd, cwd=d, env=env, stdin=stdin, stdout=subprocess.DEVNULL,
                                    stderr=subprocess.PIPE, timeout=timeout + 10)
@@ -527,7 +553,7 @@ def run_case(binary, tables, mutable, seed, i, timeout, failures):
             kind = "sanitizer"
         elif rc in (124, 137):
             kind = "hang"
-        elif rc not in (0, 1):
+        elif rc not in allowed:
             kind = "exit %d" % rc
         if kind:
             keep = os.path.join(failures, "%s-%d" % (seed, i))
