@@ -405,6 +405,17 @@ class Gen:
         ])
 
     def line(self):
+        """A line; after one that may make another case current (a new one,
+        or a sourced vehicle's: dt 0.001 s, tend 10 to 200 s), the small dt
+        and tend again, so that a timeout means a hang, not a long flight."""
+        line = self.any_line()
+        w = line.split()
+        if w and (w[0] == "source" or w[0] == "case" and len(w) > 1 and w[1] in ("new", "copy", "use")
+                  or w[0] == "load" and len(w) > 1 and w[1] == "case"):
+            line += "\nset dt %r\nset tend %r" % (self.dt, self.tend)
+        return line
+
+    def any_line(self):
         k = self.r.random()
         if k < 0.35:
             return self.valid_line()
