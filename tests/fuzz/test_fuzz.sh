@@ -70,7 +70,9 @@ assert_match "fuzz: the scripts use the program's own tables" \
 
 # --- a short round ----------------------------------------------------------------
 start=$(date +%s)
-out=$(python3 tests/fuzz/fuzz.py "$SAN" -n "$N" --seed "$SEED" --failures "$TMPD/failures" 2>&1)
+# One at a time: `make -j2 check` runs another test beside this one, and
+# some of those measure wall time.
+out=$(python3 tests/fuzz/fuzz.py "$SAN" -n "$N" --seed "$SEED" --jobs 1 --failures "$TMPD/failures" 2>&1)
 rc=$?
 if [ "$rc" = 0 ]; then
     ok "fuzz: $N scripts of seed $SEED, no failure ($(($(date +%s) - start)) s)"
