@@ -71,9 +71,9 @@ static void report_stored(dmf_session *S, const dmf_run_result *res)
         return;
     const dmf_sim *sim = S->ws.sim;
     const char *path = dmf_store_path(S->ws.store);
-    fprintf(stderr, "stored run %lld: %.6g s, %ld steps, %ld samples; %s%s is %.3g MB\n",
-            (long long)res->stored_run, sim->now.t, sim->step, res->stored_samples,
-            strcmp(path, ":memory:") ? "" : "the database in memory", strcmp(path, ":memory:") ? path : "",
+    if (strcmp(path, ":memory:") == 0) path = "the database in memory";
+    fprintf(stderr, "stored run %lld: %.6g s, %ld steps, %ld samples; %s is %.3g MB\n",
+            (long long)res->stored_run, sim->now.t, sim->step, res->stored_samples, path,
             res->file_bytes / 1e6);
 }
 

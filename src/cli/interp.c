@@ -149,7 +149,7 @@ int session_exec_line(dmf_session *S, const char *line)
             continue;
         }
         if (*p == '"' || *p == '\'') { quote = *p; continue; }
-        int word_start = p == buf || strchr(" \t;", p[-1]);
+        int word_start = p == start || p[-1] == ' ' || p[-1] == '\t';
         if (*p == '#' && word_start) *p = '\0'; /* a comment: the rest of the line */
         if (*p && *p != ';') continue;
         int last = *p == '\0';

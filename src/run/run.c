@@ -50,8 +50,10 @@ static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hoo
     dmf_store *st = dmf_ws_store(w, err, sizeof err);
     double interval = w->sim->recording.interval; /* what store.dt auto resolved to */
     if (!st || dmf_store_run_begin(st, w->sim, &w->settings, interval > 0 ? interval : NAN,
-                                   &w->run_id, err, sizeof err) != 0)
+                                   &w->run_id, err, sizeof err) != 0) {
         warn(res, hooks, "run not stored: %s", err);
+        res->store_failed = 1;
+    }
 }
 
 /* Storing while the run goes on: the samples not yet written, the state
@@ -64,6 +66,7 @@ static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hoo
 #define CHUNK_WALL 0.5      /* s */
 #define CHUNK_SAMPLES 4096
 #define CHUNK_LOOK 0.01     /* s between looks at the clock, about */
+#define CHUNK_LOOK_STEPS 4096 /* at most, between looks */
 
 typedef struct {
     dmf_workspace *w;
@@ -83,9 +86,10 @@ static int store_chunk_sink(void *ctx, dmf_sim *sim)
     if (c->failed || --c->countdown > 0) return 0;
     dmf_workspace *w = c->w;
     double now = dmf_clock_seconds();
-    double per_step = (now - c->last_look) / (double)(sim->step - c->look_step + (sim->step == c->look_step));
-    double ahead = per_step > 0 ? CHUNK_LOOK / per_step : 4096;
-    c->countdown = ahead < 1 ? 1 : ahead > 4096 ? 4096 : (long)ahead;
+    /* at least one step since the last look: the sink runs after each */
+    double per_step = (now - c->last_look) / (double)(sim->step - c->look_step);
+    double ahead = per_step > 0 ? CHUNK_LOOK / per_step : CHUNK_LOOK_STEPS;
+    c->countdown = ahead < 1 ? 1 : ahead > CHUNK_LOOK_STEPS ? CHUNK_LOOK_STEPS : (long)ahead;
     c->last_look = now;
     c->look_step = sim->step;
     if (now - c->mark < CHUNK_WALL && sim->trace.n - w->run_written < CHUNK_SAMPLES) return 0;
@@ -140,7 +144,6 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     }
     double before_begin = dmf_clock_seconds();
     store_begin(w, res, hooks);
-    if (res->nwarnings) res->store_failed = 1; /* the run's row could not be written */
     /* The caller's sinks and, when the run is stored, the chunk writer. */
     dmf_sink all[DMF_RUN_MAX_SINKS + 1];
     if (nsinks > DMF_RUN_MAX_SINKS) nsinks = DMF_RUN_MAX_SINKS;
