@@ -117,6 +117,7 @@ int cmd_watch(dmf_session *S, int argc, char **argv);
 int cmd_modes(dmf_session *S, int argc, char **argv);
 int cmd_excite(dmf_session *S, int argc, char **argv);
 int cmd_compare(dmf_session *S, int argc, char **argv);
+int cmd_trim(dmf_session *S, int argc, char **argv);   /* cmd_trim.c */
 int cmd_help(dmf_session *S, int argc, char **argv);
 
 /* Store (cmd_store.c) and the advance that stores. */

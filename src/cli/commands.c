@@ -111,6 +111,21 @@ const dmf_command dmf_commands[] = {
      "aero model (none or linear: a model with a wake has no state-only Jacobian). One line per mode: name, real and imaginary part, damping ratio, natural "
      "frequency, period, time to half (or double) amplitude.",
      {COMP_SYSTEM, COMP_NONE, COMP_NONE}},
+    {"trim", NULL, 0, 3, cmd_trim, "trim [vT SPEED [UNIT]]",
+     "find the steady (or periodic) flight of the current vehicle and case and start from it",
+     "`trim` finds the steady, wings-level, unaccelerated flight with the controls as set: "
+     "vT, alpha and gamma free (an unpowered vehicle glides); `trim vT SPEED` fixes the "
+     "airspeed and frees the elevator instead (tail.incidence, aero uvlm; option 1 has no "
+     "control derivatives yet and refuses). Any aero model but none; aero uvlm with the "
+     "prerolled wake of steady flight at the case's dt and wake settings. A flapping wing "
+     "(flap.h0 or flap.theta0 non-zero, flap.f > 0) gets its periodic flight: the body state "
+     "(uB, wB, q, theta) at the start of a cycle that one period gives back, by Newton "
+     "shooting on the one-period map (position free). Prints vT, alpha, gamma, theta, the "
+     "freed control (a periodic trim also q and the cycle means) and the residual of each "
+     "equation, writes the case's init.* (and the control), and resets: `run` starts from "
+     "the trim. When there is none it says which equation could not be satisfied, the "
+     "closest point and which unknown hit its bound, and changes nothing.",
+     {COMP_NONE, COMP_NONE, COMP_NONE}},
     {"excite", NULL, 1, 2, cmd_excite, "excite MODE [AMPLITUDE]",
      "start from the reference condition perturbed along a mode",
      "Sets the case's initial state to the reference condition plus the mode's eigenvector "

@@ -1,0 +1,74 @@
+/* cmd_trim.c - trim: find the steady (or, for a flapping wing, periodic)
+ * flight of the current vehicle and case, print it with the residuals,
+ * write it into the case's initial state and reset the run. */
+#include <math.h>
+#include <string.h>
+#include "cli.h"
+#include "dmf/trim.h"
+
+#define DEG (180 / M_PI)
+
+static void print_value(const char *name, double value, const char *unit)
+{
+    printf("%-18s %16.10g %s\n", name, value, unit);
+}
+
+static void print_trim(dmf_session *S, const dmf_trim_result *r)
+{
+    const char *aero = dmf_aero_models[cur_case(S)->aero]->name;
+    if (r->periodic)
+        printf("# trim: periodic flight of vehicle '%s', case '%s' (aero %s, period %.6g s): the "
+               "state at the start of a cycle; %d iterations, %ld periods flown\n",
+               cur_vehicle(S)->name, cur_case(S)->name, aero, r->period, r->iterations,
+               r->evaluations);
+    else
+        printf("# trim: steady flight of vehicle '%s', case '%s' (aero %s): %s free; "
+               "%d iterations, %ld evaluations\n", cur_vehicle(S)->name, cur_case(S)->name, aero,
+               r->control ? "alpha, gamma and the control" : "vT, alpha, gamma", r->iterations,
+               r->evaluations);
+    print_value("vT", r->vT, "m/s");
+    print_value("alpha", r->alpha * DEG, "deg");
+    print_value("gamma", r->gamma * DEG, "deg");
+    print_value("theta", r->theta * DEG, "deg");
+    if (r->periodic) print_value("q", r->q * DEG, "deg/s");
+    if (r->control) {
+        char name[64];
+        snprintf(name, sizeof name, "%s", r->control->name);
+        print_value(name, r->control_value * DEG, "deg");
+    }
+    if (r->periodic) {
+        printf("# cycle means\n");
+        print_value("mean_vT", r->mean_vT, "m/s");
+        print_value("mean_alpha", r->mean_alpha * DEG, "deg");
+        print_value("mean_gamma", r->mean_gamma * DEG, "deg");
+        print_value("mean_theta", r->mean_theta * DEG, "deg");
+    }
+    printf("# residuals (each equation = 0)\n");
+    for (int i = 0; i < r->neq; i++)
+        printf("%-18s %16.3g %s\n", r->eq_name[i], r->residual[i] * (r->eq_angle[i] ? DEG : 1),
+               r->eq_unit[i]);
+}
+
+int cmd_trim(dmf_session *S, int argc, char **argv)
+{
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
+    if (argc > 1) {
+        if (strcmp(argv[1], "vT") != 0 || argc < 3)
+            return cli_error(S, "trim: '%.40s' is not a trim; usage: trim [vT SPEED [UNIT]]", argv[1]);
+        char text[128], why[300];
+        join_words(text, sizeof text, argc - 2, argv + 2);
+        if (dmf_parse_quantity(text, DMF_P_REAL, "m/s", &rq.vT, why, sizeof why) != 0)
+            return cli_error(S, "trim vT: %s", why);
+        rq.kind = DMF_TRIM_SPEED;
+    }
+    dmf_trim_result r;
+    if (dmf_trim(cur_vehicle(S), cur_case(S), &rq, &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    print_trim(S, &r);
+    *cur_vehicle(S) = r.vehicle;
+    *cur_case(S) = r.cas;
+    if (r.impulsive_start)
+        fprintf(stderr, "note: uvlm.start is impulsive: the trim holds with the prerolled wake; "
+                "a run from it begins with the starting vortex's transient\n");
+    session_changed(S);
+    return cmd_reset(S, 1, argv);
+}
