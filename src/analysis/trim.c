@@ -41,7 +41,7 @@ static const unknown_row unknowns[K_N] = {
     [K_UB] = {"uB", "m/s", 0, -1000, -0.5, "beyond any speed these models hold",
               "the forward speed going to zero"},
     [K_WB] = {"wB", "m/s", 0, -1000, 1000, "beyond any speed", "beyond any speed"},
-    [K_Q] = {"q", "deg/s", 1, -1, 1, "a pitch rate of a loop, not a cycle of flight",
+    [K_Q] = {"q", "deg/s", 1, -3, 3, "a pitch rate of a loop, not a cycle of flight",
              "a pitch rate of a loop, not a cycle of flight"},
     [K_THETA] = {"theta", "deg", 1, -80 * DEG, 80 * DEG, "a vertical attitude",
                  "a vertical attitude"},
@@ -438,7 +438,7 @@ static void setup_periodic(trim_ctx *t, const double *x0, double *x)
     double vT = hypot(x0[DMF_TRIM_UB], x0[DMF_TRIM_WB]);
     add_unknown(t, K_UB, row(K_UB)->lo, row(K_UB)->hi, 0.2 * vT, 1e-6 * vT);
     add_unknown(t, K_WB, row(K_WB)->lo, row(K_WB)->hi, 0.2 * vT, 1e-6 * vT);
-    add_unknown(t, K_Q, row(K_Q)->lo, row(K_Q)->hi, 0.1, 1e-6);
+    add_unknown(t, K_Q, row(K_Q)->lo, row(K_Q)->hi, 0.5, 1e-6);
     add_unknown(t, K_THETA, row(K_THETA)->lo, row(K_THETA)->hi, 3 * DEG, 1e-6);
     memcpy(x, x0, sizeof(double) * DMF_TRIM_NX);
     set_equation(t, 0, "uB(T)-uB(0)", "m/s", 0, vT);

@@ -30,6 +30,46 @@ assert_match "JetStar: vT = u0" "$OUT" "^vT +136\.33 m/s$"
 assert_match "JetStar: init.uI = -u0 (forward is -X)" "$OUT" "^init\.uI = -136\.33 m/s$"
 assert_match "JetStar: level" "$OUT" "^init\.theta = 0 deg$"
 
+# Option 2, the thesis' case 3: the steady glide with the prerolled wake.
+# The stationary values of a 150-s simulation from the case's start
+# (theta 1.66 deg, 20 m/s; `run 150; print alpha vT gamma` after
+# scripts/thesis/case3.dmf without its run, OMP_NUM_THREADS=1) are
+# alpha = 2.39962 deg, vT = 14.7109 m/s, gamma = -3.42639 deg (its phugoid
+# still swings gamma by +-0.006 deg between 130 and 150 s); the trim gives
+# them to the issue's 0.2 % (alpha, vT) and 0.5 % (gamma).  That simulation
+# takes minutes, too slow for make check, so its values are written here;
+# that a run from the trim stays put is tested in tests/unit/test_trim.c.
+run_dmf -q data/drone.dmf -c 'case copy drone-glide c3; set aero uvlm; set init.theta 1.66
+set tail.incidence -2.58; set store.runs off; trim'
+assert_match "option 2: the model named" "$OUT" "\(aero uvlm\): vT, alpha, gamma free"
+assert_rel "case 3: alpha of the 150-s simulation to 0.2 %" "$(printf '%s\n' "$OUT" | awk '$1 == "alpha" { print $2 }')" 2.39962 0.002
+assert_rel "case 3: vT to 0.2 %" "$(printf '%s\n' "$OUT" | awk '$1 == "vT" { print $2 }')" 14.7109 0.002
+assert_rel "case 3: gamma to 0.5 %" "$(printf '%s\n' "$OUT" | awk '$1 == "gamma" { print $2 }')" -3.42639 0.005
+
+# trim vT frees the tail incidence and writes it into the vehicle.
+run_dmf -q data/drone.dmf -c 'case copy drone-glide c3; set aero uvlm; set init.theta 1.66
+set tail.incidence -2.58; set store.runs off; trim vT 57.6 km/h; show tail.incidence; print vT'
+assert_match "trim vT: alpha, gamma and the control free" "$OUT" "alpha, gamma and the control free"
+assert_match "trim vT: the speed in a unit" "$OUT" "^vT +16 m/s$"
+tail=$(printf '%s\n' "$OUT" | awk '$1 == "tail.incidence" { print $2 }')
+assert_match "trim vT: tail.incidence printed" "$tail" "^-?[0-9.]+$"
+shown=$(printf '%s\n' "$OUT" | awk '$1 == "tail.incidence" && $2 == "=" { print $3 }')
+assert_rel "trim vT: tail.incidence set to it" "$shown" "$tail" 1e-9
+assert_rel "trim vT: print shows 16 m/s" "$(printf '%s\n' "$OUT" | tail -1)" 16 1e-12
+
+# A flapping wing: the periodic flight (coarse here, dt 0.002 s and f = 1 Hz,
+# to be quick; the thesis' case is in tests/unit/test_trim.c).
+run_dmf -q data/drone.dmf -c 'case copy drone-glide c5; set aero uvlm; set dt 0.002
+set tail.incidence -2.58; set flap.h0 0.1; set flap.f 1; set store.runs off; trim; print q'
+assert_rc "periodic trim" 0
+assert_match "periodic: the header" "$OUT" "^# trim: periodic flight of vehicle 'drone', case 'c5' \(aero uvlm, period 1 s\): the state at the start of a cycle"
+assert_match "periodic: q at the cycle start" "$OUT" "^q +[-0-9.e]+ deg/s$"
+assert_match "periodic: the cycle means" "$OUT" "^mean_vT +[0-9.]+ m/s$"
+assert_match "periodic: mean_gamma" "$OUT" "^mean_gamma +-[0-9.]+ deg$"
+assert_match "periodic: the residual of one period" "$OUT" "^theta\(T\)-theta\(0\) +[-0-9.e]+ deg$"
+q=$(printf '%s\n' "$OUT" | awk '$1 == "q" { print $2 }')
+assert_close "periodic: init.q is the cycle start's q" "$(printf '%s\n' "$OUT" | tail -1)" "$q" 1e-8
+
 # Impossible trims: one line each naming the reason, exit status 1 (that
 # the case is unchanged is tested in tests/unit/test_trim.c: a script
 # stops at its first error).
@@ -45,6 +85,8 @@ impossible "option 1 has no elevator" "set aero linear" "trim vT 15" \
     "trim vT: aero linear has no elevator to free \(option 1 has no control derivatives yet\)"
 impossible "drag beyond the weight" "set CDconst 10" "trim" \
     "trim: no steady flight: duB/dt = 0 could not be satisfied \(residual .* m/s\^2\); closest point: vT .* m/s, alpha .* deg, gamma -80 deg, theta .*; gamma hit its bound -80 deg \(a vertical dive\)"
+impossible "the tail cannot hold 5 m/s" "set aero uvlm; set dt 0.002" "trim vT 5" \
+    "trim: no steady flight: dq/dt = 0 could not be satisfied .*; closest point: vT 5 m/s, alpha 15 deg, .*tail\.incidence .* deg; alpha hit its bound 15 deg \(beyond attached flow"
 impossible "a captive case" "set motion captive" "trim" "trim needs \`set motion free\`"
 run_dmf -q data/drone.dmf -c 'trim speed 3'
 assert_match "a bad argument names the usage" "$ERR" "trim: 'speed' is not a trim; usage: trim \[vT SPEED \[UNIT\]\]"

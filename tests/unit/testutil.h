@@ -71,15 +71,13 @@ static inline FILE *test_open_data(const char *relpath)
 }
 
 /* Apply the `set NAME VALUE` lines of a dymoflaps script to a vehicle and a
- * case that start from their defaults (as `vehicle new` / `case new` do),
- * through the program's own parameter table.  Every line must be accepted. */
-static inline void test_load_script(const char *relpath, dmf_vehicle *v, dmf_case *c)
+ * case as they are (a case script after its vehicle's), through the
+ * program's own parameter table.  Every line must be accepted. */
+static inline void test_apply_script(const char *relpath, dmf_vehicle *v, dmf_case *c)
 {
     FILE *f = test_open_data(relpath);
     char line[512], name[128], value[256], err[256];
     dmf_settings s;
-    dmf_vehicle_defaults(v, "test");
-    dmf_case_defaults(c, "test");
     dmf_settings_defaults(&s);
     dmf_param_target t = {v, c, &s};
     int nset = 0;
@@ -92,6 +90,15 @@ static inline void test_load_script(const char *relpath, dmf_vehicle *v, dmf_cas
     }
     fclose(f);
     assert_true(nset > 0);
+}
+
+/* The same on a vehicle and a case that start from their defaults (as
+ * `vehicle new` / `case new` do). */
+static inline void test_load_script(const char *relpath, dmf_vehicle *v, dmf_case *c)
+{
+    dmf_vehicle_defaults(v, "test");
+    dmf_case_defaults(c, "test");
+    test_apply_script(relpath, v, c);
 }
 
 /* Build a run, failing the test with the program's message if it cannot. */
