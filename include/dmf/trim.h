@@ -11,8 +11,9 @@
  *            finite differences once, then Broyden's updates).
  *
  * `modes trim` builds on this: dmf_trim_cycle_map is the map whose
- * Jacobian is the monodromy matrix, and dmf_trim_write_state puts a
- * (perturbed) body state into a case.  Nothing here prints. */
+ * Jacobian is the monodromy matrix, dmf_trim_write_state puts a
+ * (perturbed) body state into a case, and dmf_trim_sim gives the run at a
+ * cycle start with the wake in its periodic regime.  Nothing here prints. */
 #ifndef DMF_TRIM_H
 #define DMF_TRIM_H
 
@@ -83,5 +84,15 @@ void dmf_trim_write_state(dmf_case *c, const double x[DMF_TRIM_NX]);
  * NULL).  P(x[0]) = x[1] is the one-period map.  0, or -1 with err. */
 int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int ncycles,
                        double (*x)[DMF_TRIM_NX], double (*means)[4], char *err, size_t errlen);
+
+/* The run from trim r (t = 0, the prerolled wake), for a periodic trim
+ * flown `cycles` whole periods further: the wake then in its periodic
+ * regime.  It stands at the first step at or past cycles T (less than one
+ * dt later; dmf_sim_restore puts a perturbed body state there with the
+ * wake kept); U_start receives the state at cycles T exactly.  cycles = 0,
+ * or a steady trim: the run at t = 0.  Recording off; the caller frees it.
+ * NULL with err. */
+dmf_sim *dmf_trim_sim(const dmf_trim_result *r, int cycles, double U_start[DMF_NSTATE],
+                      char *err, size_t errlen);
 
 #endif

@@ -120,27 +120,30 @@ static int fly_fail(dmf_sim *sim, char *err, size_t errlen)
     return -1;
 }
 
-int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int ncycles,
-                       double (*x)[DMF_TRIM_NX], double (*means)[4], char *err, size_t errlen)
+/* Fly sim from t = 0 through ncycles periods T (see dmf_trim_cycle_map;
+ * x may be NULL too); it stops at the first step at or past ncycles T,
+ * U_end (may be NULL) the state at ncycles T exactly.  -1 with sim->err. */
+static int fly_cycles(dmf_sim *sim, double T, int ncycles, double (*x)[DMF_TRIM_NX],
+                      double (*means)[4], double *U_end)
 {
-    dmf_sim *sim = dmf_sim_create(v, c, (dmf_recording){0, 0}, err, errlen);
-    if (!sim) return -1;
-    if (dmf_sim_current_loads(sim) != 0) return fly_fail(sim, err, errlen);
-    double f_prev[4], t_prev = 0, integral[4] = {0};
-    body_of(sim->now.U, x[0], f_prev);
+    if (dmf_sim_current_loads(sim) != 0) return -1;
+    double f_prev[4], t_prev = 0, integral[4] = {0}, unkept[DMF_TRIM_NX];
+    body_of(sim->now.U, x ? x[0] : unkept, f_prev);
+    if (U_end) memcpy(U_end, sim->now.U, sizeof(double) * DMF_NSTATE);
     int k = 1;
     while (k <= ncycles) {
         double U0[DMF_NSTATE], dU0[DMF_NSTATE], t0 = sim->now.t;
         memcpy(U0, sim->now.U, sizeof U0);
         memcpy(dU0, sim->dU, sizeof dU0);
-        if (dmf_sim_advance(sim, 1, NULL, 0, NULL) != DMF_RUN_OK) return fly_fail(sim, err, errlen);
-        if (dmf_sim_current_loads(sim) != 0) return fly_fail(sim, err, errlen);
+        if (dmf_sim_advance(sim, 1, NULL, 0, NULL) != DMF_RUN_OK) return -1;
+        if (dmf_sim_current_loads(sim) != 0) return -1;
         double t1 = sim->now.t, xs[DMF_TRIM_NX], f1[4];
         /* Cycle starts within this step: close the cycle's mean there. */
         while (k <= ncycles && t1 >= k * T) {
             double UT[DMF_NSTATE], fT[4];
             hermite(t0, U0, dU0, t1, sim->now.U, sim->dU, k * T, UT);
-            body_of(UT, x[k], fT);
+            body_of(UT, x ? x[k] : unkept, fT);
+            if (U_end) memcpy(U_end, UT, sizeof UT);
             for (int i = 0; i < 4; i++) {
                 integral[i] += (k * T - t_prev) * (f_prev[i] + fT[i]) / 2;
                 if (means) means[k - 1][i] = integral[i] / T;
@@ -157,8 +160,30 @@ int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int nc
         }
         t_prev = t1;
     }
+    return 0;
+}
+
+int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int ncycles,
+                       double (*x)[DMF_TRIM_NX], double (*means)[4], char *err, size_t errlen)
+{
+    dmf_sim *sim = dmf_sim_create(v, c, (dmf_recording){0, 0}, err, errlen);
+    if (!sim) return -1;
+    if (fly_cycles(sim, T, ncycles, x, means, NULL) != 0) return fly_fail(sim, err, errlen);
     dmf_sim_free(sim);
     return 0;
+}
+
+dmf_sim *dmf_trim_sim(const dmf_trim_result *r, int cycles, double U_start[DMF_NSTATE],
+                      char *err, size_t errlen)
+{
+    dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, (dmf_recording){0, 0}, err, errlen);
+    if (!sim) return NULL;
+    int n = r->periodic && cycles > 0 ? cycles : 0;
+    if (fly_cycles(sim, r->period, n, NULL, NULL, U_start) != 0) {
+        fly_fail(sim, err, errlen);
+        return NULL;
+    }
+    return sim;
 }
 
 double dmf_trim_period(const dmf_vehicle *v, const dmf_case *c)

@@ -31,11 +31,7 @@ static void print_trim(dmf_session *S, const dmf_trim_result *r)
     print_value("gamma", r->gamma * DEG, "deg");
     print_value("theta", r->theta * DEG, "deg");
     if (r->periodic) print_value("q", r->q * DEG, "deg/s");
-    if (r->control) {
-        char name[64];
-        snprintf(name, sizeof name, "%s", r->control->name);
-        print_value(name, r->control_value * DEG, "deg");
-    }
+    if (r->control) print_value(r->control->name, r->control_value * DEG, "deg");
     if (r->periodic) {
         printf("# cycle means\n");
         print_value("mean_vT", r->mean_vT, "m/s");

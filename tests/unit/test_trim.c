@@ -134,6 +134,19 @@ static void test_speed_frees_the_tail(void **state)
     assert_true(dv < 1e-8);
 }
 
+/* The body state (uB, wB, q, theta) of state U. */
+static void body_state(const double *U, double x[4])
+{
+    quat Q = dmf_quat_normalize(dmf_state_quat(U));
+    mat3 R = dmf_quat_to_dcm(Q);
+    vec3 vB = m3_mul_v(&R, dmf_state_vel(U));
+    double phi, psi;
+    dmf_quat_to_euler(Q, &phi, &x[3], &psi);
+    x[0] = vB.x;
+    x[1] = vB.z;
+    x[2] = U[DMF_Q];
+}
+
 /* The body state (uB, wB, q, theta) of the trace at time t, linearly
  * interpolated between the recorded steps around it (every step is
  * recorded: the error is dt^2/8 of the second derivative, below 1e-8 of
@@ -148,14 +161,7 @@ static void body_at(const dmf_trace *tr, double t, double x[4], double *qmax)
     double w = (t - tr->s[i].t) / (tr->s[i + 1].t - tr->s[i].t), U[DMF_NSTATE];
     assert_true(w >= 0 && w <= 1);
     for (int j = 0; j < DMF_NSTATE; j++) U[j] = a[j] + w * (b[j] - a[j]);
-    quat Q = dmf_quat_normalize(dmf_state_quat(U));
-    mat3 R = dmf_quat_to_dcm(Q);
-    vec3 vB = m3_mul_v(&R, dmf_state_vel(U));
-    double phi, psi;
-    dmf_quat_to_euler(Q, &phi, &x[3], &psi);
-    x[0] = vB.x;
-    x[1] = vB.z;
-    x[2] = U[DMF_Q];
+    body_state(U, x);
 }
 
 /* The flapping case of the thesis' chapter 4 (scripts/thesis/case5.dmf:
@@ -199,6 +205,43 @@ static void test_flapping_periodic(void **state)
     assert_true(r.mean_vT > 0.9 * r.vT && r.mean_vT < 1.1 * r.vT);
 }
 
+/* dmf_trim_sim: the run at a cycle start (for `modes trim`): after one
+ * period it stands within a step past T, and the state at T exactly is the
+ * trimmed one.  A coarse flapping case (dt 0.002 s, f = 1 Hz) to be quick. */
+static void test_trim_sim_at_cycle_start(void **state)
+{
+    (void)state;
+    dmf_vehicle v;
+    dmf_case c;
+    test_load_script("data/drone.dmf", &v, &c);
+    test_apply_script("scripts/thesis/case5.dmf", &v, &c);
+    c.dt = 0.002;
+    char err[512];
+    dmf_settings s;
+    dmf_settings_defaults(&s);
+    dmf_param_target t = {&v, &c, &s};
+    if (dmf_param_set(dmf_param_find("flap.f"), t, "1", err, sizeof err) != 0) fail_msg("%s", err);
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
+    dmf_trim_result r;
+    if (dmf_trim(&v, &c, &rq, &r, err, sizeof err) != 0) fail_msg("%s", err);
+    assert_true(r.periodic);
+    assert_close(r.period, 1, 1e-15);
+    double U[DMF_NSTATE];
+    dmf_sim *sim = dmf_trim_sim(&r, 1, U, err, sizeof err);
+    if (!sim) fail_msg("%s", err);
+    assert_true(sim->now.t >= r.period && sim->now.t < r.period + r.cas.dt);
+    double x[4];
+    body_state(U, x);
+    for (int i = 0; i < 2; i++) assert_close(x[i], r.x[i], 1e-9 * r.vT);
+    assert_close(x[2], r.x[2], 1e-9);
+    assert_close(x[3], r.x[3], 1e-9);
+    dmf_sim_free(sim);
+    sim = dmf_trim_sim(&r, 0, U, err, sizeof err);
+    if (!sim) fail_msg("%s", err);
+    assert_true(sim->now.t == 0);
+    dmf_sim_free(sim);
+}
+
 /* Failures leave the vehicle and the case as they were (dmf_trim writes
  * only its result) and say why. */
 static void test_impossible(void **state)
@@ -231,6 +274,7 @@ int main(void)
         cmocka_unit_test(test_case3_option2_holds),
         cmocka_unit_test(test_speed_frees_the_tail),
         cmocka_unit_test(test_flapping_periodic),
+        cmocka_unit_test(test_trim_sim_at_cycle_start),
         cmocka_unit_test(test_impossible),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
