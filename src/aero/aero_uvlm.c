@@ -122,6 +122,7 @@ typedef struct {
     double rho, S;
     double tail_S, tail_CLa, tail_incidence;
     int drag_model;
+    int suction_discarded;      /* suction full, but the constant drag replaces it */
     double CD0, CDi;
     /* Partitioned coupling: the wing's added mass in heave, moved to the
      * body's side of the equation (see uvlm_partition). */
@@ -204,6 +205,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     m->tail_CLa = vc->tail_CLa;
     m->tail_incidence = vc->tail_incidence;
     m->drag_model = vc->drag;
+    m->suction_discarded = vc->drag == DRAG_CONSTANT && cc->suction == DMF_UVLM_SUCTION_FULL;
     m->CD0 = vc->CD0;
     m->CDi = vc->CDi;
     vec3 vB, wB;
@@ -381,10 +383,16 @@ static int uvlm_warning(void *self, char *msg, size_t n)
     uvlm_model *m = self;
     double travel;
     long steps = dmf_uvlm_long_steps(m->wing, &travel);
-    if (steps <= 0) return 0;
-    snprintf(msg, n, "the wing moved more than a quarter chord in %ld steps (up to %.3g chords): "
-             "the vortex-lattice model wants a smaller dt", steps, travel);
-    return 1;
+    int len = 0;
+    if (m->suction_discarded)
+        len = snprintf(msg, n, "uvlm.suction full with drag.model constant: the constant drag replaces "
+                       "the wing's force along its airspeed, its leading-edge suction thrust with it "
+                       "(drag.model computed keeps it)");
+    if (steps > 0 && len >= 0 && (size_t)len < n)
+        snprintf(msg + len, n - (size_t)len, "%sthe wing moved more than a quarter chord in %ld steps "
+                 "(up to %.3g chords): the vortex-lattice model wants a smaller dt", len ? "; " : "",
+                 steps, travel);
+    return m->suction_discarded || steps > 0;
 }
 
 /* A flapping wing's period: 1/f when it heaves or pitches, else none. */

@@ -56,36 +56,70 @@ static int by_magnitude_desc(const void *a, const void *b)
     return (x < y) - (x > y);
 }
 
-/* Name a group of modes of one kind (already sorted by |lambda|, largest first). */
-static void name_group(dmf_mode *m, int n, int lat)
+/* The eigenvector as angles: speeds over u0 (du/u0, alpha = w/u0, beta =
+ * v/u0), attitude angles as they are, and a rate with no angle of its own
+ * in the system divided by |lambda| (the angle it turns through). */
+enum { A_DU, A_ALPHA, A_THETA, A_BETA, A_PHI, A_PSI, A_N };
+static const char *const amplitude_names[A_N] = {"du", "alpha", "theta", "beta", "phi", "psi"};
+
+static void angle_amplitudes(const dmf_mode *m, dmf_linsys sys, double u0, double a[A_N])
 {
-    int ncomplex = 0, nreal = 0, seen_real = 0;
-    for (int k = 0; k < n; k++) {
-        if (cabs(m[k].lambda) < 1e-9) continue;
-        if (cimag(m[k].lambda) != 0) ncomplex++;
-        else nreal++;
+    const double complex *v = m->vec;
+    double s = fmax(cabs(m->lambda), 1e-300);
+    for (int i = 0; i < A_N; i++) a[i] = 0;
+    if (sys == DMF_LONG) {
+        a[A_DU] = cabs(v[0]) / u0; a[A_ALPHA] = cabs(v[1]) / u0; a[A_THETA] = cabs(v[3]);
+    } else if (sys == DMF_LAT) {
+        a[A_BETA] = cabs(v[0]) / u0; a[A_PHI] = cabs(v[3]); a[A_PSI] = cabs(v[2]) / s;
+    } else {
+        a[A_DU] = cabs(v[3]) / u0; a[A_BETA] = cabs(v[4]) / u0; a[A_ALPHA] = cabs(v[5]) / u0;
+        a[A_PHI] = cabs(v[9]); a[A_THETA] = cabs(v[10]); a[A_PSI] = cabs(v[11]);
     }
-    int ci = 0;
+}
+
+/* The rigid-body modes, each recognized by the states that dominate its
+ * eigenvector (Etkin & Reid ch. 6 and 7): a mode that fits none is
+ * "unnamed(...)" with its dominant states, not a name by rank. */
+static const char *mode_name(const dmf_mode *m, int lat, const double a[A_N])
+{
+    int oscillating = cimag(m->lambda) != 0;
+    if (!lat) {
+        if (!oscillating) return NULL;
+        if (a[A_DU] > 2 * a[A_ALPHA]) return "phugoid";       /* speed and attitude, alpha ~ const */
+        if (a[A_ALPHA] > 2 * a[A_DU]) return "short-period";  /* alpha and pitch, speed ~ const */
+        return NULL;
+    }
+    double big = fmax(a[A_BETA], fmax(a[A_PHI], a[A_PSI]));
+    if (oscillating) return a[A_BETA] > 0.2 * big && a[A_PSI] > 0.2 * big ? "dutch-roll" : NULL;
+    if (a[A_BETA] > 0.5 * big) return NULL;                  /* sideslip: no rigid-body mode */
+    if (a[A_PHI] > 2 * a[A_PSI]) return "roll-subsidence";  /* a roll, little heading change */
+    if (a[A_PSI] > 0.5 * a[A_PHI]) return "spiral";          /* bank and heading together */
+    return NULL;
+}
+
+/* Name a group of modes of one kind. */
+static void name_group(dmf_mode *m, int n, int lat, dmf_linsys sys, double u0)
+{
     for (int k = 0; k < n; k++) {
-        const char *name;
-        if (cabs(m[k].lambda) < 1e-9) {
-            name = lat ? "lateral-neutral" : "longitudinal-neutral"; /* e.g. no derivatives */
-        } else if (cimag(m[k].lambda) != 0) {
-            if (lat) name = ci == 0 ? "dutch-roll" : "lateral-oscillation";
-            else name = ci == 0 && ncomplex >= 2 ? "short-period"
-                      : ci == 1 || ncomplex == 1 ? "phugoid" : "longitudinal-oscillation";
-            if (!lat && ncomplex == 1 && nreal > 0 && cabs(m[k].lambda) > cabs(m[n - 1].lambda))
-                name = "short-period";
-            ci++;
-        } else {
-            if (lat) name = seen_real == 0 ? "roll-subsidence"
-                          : seen_real == nreal - 1 ? "spiral" : "lateral-real";
-            else name = "longitudinal-real";
-            seen_real++;
+        char *out = m[k].name;
+        size_t size = sizeof m[k].name;
+        if (cabs(m[k].lambda) < 1e-9) { /* e.g. no derivatives */
+            snprintf(out, size, "%s", lat ? "lateral-neutral" : "longitudinal-neutral");
+            continue;
         }
-        snprintf(m[k].name, sizeof m[k].name, "%s", name);
+        double a[A_N], big = 0;
+        angle_amplitudes(&m[k], sys, u0, a);
+        const char *name = mode_name(&m[k], lat, a);
+        if (name) { snprintf(out, size, "%s", name); continue; }
+        for (int i = 0; i < A_N; i++) big = fmax(big, a[i]);
+        size_t len = (size_t)snprintf(out, size, "unnamed(");
+        for (int i = 0; i < A_N; i++)
+            if (a[i] >= 0.5 * big && len < size)
+                len += (size_t)snprintf(out + len, size - len, "%s%s", out[len - 1] == '(' ? "" : ",",
+                                        amplitude_names[i]);
+        if (len < size) snprintf(out + len, size - len, ")");
     }
-    /* Unique names for `excite`: a second "longitudinal-real" becomes "-2". */
+    /* Unique names for `excite`: a second "unnamed(du)" becomes "unnamed(du)-2". */
     for (int k = 0; k < n; k++) {
         int dup = 1;
         for (int j = 0; j < k; j++)
@@ -118,8 +152,8 @@ int dmf_modes(const dmf_linmodel *lm, dmf_mode *modes, char *err, size_t errlen)
     }
     qsort(lon, (size_t)nlon, sizeof lon[0], by_magnitude_desc);
     qsort(lat, (size_t)nlat, sizeof lat[0], by_magnitude_desc);
-    name_group(lon, nlon, 0);
-    name_group(lat, nlat, 1);
+    name_group(lon, nlon, 0, lm->sys, lm->u0);
+    name_group(lat, nlat, 1, lm->sys, lm->u0);
     memcpy(modes, lon, sizeof lon[0] * (size_t)nlon);
     memcpy(modes + nlon, lat, sizeof lat[0] * (size_t)nlat);
     return nlon + nlat;

@@ -25,10 +25,34 @@ int session_modes(dmf_session *S, dmf_linsys sys, dmf_mode *modes)
     return dmf_modes(&lm, modes, S->err, sizeof S->err);
 }
 
+/* `modes long|lat`, `excite` and `compare linear` describe the option-1
+ * derivatives whatever the case's aero model: a user of another one must
+ * not take them for its modes. */
+static void note_option1(int aero, const char *what)
+{
+    if (aero != DMF_AERO_ID_linear)
+        fprintf(stderr, "note: %s uses the option-1 derivatives (aero linear), not aero %s\n", what,
+                dmf_aero_names[aero]);
+}
+
+/* Every option-1 derivative of the system zero as the user gave them
+ * (non-dimensional, or a dimensional override; X, Z, M longitudinal and
+ * Y, L, N lateral): its modes would be neutral or gravity's alone. */
+static int derivatives_all_zero(dmf_session *S, dmf_linsys sys)
+{
+    const dmf_linear_config *L = dmf_vehicle_linear(cur_vehicle(S));
+    for (int i = 0; i < DMF_NDERIV; i++) {
+        int lateral = strchr("YLN", dmf_deriv_dim_name(i)[0]) != NULL;
+        int given = L->nd[i] != 0 || (!isnan(L->dim[i]) && L->dim[i] != 0);
+        if (lateral == (sys == DMF_LAT) && given) return 0;
+    }
+    return 1;
+}
+
 static void print_mode(const dmf_mode *m)
 {
     double re = creal(m->lambda), im = cimag(m->lambda);
-    printf("%-18s %14.6g %14.6g %10.5g %12.6g ", m->name, re, im, m->zeta, m->wn);
+    printf("%-22s %14.6g %14.6g %10.5g %12.6g ", m->name, re, im, m->zeta, m->wn);
     if (m->period > 0) printf("%12.6g ", m->period);
     else printf("%12s ", "-");
     if (re < 0) printf("%12.6g %12s\n", m->t_half, "-");
@@ -48,10 +72,26 @@ int cmd_modes(dmf_session *S, int argc, char **argv)
     int n[2];
     for (int k = 0; k < nsys; k++) /* all or nothing: no header before an error */
         if ((n[k] = session_modes(S, systems[k], modes[k])) < 0) return CMD_ERROR;
-    printf("# %-16s %14s %14s %10s %12s %12s %12s %12s\n", "mode", "re[1/s]", "im[rad/s]",
+    if (systems[0] != DMF_FULL) note_option1(cur_case(S)->aero, "modes");
+    printf("# %-20s %14s %14s %10s %12s %12s %12s %12s\n", "mode", "re[1/s]", "im[rad/s]",
            "zeta", "wn[rad/s]", "period[s]", "t_half[s]", "t_double[s]");
-    for (int k = 0; k < nsys; k++)
+    if (nsys == 2 && derivatives_all_zero(S, DMF_LONG) && derivatives_all_zero(S, DMF_LAT)) {
+        printf("# no modes: the vehicle's option-1 derivatives are all zero (set Cxu ... Cnr, "
+               "or source drone.dmf or jetstar.dmf)\n");
+        return CMD_OK;
+    }
+    for (int k = 0; k < nsys; k++) {
+        if (systems[k] != DMF_FULL && derivatives_all_zero(S, systems[k])) {
+            printf("# no %s modes: the vehicle's %s option-1 derivatives are all zero (%s)\n",
+                   systems[k] == DMF_LONG ? "longitudinal" : "lateral",
+                   systems[k] == DMF_LONG ? "X, Z, M" : "Y, L, N",
+                   systems[k] == DMF_LONG ? "set Cxu ... Cmadot, or source drone.dmf or jetstar.dmf"
+                                          : "set Cyv ... Cnr");
+            continue;
+        }
+        if (n[k] == 0) printf("# no modes: every root of the full Jacobian is neutral\n");
         for (int i = 0; i < n[k]; i++) print_mode(&modes[k][i]);
+    }
     return CMD_OK;
 }
 
@@ -79,6 +119,7 @@ int cmd_excite(dmf_session *S, int argc, char **argv)
             if (dmf_excite(cur_vehicle(S), &modes[i], systems[k], amplitude, cur_case(S),
                            S->err, sizeof S->err) != 0)
                 return CMD_ERROR;
+            note_option1(cur_case(S)->aero, "excite");
             S->excited = 1;
             S->excited_sys = systems[k];
             session_changed(S);
@@ -108,6 +149,7 @@ int cmd_compare(dmf_session *S, int argc, char **argv)
         nsys = 1;
     }
     if (!S->ws.sim) return cli_error(S, "compare linear: nothing has run yet");
+    note_option1(S->ws.sim->cas.aero, "compare linear");
     if (to && nsys != 1) return cli_error(S, "compare linear ... to FILE: name the system (long or lat) or `excite` first");
     for (int k = 0; k < nsys; k++) {
         double err[DMF_LIN_N], t_at[DMF_LIN_N], *series = NULL;

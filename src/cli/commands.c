@@ -109,7 +109,10 @@ const dmf_command dmf_commands[] = {
      "Longitudinal (eq. 3.5) and lateral (eq. 3.6) state matrices about the reference "
      "condition, or `full`: the numerical Jacobian of the nonlinear model of the case's "
      "aero model (none or linear: a model with a wake has no state-only Jacobian). One line per mode: name, real and imaginary part, damping ratio, natural "
-     "frequency, period, time to half (or double) amplitude.",
+     "frequency, period, time to half (or double) amplitude. Modes are named by the states "
+     "that dominate their eigenvectors (phugoid, short-period, dutch-roll, roll-subsidence, "
+     "spiral; else unnamed(STATES)). long and lat always use the option-1 derivatives (a note "
+     "says so under another aero model) and ignore CDconst.",
      {COMP_SYSTEM, COMP_NONE, COMP_NONE}},
     {"excite", NULL, 1, 2, cmd_excite, "excite MODE [AMPLITUDE]",
      "start from the reference condition perturbed along a mode",

@@ -6,9 +6,11 @@
 
 static const char frames_text[] =
     "Frames (seed section 2.1.1):\n"
-    "  inertial  X, Y fixed to the ground, Z up; gravity is -g Z; origin at the CG at t = 0\n"
+    "  inertial  X, Y fixed to the ground, Z up; gravity is -g Z; the CG\n"
+    "            starts at (init.x, init.y, init.z), the origin by default\n"
     "  body      at the CG: X aft, Y starboard, Z up (forward flight has uB < 0)\n"
-    "  wing      parallel to body, origin at the wing's quarter chord\n"
+    "  wing      parallel to body, origin at the wing's quarter chord (wing.dist aft of the\n"
+    "            CG): the vortex-lattice wing (aero uvlm) and its motion live here\n"
     "  FM        flight mechanics: X forward, Y starboard, Z down = body turned half a\n"
     "            turn about Y; option-1 derivatives are given in FM axes\n"
     "R (show rotation) takes inertial components to body ones: v_B = R v_I.\n"

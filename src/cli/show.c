@@ -12,7 +12,9 @@ static void show_state(const dmf_sim *s)
     printf("t = %.10g s  (step %ld, dt = %g s)\n", s->now.t, s->step, s->cas.dt);
     printf("position  x = %.10g  y = %.10g  z = %.10g m (inertial)\n", U[DMF_X], U[DMF_Y], U[DMF_Z]);
     printf("velocity  uI = %.10g  vI = %.10g  wI = %.10g m/s (inertial)\n", U[DMF_U], U[DMF_V], U[DMF_W]);
-    printf("rates     p = %.10g  q = %.10g  r = %.10g rad/s (body)\n", U[DMF_P], U[DMF_Q], U[DMF_R]);
+    /* deg/s as `set init.q`, `print q` and every other rate the user sees */
+    printf("rates     p = %.10g  q = %.10g  r = %.10g deg/s (body)\n", U[DMF_P] * DEG, U[DMF_Q] * DEG,
+           U[DMF_R] * DEG);
     printf("quaternion Q1 = %.10g  Q2 = %.10g  Q3 = %.10g  Q4 = %.10g\n", U[DMF_Q1], U[DMF_Q2],
            U[DMF_Q3], U[DMF_Q4]);
 }

@@ -170,7 +170,7 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
                  : interrupted == SIGHUP ? "hung up (SIGHUP)" : "interrupted by the user");
     else if (res->status != DMF_RUN_OK) snprintf(res->message, sizeof res->message, "%s", sim->err);
 
-    char why[256];
+    char why[sizeof res->warnings[0]];
     if (sim->aero_type->warning && !w->aero_warned && sim->aero_type->warning(sim->aero, why, sizeof why)) {
         warn(res, hooks, "%s", why);
         w->aero_warned = 1; /* once per run */

@@ -82,8 +82,11 @@ run_dmf -c 'set init.uI 3; set dt 0.1; step 10; show state'
 assert_eq "show state" "$OUT" "t = 1 s  (step 10, dt = 0.1 s)
 position  x = 3  y = 0  z = -4.85595 m (inertial)
 velocity  uI = 3  vI = 0  wI = -9.81 m/s (inertial)
-rates     p = 0  q = 0  r = 0 rad/s (body)
+rates     p = 0  q = 0  r = 0 deg/s (body)
 quaternion Q1 = 0  Q2 = 0  Q3 = 0  Q4 = 1"
+run_dmf -c 'set init.p -3; set init.q 12.5; set init.r 0.25; show state'
+assert_eq "show state: rates in deg/s, as init.p/q/r take them" "$(printf '%s\n' "$OUT" | sed -n 4p)" \
+    "rates     p = -3  q = 12.5  r = 0.25 deg/s (body)"
 run_dmf -c 'set init.theta 30; show quat; show rotation; show euler'
 assert_rc "show quat/rotation/euler: exit status 0" 0
 assert_eq "show quat, rotation, euler at theta = 30 deg" "$OUT" "Q = (0, 0.258819045103, 0 | 0.965925826289)  |Q| - 1 = 0
@@ -185,10 +188,36 @@ assert_close "modes full: short period as the linear model" \
     "$(printf '%s\n' "$F" | awk '$1 == "short-period" { print $2 }')" "$(mode short-period 2)" 1e-3
 assert_close "modes full: phugoid frequency as the linear model" \
     "$(printf '%s\n' "$F" | awk '$1 == "phugoid" { print $3 }')" "$(mode phugoid 3)" 1e-4
+# Names come from the eigenvectors, not from the rank of |lambda|: the
+# option-1 drone's full model has a real lateral root that is the sideslip
+# damping of the constant drag, -rho S CDconst u0 / (2 m) (its lateral
+# derivatives are zero), not a roll subsidence.
+run_dmf -q -c 'source data/drone.dmf; set aero linear; modes full'
+assert_eq "drone, modes full: the sideslip root is unnamed, with its dominant state" \
+    "$(printf '%s\n' "$OUT" | awk 'NR > 1 { printf "%s ", $1 }')" "short-period phugoid unnamed(beta) "
+assert_rel "drone, modes full: unnamed(beta) is -rho S CDconst u0 / (2 m)" \
+    "$(printf '%s\n' "$OUT" | awk '$1 == "unnamed(beta)" { print $2 }')" \
+    "$(calc "0 - 1.225 * 0.656 * 0.0141 * 20 / (2 * 2)")" 1e-3 # drone.dmf: rho S CDconst u0 m
+run_dmf -q -c 'source data/drone.dmf; modes lat'
+assert_eq "drone, modes lat: zero lateral derivatives are said in one line" "$OUT" \
+"# mode                        re[1/s]      im[rad/s]       zeta    wn[rad/s]    period[s]    t_half[s]  t_double[s]
+# no lateral modes: the vehicle's Y, L, N option-1 derivatives are all zero (set Cyv ... Cnr)"
+run_dmf -q -c 'modes'
+assert_eq "default vehicle, modes: one line, no neutral modes" "$(printf '%s\n' "$OUT" | sed 1d)" \
+    "# no modes: the vehicle's option-1 derivatives are all zero (set Cxu ... Cnr, or source drone.dmf or jetstar.dmf)"
+# modes long|lat, excite and compare linear describe option 1 whatever the model.
+run_dmf -q -c 'source data/drone.dmf; set aero uvlm; modes long; excite phugoid; run 0.01; compare linear'
+assert_eq "aero uvlm: modes, excite and compare linear say they use the option-1 derivatives" "$ERR" \
+"note: modes uses the option-1 derivatives (aero linear), not aero uvlm
+note: excite uses the option-1 derivatives (aero linear), not aero uvlm
+note: compare linear uses the option-1 derivatives (aero linear), not aero uvlm"
+run_dmf -q -c 'source data/drone.dmf; set aero linear; modes long; excite phugoid; run 0.01; compare linear'
+assert_eq "aero linear: no note" "$ERR" ""
+
 # An unstable vehicle: Cmq > 0; the growing mode shows t_double = ln 2 / re.
 run_dmf -c 'source data/jetstar.dmf; set Cmq 50; modes long'
 U=$(printf '%s\n' "$OUT" | awk 'NR > 1 && $2 > 0 { print; exit }')
-assert_match "Cmq > 0: a mode with re > 0" "$U" "^[a-z-]+ +[0-9.]+ "
+assert_match "Cmq > 0: a real mode with re > 0, a pitch divergence (alpha and theta)" "$U" "^unnamed\(alpha,theta\) +[0-9.]+ +0 "
 assert_eq "Cmq > 0: its t_half is -" "$(field 7 "$U")" "-"
 assert_rel "Cmq > 0: t_double = ln 2 / re" "$(field 8 "$U")" "$(calc "log(2) / $(field 2 "$U")")" 2e-5
 

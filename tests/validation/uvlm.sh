@@ -50,6 +50,17 @@ assert_close "glide: the aerodynamic force is vertical, C_XI = 0" "$(field 6 "$O
 assert_rel "glide: lift carries the weight, C_ZI = m g / (q S)" "$(field 7 "$OUT")" \
     "$(awk -v v="$(field 3 "$OUT")" 'BEGIN { print 2 * 9.81 / (0.5 * 1.225 * v * v * 0.656) }')" 0.005
 
+# The constant drag replaces the wing's force along its airspeed: with
+# uvlm.suction full that discards the suction thrust, which one warning says.
+suction_warning='^warning: uvlm\.suction full with drag\.model constant: the constant drag replaces the wing.s force along its airspeed, its leading-edge suction thrust with it \(drag\.model computed keeps it\)$'
+run_dmf -q --db :memory: "$D" -c 'set aero uvlm; set uvlm.suction full; set drag.model constant; set store.every 0; run 0.02; reset; run 0.02'
+assert_rc "suction full + constant drag: runs" 0
+assert_eq "suction full + constant drag: one warning per run (two runs)" "$(printf '%s\n' "$ERR" | grep -Ec "$suction_warning")" 2
+for other in "uvlm.suction full; set drag.model computed" "uvlm.suction kp; set drag.model constant"; do
+    run_dmf -q --db :memory: "$D" -c "set aero uvlm; set $other; set store.every 0; run 0.02"
+    assert_no_match "no suction warning with $other" "$ERR" "suction"
+done
+
 # Added mass: rho pi c^2 b / 4 = 0.126 kg.  Light vehicles are refused...
 run_dmf --db :memory: "$D" -c 'set aero uvlm; set m 0.25; set tail.S 0; run 0.1'
 assert_rc "a light vehicle is refused" 1
