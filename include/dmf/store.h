@@ -181,4 +181,15 @@ int dmf_store_run_values(dmf_store *st, int64_t run_id, const char *param,
 int dmf_store_export_csv(dmf_store *st, int64_t run_id, const char *path, long *rows, char *err,
                          size_t errlen);
 
+/* Names, sorted, in one malloc'ed array: of the saved vehicles or cases
+ * (with when they were saved, UTC), the run ids (as text), or the metric
+ * names that any run has (saved_at ""). */
+typedef enum { DMF_NAMES_VEHICLES, DMF_NAMES_CASES, DMF_NAMES_RUNS, DMF_NAMES_METRICS } dmf_store_names_of;
+typedef struct {
+    char name[DMF_NAME_MAX];
+    char saved_at[32];
+} dmf_store_name;
+int dmf_store_names(dmf_store *st, dmf_store_names_of which, dmf_store_name **names, size_t *n,
+                    char *err, size_t errlen);
+
 #endif

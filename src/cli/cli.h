@@ -43,12 +43,26 @@ typedef struct {
 
 typedef int (*dmf_cmd_fn)(dmf_session *S, int argc, char **argv);
 
-/* What tab completion offers for an argument. */
+/* What tab completion offers for an argument (shell.c collects each). */
 typedef enum {
-    COMP_NONE, COMP_SUB, COMP_VEHICLE, COMP_CASE, COMP_PARAM, COMP_SHOW, COMP_VALUE,
-    COMP_VAR, COMP_MODE, COMP_SYSTEM, COMP_COMMAND, COMP_FILE, COMP_HELP, COMP_COMPARE,
-    COMP_RUN /* `continue` (and `show` for run) */
+    COMP_NONE, COMP_COMMAND, COMP_SUB, COMP_VEHICLE, COMP_CASE, COMP_PARAM, COMP_VALUE, COMP_VAR,
+    COMP_MODE, COMP_FILE,
+    COMP_SAVED_VEHICLE, COMP_SAVED_CASE, COMP_RUN_ID, COMP_METRIC /* from the database */
 } dmf_comp;
+
+/* One rule of what completes after what: the words `after` describe those
+ * before the word being completed (after the command name), `kind` and
+ * the blank-separated `words` what is offered.  `after` is a list of words
+ * that must end them ("to": right after a `to`; "" matches always), or
+ * with a leading ^ that must be all of them ("^": the first argument;
+ * "^export *": the word after `export` and one more); * is any one word.
+ * A comma-separated list (plot uB,w) counts as one word.  A command's
+ * rules are tried in order and the first that matches decides. */
+typedef struct {
+    const char *after;
+    dmf_comp kind;
+    const char *words;
+} dmf_comp_rule;
 
 struct dmf_command {
     const char *name;
@@ -58,7 +72,7 @@ struct dmf_command {
     const char *usage;
     const char *summary;
     const char *details;          /* help COMMAND and the man page */
-    dmf_comp comp[3];             /* for arguments 1, 2, and 3 onwards */
+    const dmf_comp_rule *complete; /* what Tab completes, ended by after == NULL; or NULL */
 };
 
 extern const dmf_command dmf_commands[];
@@ -102,6 +116,9 @@ dmf_param_target cur_target(dmf_session *S);
 dmf_sim *ensure_sim(dmf_session *S);      /* NULL with S->err set; notes edits that wait */
 void session_changed(dmf_session *S);     /* vehicle, case or settings edited */
 dmf_store *session_store(dmf_session *S); /* NULL with S->err set */
+/* The database if it is open or can be opened without creating a file:
+ * NULL with err "" when there is none, NULL with err set when it failed. */
+dmf_store *session_store_if_any(dmf_session *S, char *err, size_t n);
 
 /* Command handlers. */
 int cmd_vehicle(dmf_session *S, int argc, char **argv);

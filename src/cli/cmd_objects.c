@@ -1,10 +1,47 @@
 /* cmd_objects.c - `vehicle` and `case` (one handler for both lists of the
- * workspace), `set`, and `show` of parameters. */
+ * workspace, and of those saved in the database), `set`, and `show` of
+ * parameters. */
 #include <fnmatch.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "cli.h"
+
+dmf_store *session_store_if_any(dmf_session *S, char *err, size_t n)
+{
+    dmf_workspace *w = &S->ws;
+    err[0] = '\0';
+    if (!w->store && !w->db_failed && strcmp(w->db_path, ":memory:") != 0 && access(w->db_path, F_OK) != 0)
+        return NULL; /* opening would create it */
+    return dmf_ws_store(w, err, n);
+}
+
+/* `vehicle list saved`, `case list saved`: names and when they were saved. */
+static int list_saved(dmf_session *S, dmf_kind k)
+{
+    const char *kind = dmf_kind_name(k);
+    char why[1024];
+    dmf_store *st = session_store_if_any(S, why, sizeof why);
+    if (!st && why[0]) return cli_error(S, "%s list saved: %s", kind, why);
+    if (!st) {
+        printf("no %s saved: the database %s does not exist yet (`save %s [NAME]` creates it)\n", kind,
+               S->ws.db_path, kind);
+        return CMD_OK;
+    }
+    dmf_store_name *names;
+    size_t n;
+    if (dmf_store_names(st, k == DMF_VEHICLES ? DMF_NAMES_VEHICLES : DMF_NAMES_CASES, &names, &n,
+                        S->err, sizeof S->err) != 0)
+        return CMD_ERROR;
+    if (n == 0)
+        printf("no %s saved in %s (`save %s [NAME]` saves the current one)\n", kind, dmf_store_path(st), kind);
+    else
+        printf("# %s\tsaved_at\n", kind);
+    for (size_t i = 0; i < n; i++) printf("  %s\t%s\n", names[i].name, names[i].saved_at);
+    free(names);
+    return CMD_OK;
+}
 
 static int need(dmf_session *S, dmf_kind k, const char *name)
 {
@@ -35,7 +72,8 @@ static int object_cmd(dmf_session *S, dmf_kind k, int argc, char **argv)
     dmf_workspace *w = &S->ws;
     int nargs = argc - 2, current = dmf_ws_current(w, k);
     if (strcmp(sub, "list") == 0) {
-        if (nargs != 0) return cli_error(S, "usage: %s list", kind);
+        if (nargs == 1 && strcmp(argv[2], "saved") == 0) return list_saved(S, k);
+        if (nargs != 0) return cli_error(S, "usage: %s list [saved]", kind);
         for (int i = 0; i < dmf_ws_count(w, k); i++)
             printf("%c %s\n", i == current ? '*' : ' ', (char *)dmf_ws_item(w, k, i));
         return CMD_OK;

@@ -223,7 +223,8 @@ int cmd_reset(dmf_session *S, int argc, char **argv)
     return dmf_ws_reset(&S->ws, S->err, sizeof S->err) ? CMD_OK : CMD_ERROR;
 }
 
-/* Parse variable names into indices; "every N" ends the list for watch. */
+/* Parse variable names (blanks or commas between) into indices; "every N"
+ * ends the list for watch. */
 static int parse_vars(dmf_session *S, int argc, char **argv, int *idx, long *every)
 {
     int n = 0;
@@ -236,9 +237,14 @@ static int parse_vars(dmf_session *S, int argc, char **argv, int *idx, long *eve
                 return cli_error(S, "watch: every '%.40s' is not a step count (1 to 1e9)", argv[i + 1]), -1;
             break;
         }
-        int k = dmf_var_find(argv[i]);
-        if (k < 0) return cli_error(S, "unknown variable '%.60s' (`help variables` lists them)", argv[i]), -1;
-        idx[n++] = k;
+        char list[DMF_LINE_MAX + 1], *save; /* commas separate names too, as in plot */
+        snprintf(list, sizeof list, "%s", argv[i]);
+        for (char *name = strtok_r(list, ",", &save); name; name = strtok_r(NULL, ",", &save)) {
+            int k = dmf_var_find(name);
+            if (k < 0) return cli_error(S, "unknown variable '%.60s' (`help variables` lists them)", name), -1;
+            if (n == DMF_ARGS_MAX) return cli_error(S, "%s: at most %d variables", argv[0], DMF_ARGS_MAX), -1;
+            idx[n++] = k;
+        }
     }
     if (n == 0) return cli_error(S, "%s: no variables named (`help variables` lists them)", argv[0]), -1;
     return n;

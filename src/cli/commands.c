@@ -30,20 +30,29 @@ static const char *const load_subs[] = {"vehicle", "case", "run", NULL};
 static const char *const db_subs[] = {"open", "close", "info", "schema", "delete", "export",
                                       "vacuum", NULL};
 
+/* A command's completion rules (dmf_comp_rule in cli.h), with the row that ends them. */
+#define COMPLETE(...) ((const dmf_comp_rule[]){__VA_ARGS__, {NULL, COMP_NONE, NULL}})
+#define OBJECT_COMPLETES(names)                                                          \
+    COMPLETE({"^", COMP_SUB, NULL}, {"^list", COMP_NONE, "saved"}, {"^new", COMP_NONE, NULL}, \
+             {"^*", names, NULL}) /* use, show, delete NAME; copy FROM */
+
 const dmf_command dmf_commands[] = {
     {"vehicle", object_subs, 1, 3, cmd_vehicle,
-     "vehicle new NAME | copy FROM NAME | use NAME | list | show [NAME] | delete NAME",
+     "vehicle new NAME | copy FROM NAME | use NAME | list [saved] | show [NAME] | delete NAME",
      "define, select and list vehicles",
      "A vehicle holds the mass, inertia, geometry, option-1 reference condition and "
      "stability derivatives. `new` starts from defaults and makes it current; `copy` "
-     "duplicates one; `use` selects one; `delete` removes one that is not in use.",
-     {COMP_SUB, COMP_VEHICLE, COMP_VEHICLE}},
+     "duplicates one; `use` selects one; `delete` removes one that is not in use. `list` "
+     "lists the session's (* marks the current one), `list saved` those saved in the "
+     "database with `save vehicle` and when (`load vehicle NAME` loads one); without a "
+     "database file it says so and creates none.",
+     OBJECT_COMPLETES(COMP_VEHICLE)},
     {"case", object_subs, 1, 3, cmd_case,
-     "case new NAME | copy FROM NAME | use NAME | list | show [NAME] | delete NAME",
+     "case new NAME | copy FROM NAME | use NAME | list [saved] | show [NAME] | delete NAME",
      "define, select and list flight cases",
      "A case holds the aerodynamic model, the stepper, the time step, the end time, "
      "gravity and the initial state. Subcommands as for `vehicle`.",
-     {COMP_SUB, COMP_CASE, COMP_CASE}},
+     OBJECT_COMPLETES(COMP_CASE)},
     {"set", NULL, 2, -1, cmd_set, "set NAME VALUE [UNIT]",
      "set a parameter of the current vehicle, case or session",
      "Angles are in degrees unless followed by another angle unit (`set init.theta 0.1 rad`), "
@@ -54,7 +63,7 @@ const dmf_command dmf_commands[] = {
      "The decimal separator is a point. "
      "Dimensional derivatives take `auto` to go back to the computed value. "
      "`help parameters` lists every parameter with its unit and range.",
-     {COMP_PARAM, COMP_VALUE, COMP_NONE}},
+     COMPLETE({"^", COMP_PARAM, NULL}, {"^*", COMP_VALUE, NULL})},
     {"show", NULL, 0, -1, cmd_show,
      "show NAME|PATTERN... | all | vehicle | case | state | quat | rotation | euler | forces | "
      "coeffs | derivatives",
@@ -66,7 +75,8 @@ const dmf_command dmf_commands[] = {
      "eq. 2.15, inertial to body), `show euler`; `show forces` the aerodynamic loads in "
      "inertial and body axes; `show coeffs` CL, CD, CM, CXI, CZI; `show derivatives` the "
      "non-dimensional and dimensional option-1 derivatives.",
-     {COMP_SHOW, COMP_SHOW, COMP_SHOW}},
+     COMPLETE({"", COMP_PARAM, "all vehicle case settings state quat rotation euler forces coeffs "
+                       "derivatives"})},
     {"run", NULL, 0, 3, cmd_run, "run [continue] [TIME [s]] | run show ID",
      "advance the simulation by TIME, or up to the case's tend; or show a stored run",
      "A run longer than about a second shows a progress bar on a terminal; Ctrl-C stops "
@@ -83,40 +93,41 @@ const dmf_command dmf_commands[] = {
      "still wait for `reset`); setting a value back, or to what it is, changes nothing. "
      "Before the first step an edit applies at once; settings (store.*, plot.*) never stop a run. "
      "`run show ID` prints a stored run: its record, metrics and parameter snapshot.",
-     {COMP_RUN, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_NONE, "continue show"}, {"^show", COMP_RUN_ID, NULL})},
     {"step", NULL, 0, 2, cmd_step, "step [continue] [N]",
      "advance the simulation by N steps (default 1)",
      "Takes N time steps of the case's stepper and prints the watched variables. After an "
      "edit of the run's vehicle or case it refuses as `run` does; `step continue` goes on "
      "without the edit.",
-     {COMP_RUN, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_NONE, "continue"})},
     {"reset", NULL, 0, 0, cmd_reset, "reset", "restart from the case's initial state",
      "Rebuilds the run from the current vehicle and case at t = 0, applying any edits; "
      "the next `run` or `step` stores a new run.",
-     {COMP_NONE, COMP_NONE, COMP_NONE}},
+     NULL},
     {"print", NULL, 1, -1, cmd_print, "print VAR...",
      "print current values of variables, tab-separated, full precision",
-     "One line of values (17 significant digits) in the order given, for scripts and awk. "
+     "One line of values (17 significant digits) in the order given, for scripts and awk; "
+     "blanks or commas separate the names (print t,x z). "
      "`help variables` lists the names with their frames and units.",
-     {COMP_VAR, COMP_VAR, COMP_VAR}},
+     COMPLETE({"", COMP_VAR, NULL})},
     {"watch", NULL, 1, -1, cmd_watch, "watch VAR... [every N] | watch off",
      "print variables live while run and step advance",
      "A header line starting with # names the variables and units; then one tab-separated "
-     "line every N steps (default 1) and after the last step.",
-     {COMP_VAR, COMP_VAR, COMP_VAR}},
+     "line every N steps (default 1) and after the last step. Names as for `print`.",
+     COMPLETE({"^", COMP_VAR, "off"}, {"every", COMP_NONE, NULL}, {"", COMP_VAR, "every"})},
     {"modes", NULL, 0, 1, cmd_modes, "modes [long|lat|full]",
      "eigenvalues of the linear model and the named modes",
      "Longitudinal (eq. 3.5) and lateral (eq. 3.6) state matrices about the reference "
      "condition, or `full`: the numerical Jacobian of the nonlinear model of the case's "
      "aero model (none or linear: a model with a wake has no state-only Jacobian). One line per mode: name, real and imaginary part, damping ratio, natural "
      "frequency, period, time to half (or double) amplitude.",
-     {COMP_SYSTEM, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_NONE, "long lat full"})},
     {"excite", NULL, 1, 2, cmd_excite, "excite MODE [AMPLITUDE]",
      "start from the reference condition perturbed along a mode",
      "Sets the case's initial state to the reference condition plus the mode's eigenvector "
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
      "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes`.",
-     {COMP_MODE, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_MODE, NULL})},
     {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID...",
      "the run against the linear solution, or stored runs side by side",
      "`compare linear` propagates the linear model from the run's initial perturbation and "
@@ -125,28 +136,31 @@ const dmf_command dmf_commands[] = {
      "linear value for rates and angles; `to FILE` also plots these errors over time "
      "(the seed's figures 3.7 and 3.9). `compare ID ID...` prints the parameters that "
      "differ between stored runs, then their metrics.",
-     {COMP_COMPARE, COMP_SYSTEM, COMP_NONE}},
+     COMPLETE({"to", COMP_FILE, NULL}, {"^", COMP_RUN_ID, "linear"}, {"^linear", COMP_NONE, "long lat to"},
+              {"^linear *", COMP_NONE, "to"}, {"", COMP_RUN_ID, NULL})},
     {"runs", NULL, 0, 4, cmd_runs, "runs [case NAME] [last N]", "list the stored runs",
      "A table of the runs in the database, oldest first: id, case, vehicle, stepper, aero "
      "model, time step, end time, steps, status, wall time, start time.",
-     {COMP_NONE, COMP_CASE, COMP_NONE}},
+     COMPLETE({"case", COMP_CASE, NULL}, {"last", COMP_NONE, NULL}, {"", COMP_NONE, "case last"})},
     {"rerun", NULL, 1, 1, cmd_rerun, "rerun ID", "run a stored run again from its snapshot",
      "Rebuilds the vehicle, case and settings the run started from and runs as many steps "
      "again; with store.runs on the result is stored as a new run, bit-identical to the "
      "old one. The session's own vehicles and cases are not touched. A run stored without "
      "a single step (its process was killed before) cannot be run again: an error says so.",
-     {COMP_NONE, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_RUN_ID, NULL})},
     {"save", save_subs, 1, 2, cmd_save, "save vehicle|case [NAME]",
      "save the current vehicle or case in the database",
      "Saves under its own name or NAME, replacing a saved one of that name.",
-     {COMP_SUB, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_SUB, NULL})},
     {"load", load_subs, 2, 2, cmd_load, "load vehicle|case NAME | load run ID",
      "load a saved vehicle or case, or make a stored run current",
-     "`load vehicle NAME` and `load case NAME` add the saved object to the session (or "
+     "`load vehicle NAME` and `load case NAME` (`vehicle list saved`, `case list saved` "
+     "list them) add the saved object to the session (or "
      "replace the one of that name) and make it current. `load run ID` makes the stored "
      "run's final state current, so `print`, `watch`, `show` and `run` work on it; "
      "continuing it is not stored, since it does not start from a case's initial state.",
-     {COMP_SUB, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_SUB, NULL}, {"^vehicle", COMP_SAVED_VEHICLE, NULL},
+              {"^case", COMP_SAVED_CASE, NULL}, {"^run", COMP_RUN_ID, NULL})},
     {"db", db_subs, 1, 3, cmd_db,
      "db open FILE | close | info | schema | delete run ID | export ID FILE.csv | vacuum",
      "the SQLite database",
@@ -157,7 +171,8 @@ const dmf_command dmf_commands[] = {
      "names and units; `db delete run ID` deletes a run and gives its pages back to the "
      "file at once (a file made before version 3 after one `db vacuum`). Both say on "
      "stderr what they did.",
-     {COMP_SUB, COMP_FILE, COMP_FILE}},
+     COMPLETE({"^", COMP_SUB, NULL}, {"^open", COMP_FILE, NULL}, {"^delete", COMP_NONE, "run"},
+              {"^delete run", COMP_RUN_ID, NULL}, {"^export", COMP_RUN_ID, NULL}, {"^export *", COMP_FILE, NULL})},
     {"plot", NULL, 1, -1, cmd_plot,
      "plot Y[,Y...] [vs X] [run ID...|last N] [to FILE] [script FILE.gp] | plot traj ... | "
      "plot runs M[,M...] vs PARAM run ID...|last N [to FILE] | plot live Y[,Y...] [every N] | "
@@ -176,25 +191,28 @@ const dmf_command dmf_commands[] = {
      "inertial x-z plane with equal axes. `plot live` redraws while `run` advances, at "
      "most every 0.5 s and never more than about 5 % of the run. Axis labels carry units; "
      "plot.logx and plot.logy make log axes.",
-     {COMP_VAR, COMP_VAR, COMP_VAR}},
+     COMPLETE({"to", COMP_FILE, NULL}, {"script", COMP_FILE, NULL}, {"run", COMP_RUN_ID, NULL},
+              {"last", COMP_NONE, NULL}, {"every", COMP_NONE, NULL}, {"^runs", COMP_METRIC, NULL},
+              {"^runs *", COMP_NONE, "vs"}, {"^runs * vs", COMP_PARAM, NULL}, {"vs", COMP_VAR, NULL},
+              {"^", COMP_VAR, "runs traj live"}, {"", COMP_VAR, NULL})},
     {"replot", NULL, 0, 0, cmd_replot, "replot", "repeat the last plot with fresh data",
      "Re-reads the data (the current run may have advanced) and draws the last plot again.",
-     {COMP_NONE, COMP_NONE, COMP_NONE}},
+     NULL},
     {"source", NULL, 1, 1, cmd_source, "source FILE", "run the commands of a script",
      "Lines run in order; the first error stops the script and names FILE:LINE. A relative "
      "FILE not found in the working directory is looked for beside the script that sources "
      "it, then by its name in the installed data directory (PREFIX/share/dymoflaps) and in "
      "the data/ directory of the tree the program was built in: `source jetstar.dmf` works "
      "from any directory. The error names the directories searched.",
-     {COMP_FILE, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_FILE, NULL})},
     {"echo", NULL, 0, -1, cmd_echo, "echo [TEXT...]", "print text", "Prints its arguments.",
-     {COMP_NONE, COMP_NONE, COMP_NONE}},
+     NULL},
     {"help", NULL, 0, 1, cmd_help, "help [COMMAND|parameters|variables|steppers|aero|frames]",
      "list commands, or explain one", "Without an argument, lists the commands.",
-     {COMP_HELP, COMP_NONE, COMP_NONE}},
+     COMPLETE({"^", COMP_COMMAND, "parameters variables steppers aero frames"})},
     {"quit", NULL, 0, 0, cmd_quit, "quit", "leave dymoflaps", "Also `exit` and end of input.",
-     {COMP_NONE, COMP_NONE, COMP_NONE}},
+     NULL},
     {"exit", NULL, 0, 0, cmd_quit, "exit", "leave dymoflaps", "Same as `quit`.",
-     {COMP_NONE, COMP_NONE, COMP_NONE}},
+     NULL},
 };
 const int dmf_ncommands = (int)(sizeof dmf_commands / sizeof dmf_commands[0]);

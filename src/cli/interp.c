@@ -121,12 +121,16 @@ static int exec_command(dmf_session *S, char *buf)
         int ok = 0;
         for (int i = 0; c->subs[i]; i++) ok |= strcmp(c->subs[i], argv[1]) == 0;
         if (!ok) {
-            char list[256] = "";
+            char list[256] = "", hint[200];
+            dmf_suggestion near;
+            suggest_start(&near, argv[1]);
             for (int i = 0; c->subs[i]; i++) {
                 strncat(list, " ", sizeof list - strlen(list) - 1);
                 strncat(list, c->subs[i], sizeof list - strlen(list) - 1);
+                suggest_offer(&near, c->subs[i]);
             }
-            return cli_error(S, "%s: unknown sub-command '%.40s'; one of:%s", c->name, argv[1], list);
+            return cli_error(S, "%s: unknown sub-command '%.40s'%s (one of:%s)", c->name, argv[1],
+                             suggest_text(&near, hint, sizeof hint), list);
         }
     }
     return c->fn(S, argc, argv);

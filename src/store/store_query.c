@@ -474,3 +474,26 @@ int dmf_store_export_csv(dmf_store *st, int64_t run, const char *path, long *nro
     if (nrows) *nrows = rows;
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read samples");
 }
+
+/* ---- names: saved vehicles and cases, run ids, metric names ------------------- */
+
+static void name_row(sqlite3_stmt *s, void *out)
+{
+    dmf_store_name *r = out;
+    col_text(s, 0, r->name, sizeof r->name);
+    col_text(s, 1, r->saved_at, sizeof r->saved_at);
+}
+
+int dmf_store_names(dmf_store *st, dmf_store_names_of which, dmf_store_name **names, size_t *n,
+                    char *err, size_t errlen)
+{
+    static const char *const sql[] = {
+        [DMF_NAMES_VEHICLES] = "SELECT name, saved_at FROM vehicles ORDER BY name",
+        [DMF_NAMES_CASES] = "SELECT name, saved_at FROM cases ORDER BY name",
+        [DMF_NAMES_RUNS] = "SELECT id, '' FROM runs ORDER BY id",
+        [DMF_NAMES_METRICS] = "SELECT DISTINCT name, '' FROM metrics ORDER BY name",
+    };
+    sqlite3_stmt *s;
+    if (store_prepare(st, sql[which], &s, err, errlen) != 0) return -1;
+    return collect(st, s, sizeof **names, name_row, (void **)names, n, err, errlen);
+}
