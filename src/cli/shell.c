@@ -165,12 +165,13 @@ static int command_start(const char *line, int end)
 static int words_before(char *buf, char **words)
 {
     int n = 0;
-    char *save;
+    char *save, *last = NULL; /* the last token: where a list ends */
     for (char *tok = strtok_r(buf, " \t", &save); tok && n < DMF_ARGS_MAX; tok = strtok_r(NULL, " \t", &save)) {
-        int goes_on = n > 1 && (words[n - 1][strlen(words[n - 1]) - 1] == ',' || tok[0] == ',');
+        int goes_on = n > 1 && (last[strlen(last) - 1] == ',' || tok[0] == ',');
         if (!goes_on) words[n++] = tok;
+        last = tok;
     }
-    if (n > 1 && words[n - 1][strlen(words[n - 1]) - 1] == ',') n--;
+    if (n > 1 && last[strlen(last) - 1] == ',') n--;
     return n;
 }
 

@@ -71,6 +71,7 @@ completed a 'plot runs zz_' 'plot runs zz_custom_metric '
 completed a 'plot runs final_x,final_alp' 'plot runs final_x,final_alpha '
 completed a 'plot runs final_x, final_alp' 'plot runs final_x, final_alpha '
 completed a 'plot runs final_x v' 'plot runs final_x vs '
+completed a 'plot runs final_x, final_alpha v' 'plot runs final_x, final_alpha vs '
 completed a 'plot runs final_x vs ten' 'plot runs final_x vs tend '
 for typed in 'run show ' 'load run ' 'rerun ' 'compare 1 ' 'plot z run ' 'db export ' 'db delete run '; do
     tabs_list a "$typed" '^1 +2 *$' "Tab Tab after '$typed' lists the stored run ids"
