@@ -234,6 +234,45 @@ static void test_format_real(void **state)
     assert_string_equal(buf, "60.0");
 }
 
+/* The names completion and `vehicle list saved` read: sorted, each once. */
+static void test_names(void **state)
+{
+    dmf_store *st = *state;
+    dmf_store_name *names;
+    size_t n;
+    assert_int_equal(dmf_store_names(st, DMF_NAMES_VEHICLES, &names, &n, err, sizeof err), 0);
+    assert_int_equal(n, 0);
+    free(names);
+    dmf_vehicle v;
+    dmf_vehicle_defaults(&v, "zeta");
+    assert_int_equal(dmf_store_save_vehicle(st, &v, err, sizeof err), 0);
+    dmf_vehicle_defaults(&v, "alpha");
+    assert_int_equal(dmf_store_save_vehicle(st, &v, err, sizeof err), 0);
+    assert_int_equal(dmf_store_names(st, DMF_NAMES_VEHICLES, &names, &n, err, sizeof err), 0);
+    assert_int_equal(n, 2);
+    assert_string_equal(names[0].name, "alpha");
+    assert_string_equal(names[1].name, "zeta");
+    assert_int_equal(strlen(names[0].saved_at), 20); /* 2026-12-16T10:35:16Z */
+    free(names);
+    assert_int_equal(dmf_store_names(st, DMF_NAMES_CASES, &names, &n, err, sizeof err), 0);
+    assert_int_equal(n, 0);
+    free(names);
+    assert_int_equal(dmf_store_names(st, DMF_NAMES_RUNS, &names, &n, err, sizeof err), 0);
+    assert_int_equal(n, 2);
+    assert_string_equal(names[0].name, "1");
+    assert_string_equal(names[1].name, "2");
+    free(names);
+    /* Both runs have the same metrics: each name comes once, in order. */
+    dmf_metric_row *m;
+    size_t nm;
+    assert_int_equal(dmf_store_run_metrics(st, 1, &m, &nm, err, sizeof err), 0);
+    assert_int_equal(dmf_store_names(st, DMF_NAMES_METRICS, &names, &n, err, sizeof err), 0);
+    assert_int_equal(n, nm);
+    for (size_t i = 0; i + 1 < n; i++) assert_true(strcmp(names[i].name, names[i + 1].name) < 0);
+    free(names);
+    free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -244,6 +283,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_samples, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_values, setup, teardown),
         cmocka_unit_test(test_format_real),
+        cmocka_unit_test_setup_teardown(test_names, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
