@@ -92,9 +92,6 @@ int dmf_store_vacuum(dmf_store *st, char *err, size_t errlen);
  * Lists come in one malloc'ed array for the caller to free().  NULL in the
  * database reads as NAN (REAL), -1 (INTEGER) or "" (TEXT). */
 
-/* A REAL as sqlite3 shows it (60.0, 0.001, 6.1e-06): how tables print. */
-void dmf_store_format_real(double v, char *buf, size_t n);
-
 /* The process that writes a run (pid and host -1 and "" when not known). */
 typedef struct {
     int64_t pid, start;  /* start: clock ticks after boot (/proc/PID/stat field 22), against pid reuse */
@@ -151,13 +148,15 @@ int dmf_store_run_metrics(dmf_store *st, int64_t run_id, dmf_metric_row **rows, 
 int dmf_store_run_params(dmf_store *st, int64_t run_id, dmf_param_row **rows, size_t *nrows,
                          char *err, size_t errlen);
 
-/* compare: one row per parameter (of the first two runs) whose values
- * differ across the runs, or per metric (by name), with values[k] the value
- * in runs[k] (NULL where it has none).  The values live in the same
- * allocation as the rows: free(rows) frees both. */
+/* compare: one row per parameter (scope, name) or metric (name) that any
+ * of the runs has, with values[k] the value in runs[k] (NULL where it has
+ * none) and differs 1 when the values are not all the same (bit for bit,
+ * NULL and text included).  The values live in the same allocation as the
+ * rows: free(rows) frees both. */
 typedef struct {
     char scope[16], name[64], unit[32];
     dmf_store_value *values;
+    int differs;
 } dmf_compare_row;
 int dmf_store_compare_params(dmf_store *st, const int64_t *runs, int nruns, dmf_compare_row **rows,
                              size_t *nrows, char *err, size_t errlen);

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
+#include "table.h"
 
 static int need(dmf_session *S, dmf_kind k, const char *name)
 {
@@ -14,18 +15,25 @@ static int need(dmf_session *S, dmf_kind k, const char *name)
     return i;
 }
 
-static void show_scope(dmf_session *S, dmf_scope scope, void *obj)
+/* A table of the scope's parameters: name, value with its unit, "# help". */
+static int show_scope(dmf_session *S, dmf_scope scope, void *obj)
 {
     dmf_param_target t = cur_target(S);
     if (scope == DMF_SCOPE_VEHICLE) t.vehicle = obj;
     if (scope == DMF_SCOPE_CASE) t.cas = obj;
+    cli_table tab;
+    table_start(&tab, 3);
     for (int i = 0; i < dmf_param_count(); i++) {
         const dmf_param *p = dmf_param_at(i);
         if (p->scope != scope) continue;
-        char value[128];
+        char value[128], help[512];
         dmf_param_format(p, t, value, sizeof value);
-        printf("  %-12s %-22s # %s\n", p->name, value, p->help);
+        snprintf(help, sizeof help, "# %s", p->help);
+        table_text(&tab, p->name);
+        table_text(&tab, value);
+        table_text(&tab, help);
     }
+    return table_print(&tab) == 0 ? CMD_OK : cli_error(S, "out of memory printing a table");
 }
 
 static int object_cmd(dmf_session *S, dmf_kind k, int argc, char **argv)
@@ -45,8 +53,7 @@ static int object_cmd(dmf_session *S, dmf_kind k, int argc, char **argv)
         int i = nargs ? need(S, k, argv[2]) : current;
         if (i < 0) return CMD_ERROR;
         printf("%s %s%s\n", kind, (char *)dmf_ws_item(w, k, i), i == current ? " (in use)" : "");
-        show_scope(S, scope, dmf_ws_item(w, k, i));
-        return CMD_OK;
+        return show_scope(S, scope, dmf_ws_item(w, k, i));
     }
     if (strcmp(sub, "new") == 0 || strcmp(sub, "use") == 0 || strcmp(sub, "delete") == 0) {
         if (nargs != 1) return cli_error(S, "usage: %s %s NAME", kind, sub);
@@ -153,15 +160,15 @@ int show_params(dmf_session *S, int argc, char **argv)
             int all = strcmp(argv[i], "all") == 0;
             if (all || argv[i][0] == 'v') {
                 printf("vehicle %s\n", cur_vehicle(S)->name);
-                show_scope(S, DMF_SCOPE_VEHICLE, cur_vehicle(S));
+                if (show_scope(S, DMF_SCOPE_VEHICLE, cur_vehicle(S)) != CMD_OK) return CMD_ERROR;
             }
             if (all || argv[i][0] == 'c') {
                 printf("case %s\n", cur_case(S)->name);
-                show_scope(S, DMF_SCOPE_CASE, cur_case(S));
+                if (show_scope(S, DMF_SCOPE_CASE, cur_case(S)) != CMD_OK) return CMD_ERROR;
             }
             if (all || argv[i][0] == 's') {
                 printf("settings\n");
-                show_scope(S, DMF_SCOPE_SETTINGS, &S->ws.settings);
+                if (show_scope(S, DMF_SCOPE_SETTINGS, &S->ws.settings) != CMD_OK) return CMD_ERROR;
                 store_shown = 1;
             }
         } else if (strpbrk(argv[i], "*?[")) {

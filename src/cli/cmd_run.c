@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include "cli.h"
 #include "dmf/clock.h"
+#include "table.h"
 
 /* Progress bar on stderr, drawn only once a run has taken a second. */
 typedef struct {
@@ -29,15 +30,45 @@ static int progress_sink(void *ctx, dmf_sim *sim)
     return 0;
 }
 
+/* On a terminal the watched columns are all one width, enough for a value
+ * of %.10g (16 characters: -1.234567891e-05) and for the longest
+ * name[unit]; elsewhere they are tab-separated (table.h). */
+static int watch_width(void)
+{
+    static int width; /* the same for every watch: found once */
+    if (width) return width;
+    width = 16;
+    for (int k = 0; k < DMF_NVARS; k++) {
+        const dmf_var *v = dmf_var_at(k);
+        int w = (int)(strlen(v->name) + (v->unit[0] ? strlen(v->unit) + 2 : 0));
+        if (w > width) width = w;
+    }
+    return width;
+}
+
 static void print_watch_header(dmf_session *S)
 {
-    printf("#");
+    char names[DMF_ARGS_MAX][64];
+    const char *cells[DMF_ARGS_MAX];
     for (int i = 0; i < S->nwatch; i++) {
         const dmf_var *v = dmf_var_at(S->watch[i]);
-        printf("%s%s%s%s%s", i ? "\t" : " ", v->name, v->unit[0] ? "[" : "", v->unit,
-               v->unit[0] ? "]" : "");
+        snprintf(names[i], sizeof names[i], "%s%s%s%s", v->name, v->unit[0] ? "[" : "", v->unit,
+                 v->unit[0] ? "]" : "");
+        cells[i] = names[i];
     }
-    printf("\n");
+    table_line(1, cells, S->nwatch, watch_width());
+}
+
+/* One watched line of the variables var, in the columns of the header. */
+static void print_watch_row(dmf_session *S, const double *var)
+{
+    char text[DMF_ARGS_MAX][32];
+    const char *cells[DMF_ARGS_MAX];
+    for (int i = 0; i < S->nwatch; i++) {
+        snprintf(text[i], sizeof text[i], "%.10g", var[S->watch[i]]);
+        cells[i] = text[i];
+    }
+    table_line(0, cells, S->nwatch, watch_width());
 }
 
 static int watch_sink(void *ctx, dmf_sim *sim)
@@ -50,8 +81,7 @@ static int watch_sink(void *ctx, dmf_sim *sim)
         print_watch_header(S);
         S->watch_header_due = 0;
     }
-    for (int i = 0; i < S->nwatch; i++) printf("%s%.10g", i ? "\t" : "", var[S->watch[i]]);
-    printf("\n");
+    print_watch_row(S, var);
     return 0;
 }
 

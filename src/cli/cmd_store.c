@@ -6,6 +6,7 @@
 #include <string.h>
 #include "cli.h"
 #include "dmf/store.h"
+#include "table.h"
 
 int parse_run_id(dmf_session *S, const char *word, int64_t *id)
 {
@@ -17,59 +18,23 @@ int parse_run_id(dmf_session *S, const char *word, int64_t *id)
     return 0;
 }
 
-static void header(const char *const *names, int n)
+/* A table printed, or the error of one that could not be kept. */
+static int print_table(dmf_session *S, cli_table *t)
 {
-    printf("#");
-    for (int i = 0; i < n; i++) printf("%s%s", i ? "\t" : " ", names[i]);
-    printf("\n");
+    return table_print(t) == 0 ? CMD_OK : cli_error(S, "out of memory printing a table");
 }
-
-static void none(size_t rows)
-{
-    if (rows == 0) printf("# (none)\n");
-}
-
-/* Cells of a row: *col counts them. */
-static void cell(int *col, const char *text)
-{
-    printf("%s%s", (*col)++ ? "\t" : "  ", text);
-}
-
-static void cell_opt(int *col, const char *text) { cell(col, text[0] ? text : "-"); }
-
-static void cell_real(int *col, double v)
-{
-    char buf[64] = "-";
-    if (!isnan(v)) dmf_store_format_real(v, buf, sizeof buf);
-    cell(col, buf);
-}
-
-static void cell_int(int *col, int64_t v)
-{
-    char buf[32] = "-";
-    if (v >= 0) snprintf(buf, sizeof buf, "%" PRId64, v);
-    cell(col, buf);
-}
-
-static void cell_value(int *col, const dmf_store_value *v)
-{
-    if (v->type == DMF_VALUE_REAL) cell_real(col, v->real);
-    else cell(col, v->type == DMF_VALUE_TEXT ? v->text : "-");
-}
-
-static void end_row(void) { printf("\n"); }
 
 /* The cells `runs` and `run show` both start with. */
-static void record_cells(int *c, const dmf_run_record *r)
+static void record_cells(cli_table *t, const dmf_run_record *r)
 {
-    cell_int(c, r->id);
-    cell(c, r->case_name);
-    cell(c, r->vehicle_name);
-    cell(c, r->stepper);
-    cell(c, r->aero);
-    cell_real(c, r->dt);
-    cell_real(c, r->t_end);
-    cell_int(c, r->steps);
+    table_int(t, r->id);
+    table_text(t, r->case_name);
+    table_text(t, r->vehicle_name);
+    table_text(t, r->stepper);
+    table_text(t, r->aero);
+    table_real(t, r->dt);
+    table_real(t, r->t_end);
+    table_int(t, r->steps);
 }
 
 int cmd_runs(dmf_session *S, int argc, char **argv)
@@ -92,37 +57,74 @@ int cmd_runs(dmf_session *S, int argc, char **argv)
     if (dmf_store_list_runs(st, case_name, last, &runs, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;
     static const char *const cols[] = {"id", "case", "vehicle", "stepper", "aero", "dt[s]", "t_end[s]",
                                        "steps", "status", "wall[s]", "started_at"};
-    if (n) header(cols, 11);
+    cli_table t;
+    table_start(&t, 11);
+    table_header(&t, cols);
     for (size_t i = 0; i < n; i++) {
         const dmf_run_record *r = &runs[i];
-        int c = 0;
-        record_cells(&c, r);
-        cell(&c, r->status);
-        cell_real(&c, r->wall_time);
-        cell(&c, r->started_at);
-        end_row();
+        record_cells(&t, r);
+        table_text(&t, r->status);
+        table_real_digits(&t, r->wall_time, 4);
+        table_text(&t, r->started_at);
     }
-    none(n);
     free(runs);
-    return CMD_OK;
+    return print_table(S, &t);
 }
 
-static void print_record(const dmf_run_record *r)
+static int print_record(dmf_session *S, const dmf_run_record *r)
 {
     static const char *const cols[] = {"id", "case_name", "vehicle_name", "stepper", "aero", "dt[s]",
                                        "t_end[s]", "steps", "store_every", "status", "message",
                                        "wall[s]", "version", "started_at", "finished_at"};
-    header(cols, 15);
-    int c = 0;
-    record_cells(&c, r);
-    cell_int(&c, r->store_every);
-    cell(&c, r->status);
-    cell_opt(&c, r->message);
-    cell_real(&c, r->wall_time);
-    cell(&c, r->version);
-    cell(&c, r->started_at);
-    cell_opt(&c, r->finished_at);
-    end_row();
+    cli_table t;
+    table_start(&t, 15);
+    table_header(&t, cols);
+    record_cells(&t, r);
+    table_int(&t, r->store_every);
+    table_text(&t, r->status);
+    table_text_opt(&t, r->message);
+    table_real_digits(&t, r->wall_time, 4);
+    table_text(&t, r->version);
+    table_text(&t, r->started_at);
+    table_text_opt(&t, r->finished_at);
+    return print_table(S, &t);
+}
+
+static int print_metrics(dmf_session *S, dmf_store *st, int64_t id)
+{
+    dmf_metric_row *m;
+    size_t nm;
+    if (dmf_store_run_metrics(st, id, &m, &nm, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    static const char *const cols[] = {"metric", "value", "unit"};
+    cli_table t;
+    table_start(&t, 3);
+    table_header(&t, cols);
+    for (size_t i = 0; i < nm; i++) {
+        table_text(&t, m[i].name);
+        table_real(&t, m[i].value);
+        table_text(&t, m[i].unit);
+    }
+    free(m);
+    return print_table(S, &t);
+}
+
+static int print_params(dmf_session *S, dmf_store *st, int64_t id)
+{
+    dmf_param_row *p;
+    size_t np;
+    if (dmf_store_run_params(st, id, &p, &np, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    static const char *const cols[] = {"scope", "parameter", "value", "unit"};
+    cli_table t;
+    table_start(&t, 4);
+    table_header(&t, cols);
+    for (size_t i = 0; i < np; i++) {
+        table_text(&t, p[i].scope);
+        table_text(&t, p[i].name);
+        table_value(&t, &p[i].value);
+        table_text(&t, p[i].unit);
+    }
+    free(p);
+    return print_table(S, &t);
 }
 
 int run_show(dmf_session *S, const char *idword)
@@ -135,68 +137,67 @@ int run_show(dmf_session *S, const char *idword)
     if (dmf_store_load_run(st, id, &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
     dmf_run_record rec;
     if (dmf_store_get_run(st, id, &rec, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    print_record(&rec);
-    dmf_metric_row *m;
-    size_t nm;
-    if (dmf_store_run_metrics(st, id, &m, &nm, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    static const char *const mcols[] = {"metric", "value", "unit"};
-    if (nm) header(mcols, 3);
-    for (size_t i = 0; i < nm; i++) {
-        int c = 0;
-        cell(&c, m[i].name);
-        cell_real(&c, m[i].value);
-        cell(&c, m[i].unit);
-        end_row();
-    }
-    none(nm);
-    free(m);
-    dmf_param_row *p;
-    size_t np;
-    if (dmf_store_run_params(st, id, &p, &np, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    static const char *const pcols[] = {"scope", "parameter", "value", "unit"};
-    if (np) header(pcols, 4);
-    for (size_t i = 0; i < np; i++) {
-        int c = 0;
-        cell(&c, p[i].scope);
-        cell(&c, p[i].name);
-        cell_value(&c, &p[i].value);
-        cell(&c, p[i].unit);
-        end_row();
-    }
-    none(np);
-    free(p);
-    return CMD_OK;
+    if (print_record(S, &rec) != CMD_OK || print_metrics(S, st, id) != CMD_OK) return CMD_ERROR;
+    return print_params(S, st, id);
 }
 
-/* One side-by-side table of compare: label column, unit, one per run. */
-static void compare_table(const char *label, char **words, int nruns, const dmf_compare_row *rows,
-                          size_t n)
+/* The difference column of compare: for two runs the second minus the
+ * first, for more the largest minus the smallest; NaN (NULL) when a value
+ * is text or missing. */
+static double difference(const dmf_store_value *v, int nruns)
 {
-    if (n) {
-        printf("# %s\tunit", label);
-        for (int k = 0; k < nruns; k++) printf("\trun %s", words[k]);
-        printf("\n");
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < nruns; k++) {
+        if (v[k].type != DMF_VALUE_REAL) return NAN;
+        lo = fmin(lo, v[k].real);
+        hi = fmax(hi, v[k].real);
     }
+    return nruns == 2 ? v[1].real - v[0].real : hi - lo;
+}
+
+/* One side-by-side table of compare: name, unit, one column per run, the
+ * difference; only the rows that differ unless `all`.  Returns how many
+ * rows were left out, or -1. */
+static long compare_table(dmf_session *S, const char *label, char **words, int nruns,
+                          const dmf_compare_row *rows, size_t n, int all)
+{
+    char names[DMF_ARGS_MAX + 3][48];
+    snprintf(names[0], sizeof names[0], "%s", label);
+    snprintf(names[1], sizeof names[1], "unit");
+    for (int k = 0; k < nruns; k++) snprintf(names[2 + k], sizeof names[0], "run %.30s", words[k]);
+    if (nruns == 2) snprintf(names[2 + nruns], sizeof names[0], "run %.16s - run %.16s", words[1], words[0]);
+    else snprintf(names[2 + nruns], sizeof names[0], "max - min");
+    const char *cols[DMF_ARGS_MAX + 3];
+    for (int k = 0; k < nruns + 3; k++) cols[k] = names[k];
+    cli_table t;
+    table_start(&t, nruns + 3);
+    table_header(&t, cols);
+    long left_out = 0;
     for (size_t i = 0; i < n; i++) {
+        if (!rows[i].differs && !all) {
+            left_out++;
+            continue;
+        }
         char name[128];
         snprintf(name, sizeof name, "%s%s%s", rows[i].scope, rows[i].scope[0] ? "." : "", rows[i].name);
-        int c = 0;
-        cell(&c, name);
-        cell(&c, rows[i].unit);
-        for (int k = 0; k < nruns; k++) cell_value(&c, &rows[i].values[k]);
-        end_row();
+        table_text(&t, name);
+        table_text(&t, rows[i].unit);
+        for (int k = 0; k < nruns; k++) table_value(&t, &rows[i].values[k]);
+        table_real(&t, difference(rows[i].values, nruns));
     }
-    none(n);
+    return print_table(S, &t) == CMD_OK ? left_out : -1;
 }
 
-/* compare ID ID...: parameters that differ, then all metrics, side by side. */
+/* compare ID ID... [all]: the parameters, then the metrics, that differ
+ * (all of them with `all`), side by side. */
 int compare_runs(dmf_session *S, int argc, char **argv)
 {
-    if (argc < 3) return cli_error(S, "compare: at least two run ids; usage: compare ID ID...");
+    int all = strcmp(argv[argc - 1], "all") == 0;
+    int nruns = argc - 1 - all;
+    if (nruns < 2) return cli_error(S, "compare: at least two run ids; usage: compare ID ID... [all]");
     dmf_store *st = session_store(S);
     if (!st) return CMD_ERROR;
     int64_t ids[DMF_ARGS_MAX];
-    int nruns = argc - 1;
     for (int i = 0; i < nruns; i++) {
         if (parse_run_id(S, argv[i + 1], &ids[i]) != 0) return CMD_ERROR;
         dmf_stored_run r;
@@ -205,13 +206,21 @@ int compare_runs(dmf_session *S, int argc, char **argv)
     dmf_compare_row *rows;
     size_t n;
     if (dmf_store_compare_params(st, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    printf("# parameters that differ\n");
-    compare_table("parameter", argv + 1, nruns, rows, n);
+    printf(all ? "# parameters\n" : "# parameters that differ\n");
+    long same_params = compare_table(S, "parameter", argv + 1, nruns, rows, n, all);
     free(rows);
+    if (same_params < 0) return CMD_ERROR;
     if (dmf_store_compare_metrics(st, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    printf("# metrics\n");
-    compare_table("metric", argv + 1, nruns, rows, n);
+    printf(all ? "# metrics\n" : "# metrics that differ\n");
+    long same_metrics = compare_table(S, "metric", argv + 1, nruns, rows, n, all);
     free(rows);
+    if (same_metrics < 0) return CMD_ERROR;
+    if (!all) {
+        char again[DMF_LINE_MAX];
+        join_words(again, sizeof again, argc, argv);
+        printf("# left out: %ld parameters and %ld metrics equal in every run (`%s all` lists them)\n",
+               same_params, same_metrics, again);
+    }
     return CMD_OK;
 }
 

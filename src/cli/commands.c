@@ -117,14 +117,18 @@ const dmf_command dmf_commands[] = {
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
      "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes`.",
      {COMP_MODE, COMP_NONE, COMP_NONE}},
-    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID...",
+    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all]",
      "the run against the linear solution, or stored runs side by side",
      "`compare linear` propagates the linear model from the run's initial perturbation and "
      "prints, per variable, the largest |nonlinear - linear| over the recorded run, "
      "normalized by u0 for velocities (the seed's epsilon_u, epsilon_v) and by the largest "
      "linear value for rates and angles; `to FILE` also plots these errors over time "
-     "(the seed's figures 3.7 and 3.9). `compare ID ID...` prints the parameters that "
-     "differ between stored runs, then their metrics.",
+     "(the seed's figures 3.7 and 3.9). `compare ID ID...` prints the parameters, then the "
+     "metrics, that differ between stored runs (bit for bit; NULL, shown as -, where a run "
+     "has none), one column per run and a difference column in the row's unit: for two "
+     "runs the second minus the first, for more the largest minus the smallest (- when a "
+     "value is text or NULL); a last line counts the rows equal in every run that were "
+     "left out, which `all` after the ids lists too.",
      {COMP_COMPARE, COMP_SYSTEM, COMP_NONE}},
     {"runs", NULL, 0, 4, cmd_runs, "runs [case NAME] [last N]", "list the stored runs",
      "A table of the runs in the database, oldest first: id, case, vehicle, stepper, aero "

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "cli.h"
+#include "table.h"
 
 #define DEG (180 / M_PI)
 
@@ -17,7 +18,7 @@ static void show_state(const dmf_sim *s)
            U[DMF_Q3], U[DMF_Q4]);
 }
 
-static void show_derivatives(dmf_session *S)
+static int show_derivatives(dmf_session *S)
 {
     const dmf_vehicle *v = cur_vehicle(S);
     const dmf_linear_config *L = dmf_vehicle_linear(v);
@@ -25,11 +26,19 @@ static void show_derivatives(dmf_session *S)
     dmf_derivatives(v, cur_case(S)->g, D, NULL);
     printf("# option-1 derivatives of vehicle %s, FM axes, about u0 = %g m/s, theta0 = %g deg\n",
            v->name, L->u0, L->theta0 * DEG);
-    printf("# %-8s %14s   %-6s %16s  %-9s %s\n", "nondim", "value", "dim", "value", "unit", "source");
-    for (int i = 0; i < DMF_NDERIV; i++)
-        printf("  %-8s %14.6g   %-6s %16.8g  %-9s %s\n", dmf_deriv_nd_name(i), L->nd[i],
-               dmf_deriv_dim_name(i), D[i], dmf_deriv_dim_unit(i),
-               isnan(L->dim[i]) ? "computed" : "override");
+    static const char *const cols[] = {"nondim", "value", "dim", "value", "unit", "source"};
+    cli_table t;
+    table_start(&t, 6);
+    table_header(&t, cols);
+    for (int i = 0; i < DMF_NDERIV; i++) {
+        table_text(&t, dmf_deriv_nd_name(i));
+        table_real_digits(&t, L->nd[i], 6);
+        table_text(&t, dmf_deriv_dim_name(i));
+        table_real_digits(&t, D[i], 8);
+        table_text(&t, dmf_deriv_dim_unit(i));
+        table_text(&t, isnan(L->dim[i]) ? "computed" : "override");
+    }
+    return table_print(&t) == 0 ? CMD_OK : cli_error(S, "out of memory printing a table");
 }
 
 int cmd_show(dmf_session *S, int argc, char **argv)
@@ -45,8 +54,7 @@ int cmd_show(dmf_session *S, int argc, char **argv)
                                                "coeffs", NULL};
     if (strcmp(topic, "derivatives") == 0) {
         if (argc != 2) return cli_error(S, "usage: show derivatives");
-        show_derivatives(S);
-        return CMD_OK;
+        return show_derivatives(S);
     }
     int is_state = 0;
     for (int i = 0; state_topics[i]; i++) is_state |= strcmp(topic, state_topics[i]) == 0;

@@ -37,3 +37,12 @@ SELECT r.id, r.case_name, r.vehicle_name, r.stepper, r.aero, r.dt, r.t_end, r.st
        (SELECT value FROM metrics m WHERE m.run = r.id AND m.name = 'final_vT') AS final_vT,
        (SELECT value FROM metrics m WHERE m.run = r.id AND m.name = 'final_gamma') AS final_gamma
 FROM runs r;
+-- Version 2 wrote 0 for the vortex-lattice outputs of a run of another
+-- model; that model did not fly: they are NULL, as version 3 writes them.
+UPDATE samples SET CLw = NULL, CDw = NULL, CMw = NULL, wake = NULL, heave = NULL, wpitch = NULL,
+                   GammaTE = NULL
+    WHERE run IN (SELECT id FROM runs WHERE aero <> 'uvlm');
+UPDATE metrics SET value = NULL
+    WHERE name IN ('final_CLw', 'final_CDw', 'final_CMw', 'final_wake', 'final_heave', 'final_wpitch',
+                   'final_GammaTE')
+      AND run IN (SELECT id FROM runs WHERE aero <> 'uvlm');

@@ -9,12 +9,6 @@
 #include "dmf/vars.h"
 #include "store_internal.h"
 
-void dmf_store_format_real(double v, char *buf, size_t n)
-{
-    /* What sqlite3_column_text() gives for a REAL. */
-    sqlite3_snprintf((int)n, buf, "%!.15g", v);
-}
-
 /* ---- binding and reading columns ----------------------------------------- */
 
 static int bound(dmf_store *st, int rc, int k, char *err, size_t n)
@@ -284,7 +278,8 @@ int dmf_store_run_params(dmf_store *st, int64_t run, dmf_param_row **rows, size_
 /* ---- compare ------------------------------------------------------------------ */
 
 /* Run the comparison query (columns scope, name, unit, then one value per
- * run; ids bound to ?1..?nruns); rows and values end in one allocation. */
+ * run, then whether they differ; ids bound to ?1..?nruns); rows and
+ * values end in one allocation. */
 static int compare(dmf_store *st, sqlite3_str *q, const int64_t *runs, int nruns,
                    dmf_compare_row **rows, size_t *nrows, char *err, size_t n)
 {
@@ -310,6 +305,7 @@ static int compare(dmf_store *st, sqlite3_str *q, const int64_t *runs, int nruns
         col_text(s, 1, r->name, sizeof r->name);
         col_text(s, 2, r->unit, sizeof r->unit);
         for (int k = 0; k < nruns; k++) col_value(s, 3 + k, (dmf_store_value *)(e + sizeof *r) + k);
+        r->differs = sqlite3_column_int(s, 3 + nruns);
         used++;
     }
     sqlite3_finalize(s);
@@ -333,31 +329,54 @@ static int compare(dmf_store *st, sqlite3_str *q, const int64_t *runs, int nruns
     return 0;
 }
 
+/* The comparison query: for each key (scope, name, unit, o) of the runs'
+ * rows in `keys` (whose "%s" is the run ids), the value in each run from
+ * `value` (a format taking ?k), whether any differs (IS NOT: a type, a bit
+ * or a NULL), sorted by `order`. */
+static int compare_query(dmf_store *st, const char *keys, const char *value, const char *order,
+                         const int64_t *runs, int nruns, dmf_compare_row **rows, size_t *nrows,
+                         char *err, size_t n)
+{
+    sqlite3_str *q = sqlite3_str_new(st->db), *ids = sqlite3_str_new(st->db);
+    sqlite3_str_appendall(q, "SELECT scope, name, unit");
+    for (int k = 1; k <= nruns; k++) sqlite3_str_appendf(q, ", v%d", k);
+    for (int k = 2; k <= nruns; k++) sqlite3_str_appendf(q, "%sv1 IS NOT v%d", k > 2 ? " OR " : ", ", k);
+    sqlite3_str_appendall(q, " FROM (SELECT k.scope AS scope, k.name AS name, k.unit AS unit, k.o AS o");
+    for (int k = 1; k <= nruns; k++) {
+        sqlite3_str_appendall(q, ", (");
+        sqlite3_str_appendf(q, value, k);
+        sqlite3_str_appendf(q, ") AS v%d", k);
+        sqlite3_str_appendf(ids, "%s?%d", k > 1 ? ", " : "", k);
+    }
+    char *idlist = sql_finish(st, ids, err, n);
+    if (!idlist) {
+        sqlite3_free(sqlite3_str_finish(q));
+        return -1;
+    }
+    sqlite3_str_appendall(q, " FROM (");
+    sqlite3_str_appendf(q, keys, idlist);
+    sqlite3_str_appendf(q, ") k) ORDER BY %s", order);
+    sqlite3_free(idlist);
+    return compare(st, q, runs, nruns, rows, nrows, err, n);
+}
+
 int dmf_store_compare_params(dmf_store *st, const int64_t *runs, int nruns, dmf_compare_row **rows,
                              size_t *nrows, char *err, size_t n)
 {
-    sqlite3_str *q = sqlite3_str_new(st->db);
-    sqlite3_str_appendall(q, "SELECT * FROM (SELECT k.scope, k.name, k.unit");
-    for (int k = 1; k <= nruns; k++)
-        sqlite3_str_appendf(q, ", (SELECT coalesce(text, value) FROM run_params p WHERE p.run = ?%d "
-                            "AND p.scope = k.scope AND p.name = k.name) AS v%d", k, k);
-    sqlite3_str_appendall(q, " FROM (SELECT DISTINCT scope, name, unit FROM run_params "
-                          "WHERE run IN (?1, ?2)) k) WHERE ");
-    /* Keep only the parameters whose values differ. */
-    for (int k = 2; k <= nruns; k++) sqlite3_str_appendf(q, "%sv1 IS NOT v%d", k > 2 ? " OR " : "", k);
-    return compare(st, q, runs, nruns, rows, nrows, err, n);
+    /* In the snapshot's order: the scopes as `run show`, table order within. */
+    return compare_query(st, "SELECT scope, name, unit, min(rowid) AS o FROM run_params WHERE run IN (%s) "
+                         "GROUP BY scope, name, unit",
+                         "SELECT coalesce(text, value) FROM run_params p WHERE p.run = ?%d "
+                         "AND p.scope = k.scope AND p.name = k.name",
+                         "scope DESC, o", runs, nruns, rows, nrows, err, n);
 }
 
 int dmf_store_compare_metrics(dmf_store *st, const int64_t *runs, int nruns, dmf_compare_row **rows,
                               size_t *nrows, char *err, size_t n)
 {
-    sqlite3_str *q = sqlite3_str_new(st->db);
-    sqlite3_str_appendall(q, "SELECT '', k.name, k.unit");
-    for (int k = 1; k <= nruns; k++)
-        sqlite3_str_appendf(q, ", (SELECT value FROM metrics m WHERE m.run = ?%d AND m.name = k.name)", k);
-    sqlite3_str_appendall(q, " FROM (SELECT DISTINCT name, unit FROM metrics WHERE run IN (?1, ?2)) k "
-                          "ORDER BY k.name");
-    return compare(st, q, runs, nruns, rows, nrows, err, n);
+    return compare_query(st, "SELECT DISTINCT '' AS scope, name, unit, 0 AS o FROM metrics WHERE run IN (%s)",
+                         "SELECT value FROM metrics m WHERE m.run = ?%d AND m.name = k.name",
+                         "name", runs, nruns, rows, nrows, err, n);
 }
 
 /* ---- plots ------------------------------------------------------------------- */

@@ -43,13 +43,13 @@ run_dmf -c 'vehicle new a; set m 2.5; set Cmq -3; vehicle show'
 assert_rc "vehicle show: exit status 0" 0
 assert_eq "vehicle show: title names it, in use" "$(printf '%s\n' "$OUT" | head -1)" "vehicle a (in use)"
 assert_lines "vehicle show: title and the $NV vehicle parameters" "$OUT" $((NV + 1))
-assert_match "vehicle show: m with unit and help" "$OUT" "^  m +2\.5 kg +# mass$"
-assert_match "vehicle show: Cmq" "$OUT" "^  Cmq +-3 +# option 1: non-dimensional derivative \(FM axes\)$"
-assert_match "vehicle show: Mq auto" "$OUT" "^  Mq +auto +# option 1: dimensional derivative; auto = computed from Cmq$"
+assert_match "vehicle show: m with unit and help" "$OUT" "^  m	2\.5 kg	# mass$"
+assert_match "vehicle show: Cmq" "$OUT" "^  Cmq	-3	# option 1: non-dimensional derivative \(FM axes\)$"
+assert_match "vehicle show: Mq auto" "$OUT" "^  Mq	auto	# option 1: dimensional derivative; auto = computed from Cmq$"
 assert_no_match "vehicle show: no case parameters" "$OUT" "^  (dt|aero|init\.)"
 run_dmf -c 'vehicle new a; set m 2.5; vehicle use default; vehicle show a'
 assert_eq "vehicle show NAME: another vehicle's title" "$(printf '%s\n' "$OUT" | head -1)" "vehicle a"
-assert_match "vehicle show NAME: its values, not the current ones" "$OUT" "^  m +2\.5 kg "
+assert_match "vehicle show NAME: its values, not the current ones" "$OUT" "^  m	2\.5 kg	"
 
 # --- case ------------------------------------------------------------------------
 run_dmf -c 'case list'
@@ -66,12 +66,12 @@ assert_eq "case delete" "$OUT" "  default${NL}* c2"
 run_dmf -c 'case new c1; set tend 7; case show'
 assert_eq "case show: title" "$(printf '%s\n' "$OUT" | head -1)" "case c1 (in use)"
 assert_lines "case show: title and the $NC case parameters" "$OUT" $((NC + 1))
-assert_match "case show: tend" "$OUT" "^  tend +7 s +# end time of \`run\` without a TIME$"
-assert_match "case show: init.theta in deg" "$OUT" "^  init.theta +0 deg +# initial pitch angle"
-assert_no_match "case show: no vehicle parameters" "$OUT" "^  (m|Ix|Cmq) "
+assert_match "case show: tend" "$OUT" "^  tend	7 s	# end time of \`run\` without a TIME$"
+assert_match "case show: init.theta in deg" "$OUT" "^  init.theta	0 deg	# initial pitch angle"
+assert_no_match "case show: no vehicle parameters" "$OUT" "^  (m|Ix|Cmq)[[:space:]]"
 run_dmf -c 'case new c1; set tend 7; case use default; case show c1'
 assert_eq "case show NAME: title" "$(printf '%s\n' "$OUT" | head -1)" "case c1"
-assert_match "case show NAME: its values" "$OUT" "^  tend +7 s "
+assert_match "case show NAME: its values" "$OUT" "^  tend	7 s	"
 run_dmf -c 'vehicle new same; case new same; vehicle list; case list'
 assert_eq "vehicles and cases have separate names" "$OUT" "  default${NL}* same${NL}  default${NL}* same"
 
@@ -92,8 +92,8 @@ assert_eq "show case: title" "$(printf '%s\n' "$OUT" | head -1)" "case default"
 assert_lines "show case: its parameters" "$OUT" $((NC + 1))
 run_dmf -c 'show settings'
 assert_eq "show settings: title" "$(printf '%s\n' "$OUT" | head -1)" "settings"
-assert_match "show settings: store.every, 0 by default" "$OUT" "^  store\.every +0 +# N > 0: keep every N-th step "
-assert_match "show settings: store.dt, auto by default" "$OUT" "^  store\.dt +auto +# simulated time between the samples "
+assert_match "show settings: store.every, 0 by default" "$OUT" "^  store\.every	0	# N > 0: keep every N-th step "
+assert_match "show settings: store.dt, auto by default" "$OUT" "^  store\.dt	auto	# simulated time between the samples "
 run_dmf -c 'show store.*; set store.every 10; show store.*'
 assert_match "show store.*: store.dt rules by default" "$OUT" "^# store\.dt rules: one sample every 0\.02 s of flight \(auto for this vehicle and case\) and the last state$"
 assert_match "show store.*: store.every rules when set" "$OUT" "^# store\.every rules: one step in 10 is kept \(and the last\); store\.dt is ignored$"
@@ -103,7 +103,7 @@ run_dmf -c 'show nothing.*'
 assert_eq "show PATTERN: no match is an error" "$ERR" "-c:1: no parameter matches 'nothing.*' (\`help parameters\` lists them)"
 run_dmf -c 'show settings'
 assert_match "show settings: which of them rules" "$OUT" "^# store\.dt rules: one sample every 0\.02 s of flight \(auto for this vehicle and case\) and the last state$"
-assert_no_match "show settings: no vehicle or case parameters" "$OUT" "^  (m|dt) "
+assert_no_match "show settings: no vehicle or case parameters" "$OUT" "^  (m|dt)[[:space:]]"
 run_dmf -c 'show all'
 assert_rc "show all: exit status 0" 0
 assert_eq "show all: vehicle, case and settings sections" \

@@ -111,7 +111,7 @@ assert_rc "show derivatives: exit status 0" 0
 assert_eq "show derivatives: title" "$(printf '%s\n' "$OUT" | head -1)" \
     "# option-1 derivatives of vehicle jetstar, FM axes, about u0 = 136.33 m/s, theta0 = 0 deg"
 assert_match "show derivatives: second line is a header" "$(printf '%s\n' "$OUT" | sed -n 2p)" \
-    "^# nondim +value +dim +value +unit +source$"
+    "^# nondim	value	dim	value	unit	source$"
 assert_lines "show derivatives: 21 derivatives and 2 header lines" "$OUT" 23
 D=$OUT
 dim() { printf '%s\n' "$D" | awk -v n="$1" '$3 == n { print $4 }'; }
@@ -130,7 +130,7 @@ assert_rel "Yp = rho u0 b S Cyp / 4" "$(dim Yp)" "$(jet 'r*u*b*S*0.1779/4')" 1e-
 assert_rel "Lv = rho u0 b S Clv / 2" "$(dim Lv)" "$(jet 'r*u*b*S*(-0.08)/2')" 1e-7
 assert_rel "Lp = rho u0 b^2 S Clp / 4" "$(dim Lp)" "$(jet 'r*u*b*b*S*(-0.366)/4')" 1e-7
 assert_rel "Nr = rho u0 b^2 S Cnr / 4" "$(dim Nr)" "$(jet 'r*u*b*b*S*(-0.16)/4')" 1e-7
-assert_match "show derivatives: units" "$D" "^  Cmq +-0\.82 +Mq +-19133\.763 +kg m\^2/s +computed$"
+assert_match "show derivatives: units" "$D" "^  Cmq	-0\.82	Mq	-19133\.763	kg m\^2/s	computed$"
 assert_no_match "show derivatives: no override yet" "$D" "override$"
 
 run_dmf -c 'source data/jetstar.dmf; set theta0 10; show derivatives'
@@ -144,11 +144,11 @@ D=$OUT
 assert_rel "Zu follows the case's g" "$(dim Zu)" "$(awk 'BEGIN { printf "%.17g", -2 * 17329 * 5 / 136.33 }')" 1e-7
 run_dmf -c 'source data/jetstar.dmf; set Zw -20000; set Cmq -1; show derivatives'
 D=$OUT
-assert_match "show derivatives: an override is marked" "$D" "^  Czw +-5\.2 +Zw +-20000 +kg/s +override$"
+assert_match "show derivatives: an override is marked" "$D" "^  Czw	-5\.2	Zw	-20000	kg/s	override$"
 assert_rel "show derivatives: a new non-dimensional value is used" "$(dim Mq)" "$(jet 'r*u*c*c*S*(-1)/4')" 1e-7
 run_dmf -c 'source data/jetstar.dmf; set Zw -20000; set Zw auto; show derivatives'
 D=$OUT
-assert_match "show derivatives: auto goes back to computed" "$D" "^  Czw +-5\.2 +Zw +-21884\.237 +kg/s +computed$"
+assert_match "show derivatives: auto goes back to computed" "$D" "^  Czw	-5\.2	Zw	-21884\.237	kg/s	computed$"
 
 # --- checks made when a run is built ---------------------------------------------
 run_dmf -c 'set Ixz 2; echo set-ok; step'

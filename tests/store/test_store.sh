@@ -13,8 +13,8 @@ run_dmf --db "$DB" "$J" -c 'excite short-period 0.01; set store.every 10; run 5'
 assert_rc "short-period run stored" 0
 run_dmf --db "$DB" -c 'runs'
 assert_match "runs: header names the columns" "$OUT" "^# id	case	vehicle	stepper	aero	dt\[s\]	t_end\[s\]	steps	status"
-assert_match "runs: run 1 complete, 60000 steps" "$OUT" "^  1	jetstar-cruise	jetstar	ab2	linear	0.001	60.0	60000	complete	"
-assert_match "runs: run 2 complete, 5000 steps" "$OUT" "^  2	jetstar-cruise	jetstar	ab2	linear	0.001	5.0	5000	complete	"
+assert_match "runs: run 1 complete, 60000 steps" "$OUT" "^  1	jetstar-cruise	jetstar	ab2	linear	0.001	60	60000	complete	"
+assert_match "runs: run 2 complete, 5000 steps" "$OUT" "^  2	jetstar-cruise	jetstar	ab2	linear	0.001	5	5000	complete	"
 run_dmf --db "$DB" -c 'runs last 1'
 assert_lines "runs last 1: header and one row" "$OUT" 2
 run_dmf --db "$DB" -c 'runs case nosuch'
@@ -37,9 +37,9 @@ assert_match "run_params carry units" "$units" "^m/s$"
 run_dmf --db "$DB" -c 'compare 1 2'
 assert_match "compare: header" "$OUT" "^# parameters that differ"
 assert_match "compare: init.theta differs (phugoid vs short-period excitation)" "$OUT" "^  case.init.theta	deg	"
-assert_match "compare: store.every differs" "$OUT" "^  session.store.every		100(.0)?	10(.0)?$"
+assert_match "compare: store.every differs, an integer, with the difference" "$OUT" "^  session.store.every		100	10	-90$"
 assert_no_match "compare: equal parameters are not listed" "$OUT" "^  vehicle.m	"
-assert_match "compare: metrics" "$OUT" "^  final_t	s	60.0	5.0$"
+assert_match "compare: metrics, B - A with its unit" "$OUT" "^  final_t	s	60	5	-55$"
 
 # rerun: bit-identical samples.
 run_dmf --db "$DB" -c 'rerun 1'
@@ -52,7 +52,7 @@ assert_close "rerun: every sample matched" "$same" 601 0
 assert_close "rerun: no sample differs in a single bit" "$diff" 0 0
 bits=$(sqlite3 "$DB" "SELECT hex(a.uB) = hex(b.uB) FROM samples a, samples b WHERE a.run = 1 AND b.run = 3 AND a.step = 60000 AND b.step = 60000")
 run_dmf --db "$DB" -c 'run show 3'
-assert_match "run show: the record" "$OUT" "^  3	jetstar-cruise	jetstar	ab2	linear	0.001	60.0	60000	100	complete	"
+assert_match "run show: the record" "$OUT" "^  3	jetstar-cruise	jetstar	ab2	linear	0.001	60	60000	100	complete	"
 assert_match "run show: metrics" "$OUT" "^  final_vT	"
 assert_match "run show: the snapshot" "$OUT" "^  vehicle	Zw	auto	kg/s$"
 

@@ -1,7 +1,6 @@
 /* test_store_query.c - the typed reads of the store against a real SQLite
  * :memory: database filled through the public store API. */
 #include "testutil.h"
-#include <sqlite3.h>
 #include <stdlib.h>
 #include "dmf/store.h"
 
@@ -149,20 +148,24 @@ static void test_compare(void **state)
     dmf_compare_row *r;
     size_t n;
     assert_int_equal(dmf_store_compare_params(st, ids, 2, &r, &n, err, sizeof err), 0);
-    int dt = 0;
+    int dt = 0, g = 0;
     for (size_t i = 0; i < n; i++) {
-        /* only parameters that differ */
+        /* every parameter, marked when its values differ */
         const dmf_store_value *a = &r[i].values[0], *b = &r[i].values[1];
-        assert_false(a->type == b->type && a->type == DMF_VALUE_REAL && a->real == b->real);
-        assert_false(a->type == b->type && a->type == DMF_VALUE_TEXT && !strcmp(a->text, b->text));
+        int same = a->type == b->type && (a->type == DMF_VALUE_NULL ||
+                                          (a->type == DMF_VALUE_REAL && a->real == b->real) ||
+                                          (a->type == DMF_VALUE_TEXT && !strcmp(a->text, b->text)));
+        assert_int_equal(r[i].differs, !same);
         if (!strcmp(r[i].scope, "case") && !strcmp(r[i].name, "dt")) {
             dt = 1;
+            assert_true(r[i].differs);
             assert_close(a->real, 0.01, 0);
             assert_close(b->real, 0.02, 0);
         }
-        assert_false(!strcmp(r[i].name, "g")); /* equal in both */
+        if (!strcmp(r[i].name, "g")) g = !r[i].differs; /* equal in both */
     }
     assert_true(dt);
+    assert_true(g);
     free(r);
     assert_int_equal(dmf_store_compare_metrics(st, ids, 2, &r, &n, err, sizeof err), 0);
     int t = 0;
@@ -211,29 +214,6 @@ static void test_run_values(void **state)
     assert_true(isnan(out[2]));
 }
 
-/* The table format of a REAL is exactly what SQLite itself makes of it. */
-static void test_format_real(void **state)
-{
-    (void)state;
-    sqlite3 *db;
-    assert_int_equal(sqlite3_open(":memory:", &db), SQLITE_OK);
-    const double v[] = {0, 60, 0.001, -136.179536666443, 6.14974184907482e-06, 1e20, 1.0 / 3, 100, 2.5e-300};
-    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
-        sqlite3_stmt *s;
-        assert_int_equal(sqlite3_prepare_v2(db, "SELECT CAST(?1 AS TEXT)", -1, &s, NULL), SQLITE_OK);
-        assert_int_equal(sqlite3_bind_double(s, 1, v[i]), SQLITE_OK);
-        assert_int_equal(sqlite3_step(s), SQLITE_ROW);
-        char buf[64];
-        dmf_store_format_real(v[i], buf, sizeof buf);
-        assert_string_equal(buf, (const char *)sqlite3_column_text(s, 0));
-        sqlite3_finalize(s);
-    }
-    sqlite3_close(db);
-    char buf[64];
-    dmf_store_format_real(60, buf, sizeof buf);
-    assert_string_equal(buf, "60.0");
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,7 +223,6 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_compare, setup, teardown),
         cmocka_unit_test_setup_teardown(test_samples, setup, teardown),
         cmocka_unit_test_setup_teardown(test_run_values, setup, teardown),
-        cmocka_unit_test(test_format_real),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
