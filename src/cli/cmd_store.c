@@ -1,6 +1,5 @@
 /* cmd_store.c - the database at the prompt: db, save, load, runs, run show,
  * rerun, compare ID..., and storing each run as it advances. */
-#include <inttypes.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
