@@ -131,16 +131,20 @@ const dmf_command dmf_commands[] = {
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
      "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes`.",
      COMPLETE({"^", COMP_MODE, NULL})},
-    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID...",
+    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all]",
      "the run against the linear solution, or stored runs side by side",
      "`compare linear` propagates the linear model from the run's initial perturbation and "
      "prints, per variable, the largest |nonlinear - linear| over the recorded run, "
      "normalized by u0 for velocities (the seed's epsilon_u, epsilon_v) and by the largest "
      "linear value for rates and angles; `to FILE` also plots these errors over time "
-     "(the seed's figures 3.7 and 3.9). `compare ID ID...` prints the parameters that "
-     "differ between stored runs, then their metrics.",
+     "(the seed's figures 3.7 and 3.9). `compare ID ID...` prints the parameters, then the "
+     "metrics, that differ between stored runs (bit for bit; NULL, shown as -, where a run "
+     "has none), one column per run and a difference column in the row's unit: for two "
+     "runs the second minus the first, for more the largest minus the smallest (- when a "
+     "value is text or NULL); a last line counts the rows equal in every run that were "
+     "left out, which `all` after the ids lists too.",
      COMPLETE({"to", COMP_FILE, NULL}, {"^", COMP_RUN_ID, "linear"}, {"^linear", COMP_NONE, "long lat to"},
-              {"^linear *", COMP_NONE, "to"}, {"", COMP_RUN_ID, NULL})},
+              {"^linear *", COMP_NONE, "to"}, {"", COMP_RUN_ID, "all"})},
     {"runs", NULL, 0, 4, cmd_runs, "runs [case NAME] [last N]", "list the stored runs",
      "A table of the runs in the database, oldest first: id, case, vehicle, stepper, aero "
      "model, time step, end time, steps, status, wall time, start time.",
