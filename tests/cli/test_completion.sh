@@ -76,7 +76,7 @@ completed a 'plot runs final_x vs ten' 'plot runs final_x vs tend '
 for typed in 'run show ' 'load run ' 'rerun ' 'plot z run ' 'db export ' 'db delete run '; do
     tabs_list a "$typed" '^1 +2 *$' "Tab Tab after '$typed' lists the stored run ids"
 done
-tabs_list a 'compare 1 ' '^1 +2 +all *$' "Tab Tab after 'compare 1 ' lists the stored run ids and all
+tabs_list a 'compare 1 ' '^1 +2 +all *$' "Tab Tab after 'compare 1 ' lists the stored run ids and all"
 tabs_list a 'compare ' '^1 +2 +linear *$' "Tab Tab after compare lists the run ids and linear"
 assert_alive a "the session is still there"
 send a 'quit'
