@@ -1,10 +1,48 @@
 /* cmd_objects.c - `vehicle` and `case` (one handler for both lists of the
- * workspace), `set`, and `show` of parameters. */
+ * workspace, and of those saved in the database), `set`, and `show` of
+ * parameters. */
 #include <fnmatch.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "cli.h"
+#include "table.h"
+
+dmf_store *session_store_if_any(dmf_session *S, char *err, size_t n)
+{
+    dmf_workspace *w = &S->ws;
+    err[0] = '\0';
+    if (!w->store && !w->db_failed && strcmp(w->db_path, ":memory:") != 0 && access(w->db_path, F_OK) != 0)
+        return NULL; /* opening would create it */
+    return dmf_ws_store(w, err, n);
+}
+
+/* `vehicle list saved`, `case list saved`: names and when they were saved. */
+static int list_saved(dmf_session *S, dmf_kind k)
+{
+    const char *kind = dmf_kind_name(k);
+    char why[1024];
+    dmf_store *st = session_store_if_any(S, why, sizeof why);
+    if (!st && why[0]) return cli_error(S, "%s list saved: %s", kind, why);
+    if (!st) {
+        printf("no %s saved: the database %s does not exist yet (`save %s [NAME]` creates it)\n", kind,
+               S->ws.db_path, kind);
+        return CMD_OK;
+    }
+    dmf_store_name *names;
+    size_t n;
+    if (dmf_store_names(st, k == DMF_VEHICLES ? DMF_NAMES_VEHICLES : DMF_NAMES_CASES, &names, &n,
+                        S->err, sizeof S->err) != 0)
+        return CMD_ERROR;
+    if (n == 0)
+        printf("no %s saved in %s (`save %s [NAME]` saves the current one)\n", kind, dmf_store_path(st), kind);
+    else
+        printf("# %s\tsaved_at\n", kind);
+    for (size_t i = 0; i < n; i++) printf("  %s\t%s\n", names[i].name, names[i].saved_at);
+    free(names);
+    return CMD_OK;
+}
 
 static int need(dmf_session *S, dmf_kind k, const char *name)
 {
@@ -14,18 +52,25 @@ static int need(dmf_session *S, dmf_kind k, const char *name)
     return i;
 }
 
-static void show_scope(dmf_session *S, dmf_scope scope, void *obj)
+/* A table of the scope's parameters: name, value with its unit, "# help". */
+static int show_scope(dmf_session *S, dmf_scope scope, void *obj)
 {
     dmf_param_target t = cur_target(S);
     if (scope == DMF_SCOPE_VEHICLE) t.vehicle = obj;
     if (scope == DMF_SCOPE_CASE) t.cas = obj;
+    cli_table tab;
+    table_start(&tab, 3);
     for (int i = 0; i < dmf_param_count(); i++) {
         const dmf_param *p = dmf_param_at(i);
         if (p->scope != scope) continue;
-        char value[128];
+        char value[128], help[512];
         dmf_param_format(p, t, value, sizeof value);
-        printf("  %-12s %-22s # %s\n", p->name, value, p->help);
+        snprintf(help, sizeof help, "# %s", p->help);
+        table_text(&tab, p->name);
+        table_text(&tab, value);
+        table_text(&tab, help);
     }
+    return table_print(&tab) == 0 ? CMD_OK : cli_error(S, "out of memory printing a table");
 }
 
 static int object_cmd(dmf_session *S, dmf_kind k, int argc, char **argv)
@@ -35,7 +80,8 @@ static int object_cmd(dmf_session *S, dmf_kind k, int argc, char **argv)
     dmf_workspace *w = &S->ws;
     int nargs = argc - 2, current = dmf_ws_current(w, k);
     if (strcmp(sub, "list") == 0) {
-        if (nargs != 0) return cli_error(S, "usage: %s list", kind);
+        if (nargs == 1 && strcmp(argv[2], "saved") == 0) return list_saved(S, k);
+        if (nargs != 0) return cli_error(S, "usage: %s list [saved]", kind);
         for (int i = 0; i < dmf_ws_count(w, k); i++)
             printf("%c %s\n", i == current ? '*' : ' ', (char *)dmf_ws_item(w, k, i));
         return CMD_OK;
@@ -45,8 +91,7 @@ static int object_cmd(dmf_session *S, dmf_kind k, int argc, char **argv)
         int i = nargs ? need(S, k, argv[2]) : current;
         if (i < 0) return CMD_ERROR;
         printf("%s %s%s\n", kind, (char *)dmf_ws_item(w, k, i), i == current ? " (in use)" : "");
-        show_scope(S, scope, dmf_ws_item(w, k, i));
-        return CMD_OK;
+        return show_scope(S, scope, dmf_ws_item(w, k, i));
     }
     if (strcmp(sub, "new") == 0 || strcmp(sub, "use") == 0 || strcmp(sub, "delete") == 0) {
         if (nargs != 1) return cli_error(S, "usage: %s %s NAME", kind, sub);
@@ -153,15 +198,15 @@ int show_params(dmf_session *S, int argc, char **argv)
             int all = strcmp(argv[i], "all") == 0;
             if (all || argv[i][0] == 'v') {
                 printf("vehicle %s\n", cur_vehicle(S)->name);
-                show_scope(S, DMF_SCOPE_VEHICLE, cur_vehicle(S));
+                if (show_scope(S, DMF_SCOPE_VEHICLE, cur_vehicle(S)) != CMD_OK) return CMD_ERROR;
             }
             if (all || argv[i][0] == 'c') {
                 printf("case %s\n", cur_case(S)->name);
-                show_scope(S, DMF_SCOPE_CASE, cur_case(S));
+                if (show_scope(S, DMF_SCOPE_CASE, cur_case(S)) != CMD_OK) return CMD_ERROR;
             }
             if (all || argv[i][0] == 's') {
                 printf("settings\n");
-                show_scope(S, DMF_SCOPE_SETTINGS, &S->ws.settings);
+                if (show_scope(S, DMF_SCOPE_SETTINGS, &S->ws.settings) != CMD_OK) return CMD_ERROR;
                 store_shown = 1;
             }
         } else if (strpbrk(argv[i], "*?[")) {
