@@ -484,6 +484,27 @@ static int migrate_body(dmf_store *st, void *ctx, char *err, size_t n)
     return exec(st, "PRAGMA user_version = " DMF_STR(DMF_SCHEMA_VERSION), err, n);
 }
 
+/* After a failed open: a file in a directory this process cannot write.
+ * SQLite says only "attempt to write a readonly database" (or "unable to
+ * open database file" for a new one), whereas WAL needs the directory for
+ * the -wal and -shm files it keeps beside the database. */
+static void explain_directory(dmf_store *st, const char *path, char *err, size_t n)
+{
+    int code = sqlite3_errcode(st->db) & 0xff;
+    if (strcmp(path, ":memory:") == 0 || (code != SQLITE_READONLY && code != SQLITE_CANTOPEN)) return;
+    char dir[1024];
+    const char *slash = strrchr(path, '/');
+    if (!slash) snprintf(dir, sizeof dir, ".");
+    else snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    if (access(dir, W_OK) == 0 || errno != EACCES) return; /* not the cause */
+    if (access(path, F_OK) != 0)
+        snprintf(err, n, "database %s: cannot create it: the directory %s is not writable", path, dir);
+    else
+        snprintf(err, n, "database %s: the directory %s is not writable, and the database needs it "
+                 "for its -wal and -shm files (copy the file to a writable directory, or make "
+                 "that one writable)", path, dir);
+}
+
 int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
 {
     *out = NULL;
@@ -495,6 +516,7 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
     int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
     if (sqlite3_open_v2(path, &st->db, flags, NULL) != SQLITE_OK) {
         store_fail(st, err, n, "cannot open");
+        explain_directory(st, path, err, n);
         dmf_store_close(st);
         return -1;
     }
@@ -530,6 +552,7 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
     *out = st;
     return 0;
 bad:
+    explain_directory(st, path, err, n);
     dmf_store_close(st);
     return -1;
 }

@@ -199,14 +199,28 @@ assert_eq "full disk mid-run: the script exits 1, the state is there" "$RC $(cat
 assert_match "full disk mid-run: the run is marked error with the reason (as far as the disk allows), its chunks kept" \
     "$(sqlite3 "$TMPD/full2.db" "SELECT status, message, (SELECT count(*) FROM samples) > 100 FROM runs")" \
     "^(error\|its samples could not be stored: database .*full2.db: (disk I/O error|database or disk is full)|running\|)\|1$"
-if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
-    mkdir "$TMPD/ro" && cp "$DB" "$TMPD/ro/r.db" && chmod 555 "$TMPD/ro" && chmod 444 "$TMPD/ro/r.db" && chmod 755 "$TMPD"
-    # The binary and the script where nobody can reach them, wherever the
-    # checkout is (its parent may be private).
-    cp "$DMF" "$TMPD/dmf-as-nobody" && cp "$J" "$TMPD/j-as-nobody.dmf" && chmod 755 "$TMPD/dmf-as-nobody" && chmod 644 "$TMPD/j-as-nobody.dmf"
-    out=$(cd "$TMPD" && setpriv --reuid=nobody --regid=nogroup --clear-groups "$TMPD/dmf-as-nobody" --db "$TMPD/ro/r.db" "$TMPD/j-as-nobody.dmf" -c 'run 1; print t' 2>&1)
-    assert_match "read-only database: the run goes on" "$out" "^1$"
-    assert_match "read-only database: one line naming the file" "$out" "^warning: run not stored: database .*ro/r.db: .*(readonly|read-only|unable to open)"
+# A database in a directory this user cannot write: WAL keeps its -wal and
+# -shm files there, and the message names the directory.  Root may write
+# anywhere, so as root the program runs as nobody; the binary and the
+# script are copied where nobody reaches them, wherever the checkout is
+# (its parent may be private, as a clone under `mktemp -d` is).
+as_user=
+if [ "$(id -u)" -eq 0 ]; then
+    command -v setpriv >/dev/null && as_user="setpriv --reuid=nobody --regid=nogroup --clear-groups"
+fi
+if [ "$(id -u)" -ne 0 ] || [ -n "$as_user" ]; then
+    mkdir "$TMPD/ro" && cp "$DB" "$TMPD/ro/r.db" && chmod 755 "$TMPD"
+    [ -n "$as_user" ] && chown nobody "$TMPD/ro/r.db"
+    cp "$DMF" "$TMPD/dmf-copy" && cp "$J" "$TMPD/j-copy.dmf" && chmod 755 "$TMPD/dmf-copy" && chmod 644 "$TMPD/j-copy.dmf"
+    chmod 555 "$TMPD/ro"
+    out=$(cd "$TMPD" && $as_user "$TMPD/dmf-copy" --db "$TMPD/ro/r.db" "$TMPD/j-copy.dmf" -c 'run 1; print t' 2>&1)
+    assert_match "read-only directory: the run goes on" "$out" "^1$"
+    assert_match "read-only directory: one line naming the directory and why the database needs it" "$out" \
+        "^warning: run not stored: database .*/ro/r.db: the directory .*/ro is not writable, and the database needs it for its -wal and -shm files"
+    out=$(cd "$TMPD" && $as_user "$TMPD/dmf-copy" --db "$TMPD/ro/new.db" -c 'runs' 2>&1)
+    assert_match "read-only directory: a new database cannot be created there, and the message says why" "$out" \
+        "^-c:1: .*database .*/ro/new.db: cannot create it: the directory .*/ro is not writable"
+    chmod 755 "$TMPD/ro" # for the clean-up
 fi
 
 # A process killed in the middle of a run leaves a consistent database.
