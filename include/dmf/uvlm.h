@@ -200,8 +200,9 @@ int dmf_uvlm_collocation_points(const dmf_uvlm *s, double *x, double *y, double 
  * loads, ny values from y = -b/2 to b/2.  Returns 0, or -1 when q = 0. */
 int dmf_uvlm_strip_cl(const dmf_uvlm *s, double *cl);
 /* Steps whose shedding line moved more than a quarter chord (the seed's
- * restriction on dt), and the largest such travel in chords; the first
- * solution counts too when |V| dt > c/4. */
+ * restriction on dt; a step of exactly c/4 is within it, round-off
+ * aside), and the largest such travel in chords; the first solution
+ * counts too when |V| dt > c/4. */
 long dmf_uvlm_long_steps(const dmf_uvlm *s, double *max_travel);
 
 /* Counters of the Biot-Savart kernel for benchmarks: calls, wall seconds

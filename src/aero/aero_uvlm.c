@@ -382,8 +382,10 @@ static int uvlm_warning(void *self, char *msg, size_t n)
     double travel;
     long steps = dmf_uvlm_long_steps(m->wing, &travel);
     if (steps <= 0) return 0;
-    snprintf(msg, n, "the wing moved more than a quarter chord in %ld steps (up to %.3g chords): "
-             "the vortex-lattice model wants a smaller dt", steps, travel);
+    /* Enough digits that a travel just past 0.25 does not read as 0.25. */
+    int digits = travel < 0.2505 ? 7 : 3;
+    snprintf(msg, n, "the wing moved more than a quarter chord in %ld step%s (up to %.*g chords): "
+             "the vortex-lattice model wants a smaller dt", steps, steps == 1 ? "" : "s", digits, travel);
     return 1;
 }
 

@@ -29,6 +29,11 @@
 
 #define MAX_PANELS 4096
 #define MAX_ROWS 100000
+/* The seed's restriction on dt: the shedding line moves at most a quarter
+ * chord per step.  A step of exactly a quarter chord (U dt = c / 4) is
+ * within it whatever the round-off of the positions, hence the margin
+ * (relative 1e-6: far above round-off, far below what matters). */
+#define LONG_STEP_CHORDS (0.25 * (1 + 1e-6))
 
 static inline vec3 v3p(const double *a) { return v3(a[0], a[1], a[2]); }
 
@@ -656,7 +661,7 @@ static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int 
         memcpy(s->wz, s->Sz, np1 * sizeof(double));
         memcpy(s->wg, s->gam + (size_t)(s->nx - 1) * ny, ny * sizeof(double));
         s->nr = keep + 1;
-        if (E->travel > 0.25) {
+        if (E->travel > LONG_STEP_CHORDS) {
             s->nlong++;
             if (E->travel > s->maxtravel) s->maxtravel = E->travel;
         }
@@ -872,7 +877,7 @@ static void start_pose(dmf_uvlm *s, const dmf_uvlm_motion *m0, pose *P0)
         double d = v3_norm(v) * cfg->dt / cfg->c;
         if (d > tr) tr = d;
     }
-    if (tr > 0.25) { s->nlong = 1; s->maxtravel = tr; }
+    if (tr > LONG_STEP_CHORDS) { s->nlong = 1; s->maxtravel = tr; }
 }
 
 /* The prerolled wake: that of a long flight at the t0 velocities,
