@@ -141,6 +141,12 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
 int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n);
 int dmf_ws_load_run(dmf_workspace *w, int64_t id, dmf_stored_run *out, char *err, size_t n);
 
+/* For a progress display: the seconds left until end_step at the rate
+ * since a first look at (look_time, look_step), so that what came before
+ * the steps (the set-up, the database's first write) does not count; NAN
+ * before any step since that look. */
+double dmf_eta_seconds(double look_time, long look_step, double now, long step, long end_step);
+
 /* Steps to cover T seconds at dt (the last one ends at or just past T). */
 long dmf_steps_for(double T, double dt);
 

@@ -7,27 +7,70 @@
 #include "cli.h"
 #include "dmf/clock.h"
 
-/* Progress bar on stderr, drawn only once a run has taken a second. */
+/* The progress bar on stderr (a terminal), drawn once a run has taken a
+ * second.  When stdout is that terminal too, a watched line or a warning
+ * clears the bar first and draws it again after: they never share a line. */
 typedef struct {
-    double start, last_draw;
-    long first, total;
-    int drawn;
-} progress;
+    double start, last_draw;     /* wall clock */
+    double look_time;            /* the first look: the ETA's rate is measured from there */
+    long first_step, look_step, end_step;
+    int looked, drawn, shares_terminal;
+    char text[200];
+} progress_bar;
+
+static void bar_clear(progress_bar *bar)
+{
+    if (!bar || !bar->drawn) return;
+    fputs("\r\033[K", stderr);
+    bar->drawn = 0;
+}
+
+static void bar_draw(progress_bar *bar)
+{
+    fprintf(stderr, "\r\033[K%s", bar->text);
+    bar->drawn = 1;
+}
+
+/* Before and after a line of ours on stdout or stderr. */
+static void bar_hide(progress_bar *bar)
+{
+    if (bar && bar->shares_terminal) bar_clear(bar);
+}
+
+static void bar_show_again(progress_bar *bar)
+{
+    if (!bar || !bar->shares_terminal || !bar->text[0]) return;
+    fflush(stdout);
+    bar_draw(bar);
+}
 
 static int progress_sink(void *ctx, dmf_sim *sim)
 {
-    progress *p = ctx;
+    progress_bar *p = ctx;
     double t = dmf_clock_seconds();
+    if (!p->looked) { /* what came before (the database, the first output) is no part of the rate */
+        p->looked = 1;
+        p->look_time = t;
+        p->look_step = sim->step;
+    }
     if (t - p->start < 1.0 || t - p->last_draw < 0.1) return 0;
     p->last_draw = t;
-    p->drawn = 1;
-    double frac = (double)(sim->step - p->first) / (double)p->total;
+    double frac = (double)(sim->step - p->first_step) / (double)(p->end_step - p->first_step);
     int width = 30, fill = (int)(frac * width);
-    double eta = frac > 0 ? (t - p->start) * (1 - frac) / frac : 0;
-    fprintf(stderr, "\r\033[K[%.*s%*s] %3.0f%%  t = %.6g s  eta %.0f s", fill,
-            "##############################", width - fill, "", 100 * frac, sim->now.t, eta);
+    double eta = dmf_eta_seconds(p->look_time, p->look_step, t, sim->step, p->end_step);
+    char eta_text[32] = "";
+    if (isfinite(eta)) snprintf(eta_text, sizeof eta_text, "  eta %.0f s", eta);
+    snprintf(p->text, sizeof p->text, "[%.*s%*s] %3.0f%%  t = %.6g s%s", fill,
+             "##############################", width - fill, "", 100 * frac, sim->now.t, eta_text);
+    bar_draw(p);
     return 0;
 }
+
+/* The sinks' and hooks' context during an advance. */
+typedef struct {
+    dmf_session *S;
+    progress_bar *bar;           /* NULL: none */
+} advance_ui;
 
 static void print_watch_header(dmf_session *S)
 {
@@ -42,23 +85,28 @@ static void print_watch_header(dmf_session *S)
 
 static int watch_sink(void *ctx, dmf_sim *sim)
 {
-    dmf_session *S = ctx;
+    advance_ui *ui = ctx;
+    dmf_session *S = ui->S;
     if (dmf_sim_current_loads(sim) != 0) return 1;
     double var[DMF_NVARS];
     dmf_vars_eval(&sim->now, &sim->vehicle, var);
+    bar_hide(ui->bar);
     if (S->watch_header_due) {
         print_watch_header(S);
         S->watch_header_due = 0;
     }
     for (int i = 0; i < S->nwatch; i++) printf("%s%.10g", i ? "\t" : "", var[S->watch[i]]);
     printf("\n");
+    bar_show_again(ui->bar);
     return 0;
 }
 
 static void print_warning(void *ctx, const char *line)
 {
-    (void)ctx;
+    advance_ui *ui = ctx;
+    bar_hide(ui->bar);
     fprintf(stderr, "warning: %s\n", line);
+    bar_show_again(ui->bar);
 }
 
 /* One line on stderr after a stored run (stdout stays the script's), and a
@@ -84,22 +132,25 @@ int session_advance(dmf_session *S, long nsteps)
     if (nsteps <= 0) return CMD_OK;
     if (dmf_sim_reserve(sim, nsteps) != 0) return cli_error(S, "%s", sim->err); /* before any output */
     long before = sim->step;
-    progress prog = {dmf_clock_seconds(), 0, before, nsteps, 0};
+    progress_bar bar = {.start = dmf_clock_seconds(), .first_step = before, .end_step = before + nsteps,
+                        .shares_terminal = isatty(STDOUT_FILENO)};
+    int show_progress = !S->quiet && isatty(STDERR_FILENO);
+    advance_ui ui = {S, show_progress ? &bar : NULL};
     dmf_sink sinks[3];
     int nsinks = 0;
     nsinks += session_live_sink(S, &sinks[nsinks]);
-    if (S->nwatch > 0) sinks[nsinks++] = (dmf_sink){S, S->watch_every, watch_sink};
-    int show_progress = !S->quiet && isatty(STDERR_FILENO);
-    if (show_progress) sinks[nsinks++] = (dmf_sink){&prog, 1024, progress_sink};
-    if (S->nwatch > 0 && before == 0) watch_sink(S, sim); /* the initial state */
-    dmf_run_hooks hooks = {S, print_warning};
+    if (S->nwatch > 0) sinks[nsinks++] = (dmf_sink){&ui, S->watch_every, watch_sink};
+    if (show_progress) sinks[nsinks++] = (dmf_sink){&bar, 1024, progress_sink};
+    if (S->nwatch > 0 && before == 0) watch_sink(&ui, sim); /* the initial state */
+    dmf_run_hooks hooks = {&ui, print_warning};
     dmf_run_result res;
     int rc = dmf_ws_advance(&S->ws, nsteps, sinks, nsinks, &hooks, &res);
-    if (prog.drawn) fprintf(stderr, "\r%*s\r", 70, "");
+    bar_clear(&bar);
+    ui.bar = NULL; /* gone for good */
     if (rc != 0) return cli_error(S, "%s", res.message);
     /* The last step is always shown when it was not a multiple of `every`. */
     if (S->nwatch > 0 && res.steps > 0 && S->watch_every > 0 && sim->step % S->watch_every != 0)
-        watch_sink(S, sim);
+        watch_sink(&ui, sim);
     session_live_final(S);
     fflush(stdout);
     report_stored(S, &res);

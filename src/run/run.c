@@ -25,6 +25,12 @@ long dmf_steps_for(double T, double dt)
     return (long)ceil(T / dt - 1e-6);
 }
 
+double dmf_eta_seconds(double look_time, long look_step, double now, long step, long end_step)
+{
+    if (step <= look_step) return NAN;
+    return (now - look_time) / (double)(step - look_step) * (double)(end_step - step);
+}
+
 /* A warning: to the caller's hook now (a long run should not hide it until
  * it ends), and kept in the result. */
 static void warn(dmf_run_result *res, const dmf_run_hooks *hooks, const char *fmt, ...)
