@@ -29,6 +29,7 @@ state.h core
 stepper.h core
 descriptor.h core
 clock.h core
+progress.h core
 aero.h aero
 aero_linear.h aero
 wing.h aero

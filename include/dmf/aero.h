@@ -12,6 +12,7 @@
 
 #include <stddef.h>
 #include "dmf/descriptor.h"
+#include "dmf/progress.h"
 #include "dmf/state.h"
 
 /* The registry, in the order `help aero` lists them:
@@ -101,6 +102,9 @@ typedef struct {
     double dt, g;              /* s, m/s^2 */
     int captive;               /* the motion is not integrated (a wind-tunnel run) */
     double U0[DMF_NSTATE];     /* initial state */
+    /* The progress of a long create (NULL: none): a model whose create
+     * takes long reports through it, and stops when it asks to cancel. */
+    const dmf_progress *progress;
 } dmf_aero_setup;
 
 typedef struct dmf_aero_type {

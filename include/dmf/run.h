@@ -38,6 +38,11 @@ typedef struct {
     size_t run_written;           /* trace samples already in the database */
     int sim_detached;             /* current sim is a loaded run: not stored */
     int aero_warned;              /* the aero model's warning was given for this run */
+    /* A long set-up (the aero model's matrices): the caller's display of
+     * its progress (report NULL: none; called with stage NULL when it
+     * ends), and the signal that stopped the last one (0: none). */
+    dmf_progress setup_progress;
+    int setup_signal;
 } dmf_workspace;
 
 /* A workspace with one default vehicle and case.  -1 only out of memory. */
@@ -72,6 +77,16 @@ void dmf_ws_changed(dmf_workspace *w);
  * edits wait for dmf_ws_reset; dmf_ws_edits names them).  NULL with err
  * when it cannot be built. */
 dmf_sim *dmf_ws_sim(dmf_workspace *w, char *err, size_t n);
+/* Build a run: the aero model's set-up reports to setup_progress, and
+ * SIGINT (Ctrl-C), SIGTERM or SIGHUP stop it (setup_signal says which, err
+ * that it was interrupted; the run is returned when its set-up had ended
+ * as the signal came, else NULL).  dmf_ws_sim, dmf_ws_reset,
+ * dmf_ws_rerun_prepare and dmf_ws_load_run build through it and, when a
+ * signal came, return NULL or -1: the run that was current stays so (but
+ * after dmf_ws_reset, which let it go; dmf_ws_sim keeps a new run whose
+ * set-up had ended). */
+dmf_sim *dmf_ws_build_sim(dmf_workspace *w, const dmf_vehicle *v, const dmf_case *c,
+                          dmf_recording recording, char *err, size_t n);
 /* A new run from the current vehicle and case at t = 0. */
 dmf_sim *dmf_ws_reset(dmf_workspace *w, char *err, size_t n);
 /* Make sim (built by the caller) the current run, a new one: nothing

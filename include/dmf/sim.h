@@ -84,6 +84,10 @@ struct dmf_sim {
  * that allows no trial states, an impossible inertia). */
 dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, dmf_recording recording,
                         char *err, size_t errlen);
+/* The same, the aero model's set-up reporting to progress (may be NULL),
+ * which may cancel it (NULL, err from the model). */
+dmf_sim *dmf_sim_create_reporting(const dmf_vehicle *v, const dmf_case *c, dmf_recording recording,
+                                  const dmf_progress *progress, char *err, size_t errlen);
 void dmf_sim_free(dmf_sim *sim);
 
 /* Take up to nsteps steps.  The stop flag (may be NULL) is polled every

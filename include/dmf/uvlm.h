@@ -89,13 +89,15 @@
 #define DMF_UVLM_H
 
 #include <stddef.h>
+#include "dmf/progress.h"
 
 typedef enum { DMF_UVLM_WAKE_PRESCRIBED, DMF_UVLM_WAKE_FREE } dmf_uvlm_wake_model;
 typedef enum { DMF_UVLM_START_PREROLLED, DMF_UVLM_START_IMPULSIVE } dmf_uvlm_start;
 typedef enum { DMF_UVLM_SUCTION_KP, DMF_UVLM_SUCTION_FULL, DMF_UVLM_SUCTION_NONE } dmf_uvlm_suction;
 
 /* Error codes (all negative). */
-enum { DMF_UVLM_EINVAL = -1, DMF_UVLM_ENOMEM = -2, DMF_UVLM_ESINGULAR = -3, DMF_UVLM_ETIME = -4 };
+enum { DMF_UVLM_EINVAL = -1, DMF_UVLM_ENOMEM = -2, DMF_UVLM_ESINGULAR = -3, DMF_UVLM_ETIME = -4,
+       DMF_UVLM_ECANCELLED = -5 };
 
 typedef struct {
     double h0;       /* heave amplitude, m */
@@ -123,6 +125,11 @@ typedef struct {
     double core;              /* free-wake vortex core radius, m (0: c / (10 nx)) */
     double ref[3];            /* moment reference point, wing axes, m (origin) */
     int threads;              /* OpenMP threads, 0: the OpenMP default */
+    /* The set-up's progress (NULL: none), read by dmf_uvlm_create only:
+     * reported by stage (the influence matrix, its LU factors, the
+     * prerolled wake's influence, ...) several times a second on a large
+     * lattice; a nonzero return cancels the set-up. */
+    const dmf_progress *progress;
     dmf_uvlm_kinematics kin;
 } dmf_uvlm_config;
 
@@ -167,6 +174,10 @@ double dmf_uvlm_k_semichord(double f, double c, double U);
 double dmf_uvlm_f_from_k_chord(double k, double c, double U);
 
 /* Build the wing and its first solution at cfg->t0 with body motion m0.
+ * Most of the time of a large lattice goes here (64 x 64 panels: two n x n
+ * matrices built and LU-factored; 100 000 wake rows: the prerolled wake's
+ * influence); cfg->progress hears of it, and may cancel it (NULL, with
+ * "uvlm: set-up cancelled").
  * Prerolled: the wake of a long flight at the t0 velocities (N rows at the
  * t0 spacing, steady circulation), dGamma/dt = 0.  Impulsive: no wake, the
  * flow at rest just before t0 (the first loads hold the added-mass spike).

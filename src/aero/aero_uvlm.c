@@ -178,6 +178,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     cfg.kin.theta0 = cc->flap.theta0;
     cfg.kin.phi = cc->flap.phase;
     cfg.kin.pivot = cc->flap.pivot;
+    cfg.progress = su->progress;
     /* The dGamma/dt loads carry the wing's added mass, about that of a flat
      * plate in heave, rho pi c^2 b / 4.  Handed over explicitly once per
      * step, they make the coupled motion diverge within tens of steps, at

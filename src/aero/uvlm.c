@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <cblas.h>
 #include <lapacke.h>
 #include <omp.h>
 #include "dmf/uvlm.h"
@@ -125,6 +126,13 @@ static int fail(dmf_uvlm *s, int code, const char *fmt, const char *what)
 {
     snprintf(s->err, sizeof s->err, fmt, what);
     return code;
+}
+
+/* The set-up's progress to the caller; ECANCELLED when it asks to stop. */
+static int report(dmf_uvlm *s, const char *stage, double done)
+{
+    if (dmf_progress_report(s->cfg.progress, stage, done) == 0) return 0;
+    return fail(s, DMF_UVLM_ECANCELLED, "uvlm: set-up cancelled%s", "");
 }
 
 void dmf_uvlm_defaults(dmf_uvlm_config *cfg)
@@ -751,27 +759,73 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
     free(s);
 }
 
-/* Influence matrices of the wing on itself, plate frame. */
-static void build_matrices(dmf_uvlm *s, double *A)
+/* Influence matrices of the wing on itself, plate frame: in blocks of
+ * collocation points, with a report between them (each element is
+ * computed alone: the blocks change no bit).  0 or ECANCELLED. */
+#define REPORTS_PER_STAGE 50
+#define MIN_BLOCK 64 /* collocation points: a small lattice is one block */
+static int build_matrices(dmf_uvlm *s, double *A, const char *stage)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
+    const int block = n / REPORTS_PER_STAGE > MIN_BLOCK ? n / REPORTS_PER_STAGE : MIN_BLOCK;
+    for (int k0 = 0; k0 < n; k0 += block) {
+        int rc = report(s, stage, (double)k0 / n);
+        if (rc != 0) return rc;
+        const int k1 = k0 + block < n ? k0 + block : n;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads)
-    for (int k = 0; k < n; k++) {
-        int ik = k / ny, jk = k % ny;
-        vec3 P = colloc(s, ik, jk);
-        for (int l = 0; l < n; l++) {
-            int i = l / ny, j = l % ny;
-            vec3 a = v3(s->xi_row[i], s->eta[j], 0), b = v3(s->xi_row[i], s->eta[j + 1], 0);
-            vec3 c = v3(s->xi_row[i + 1], s->eta[j + 1], 0), d = v3(s->xi_row[i + 1], s->eta[j], 0);
-            double tr = seg_vel(P, b, c).z + seg_vel(P, d, a).z;
-            double te = seg_vel(P, c, d).z;
-            A[(size_t)l * n + k] = seg_vel(P, a, b).z + te + tr; /* column-major */
-            /* induced-drag downwash: the chordwise segments, and the last
-             * ring's trailing segment, which with the first wake segment
-             * (in the wake velocity) carries the net shed circulation */
-            s->T[(size_t)k * n + l] = tr + (i == nx - 1 ? te : 0);
+        for (int k = k0; k < k1; k++) {
+            int ik = k / ny, jk = k % ny;
+            vec3 P = colloc(s, ik, jk);
+            for (int l = 0; l < n; l++) {
+                int i = l / ny, j = l % ny;
+                vec3 a = v3(s->xi_row[i], s->eta[j], 0), b = v3(s->xi_row[i], s->eta[j + 1], 0);
+                vec3 c = v3(s->xi_row[i + 1], s->eta[j + 1], 0), d = v3(s->xi_row[i + 1], s->eta[j], 0);
+                double tr = seg_vel(P, b, c).z + seg_vel(P, d, a).z;
+                double te = seg_vel(P, c, d).z;
+                A[(size_t)l * n + k] = seg_vel(P, a, b).z + te + tr; /* column-major */
+                /* induced-drag downwash: the chordwise segments, and the last
+                 * ring's trailing segment, which with the first wake segment
+                 * (in the wake velocity) carries the net shed circulation */
+                s->T[(size_t)k * n + l] = tr + (i == nx - 1 ? te : 0);
+            }
         }
     }
+    return 0;
+}
+
+/* The LU factors of the n x n column-major A, as LAPACK's dgetrf gives
+ * them, with a report between column panels: dgetrf's blocked algorithm
+ * (the reference LAPACK's, with its panel width) spelled out, each panel
+ * factored by dgetrf itself, the interchanges, the triangular solve and
+ * the update of the rest by the same calls in the same order, so the same
+ * bits with the reference LAPACK.  0, ECANCELLED or ESINGULAR. */
+#define LU_PANEL 64
+static int lu_factor(dmf_uvlm *s, double *A, lapack_int *ipiv, const char *stage)
+{
+    const lapack_int n = s->n;
+    for (lapack_int j = 0; j < n; j += LU_PANEL) {
+        double left = (double)(n - j) / n; /* the work left goes as its cube */
+        int rc = report(s, stage, 1 - left * left * left);
+        if (rc != 0) return rc;
+        lapack_int jb = n - j < LU_PANEL ? n - j : LU_PANEL, rest = n - j - jb;
+        double *Ajj = A + j + (size_t)j * n;
+        lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n - j, jb, Ajj, n, ipiv + j);
+        if (info != 0) {
+            snprintf(s->err, sizeof s->err, "uvlm: the influence matrix is singular (dgetrf info %d)",
+                     (int)(info > 0 ? info + j : info));
+            return DMF_UVLM_ESINGULAR;
+        }
+        for (lapack_int i = j; i < j + jb; i++) ipiv[i] += j;
+        LAPACKE_dlaswp_work(LAPACK_COL_MAJOR, j, A, n, j + 1, j + jb, ipiv, 1);
+        if (rest == 0) continue;
+        double *Aright = A + (size_t)(j + jb) * n;
+        LAPACKE_dlaswp_work(LAPACK_COL_MAJOR, rest, Aright, n, j + 1, j + jb, ipiv, 1);
+        cblas_dtrsm(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, jb, rest, 1.0,
+                    Ajj, n, Aright + j, n);
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, rest, rest, jb, -1.0, Ajj + jb, n,
+                    Aright + j, n, 1.0, Aright + j + jb, n);
+    }
+    return 0;
 }
 
 /* Wake rows kept: cfg->wake_rows, or eq. 2.31 at the t0 speed U; 0 with a
@@ -842,14 +896,8 @@ static int build_geometry(dmf_uvlm *s, double U)
     for (int i = 0; i < s->nx; i++) s->xi_row[i] = -0.25 * cfg->c + (i + 0.25) * s->dx;
     s->xi_row[s->nx] = 0.75 * cfg->c + s->dshed;
     for (int j = 0; j <= s->ny; j++) s->eta[j] = -0.5 * cfg->b + j * s->dy;
-    build_matrices(s, s->A_lu);
-    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, s->n, s->n, s->A_lu, s->n, s->ipiv);
-    if (info != 0) {
-        snprintf(s->err, sizeof s->err, "uvlm: the influence matrix is singular (dgetrf info %d)",
-                 (int)info);
-        return DMF_UVLM_ESINGULAR;
-    }
-    return 0;
+    int rc = build_matrices(s, s->A_lu, "the influence matrix");
+    return rc != 0 ? rc : lu_factor(s, s->A_lu, s->ipiv, "its LU factors");
 }
 
 /* The pose at t0 (air frame = wing axes at t0), Wp[0] on its shedding
@@ -928,7 +976,9 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
             vec3 a = w_to_air(P0, colloc_w(s, P0, i, j));
             s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
         }
-    for (int jj = 0; jj < ny; jj++) {
+    int rc = 0;
+    for (int jj = 0; jj < ny && rc == 0; jj++) {
+        if ((rc = report(s, "the prerolled wake's influence", (double)jj / ny)) != 0) break;
         for (int k = 0; k < N; k++)
             for (int j = 0; j < ny; j++) s->wg[(size_t)k * ny + j] = j == jj;
         for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
@@ -939,17 +989,18 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
         for (int k = 0; k < n; k++)
             Wv[(size_t)jj * n + k] = m3_tmul_v(&P0->Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;
     }
-    build_matrices(s, Af);
-    for (int jj = 0; jj < ny; jj++) {
+    if (rc == 0) rc = build_matrices(s, Af, "the steady system with that wake");
+    for (int jj = 0; jj < ny && rc == 0; jj++) {
         int l = (s->nx - 1) * ny + jj;
         for (int k = 0; k < n; k++) Af[(size_t)l * n + k] += Wv[(size_t)jj * n + k];
     }
-    for (int k = 0; k < n; k++)
+    for (int k = 0; k < n && rc == 0; k++)
         s->gam_t[k] = w_to_plate(P0, rel_vel(s, P0, m0, colloc_w(s, P0, k / ny, k % ny), k)).z;
-    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
-    if (info == 0) info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n);
+    if (rc == 0) rc = lu_factor(s, Af, ip, "its LU factors");
+    if (rc == 0 && LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n) != 0) rc = -1;
     free(Af); free(Wv); free(ip);
-    if (info != 0)
+    if (rc == DMF_UVLM_ECANCELLED) return rc;
+    if (rc != 0)
         return fail(s, DMF_UVLM_ESINGULAR, "uvlm: the steady system of the prerolled start is singular%s", "");
     const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
     for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
@@ -966,6 +1017,7 @@ static int preroll(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
     if (rc != 0) return rc;
     memset(s->dphi, 0, s->n * sizeof(double));
     evalres E;
+    if ((rc = report(s, "the first solution", 0)) != 0) return rc;
     if ((rc = evaluate(s, s->cfg.t0, m0, EVAL_SAME, &E)) != 0) return rc;
     commit(s, &E, m0, EVAL_SAME);
     memcpy(s->phi_prev, s->phi, s->n * sizeof(double));
@@ -979,7 +1031,8 @@ static int preroll(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
 static int impulsive(dmf_uvlm *s, const dmf_uvlm_motion *m0)
 {
     evalres E;
-    int rc = evaluate(s, s->cfg.t0, m0, EVAL_START, &E);
+    int rc = report(s, "the first solution", 0);
+    if (rc == 0) rc = evaluate(s, s->cfg.t0, m0, EVAL_START, &E);
     if (rc == 0) commit(s, &E, m0, EVAL_START);
     return rc;
 }
@@ -1007,6 +1060,7 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
         dmf_uvlm_destroy(s);
         return NULL;
     }
+    s->cfg.progress = NULL; /* the caller's, for this call only */
     dmf_uvlm_reset_stats(s);
     return s;
 }

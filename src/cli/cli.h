@@ -132,6 +132,13 @@ int compare_runs(dmf_session *S, int argc, char **argv);
 /* Advance the current run with the prompt's sinks (watch, live plot,
  * progress) and report how it went. */
 int session_advance(dmf_session *S, long nsteps);
+/* The aero model's set-up shows its progress on stderr (a terminal, not -q). */
+void session_show_setup(dmf_session *S);
+/* A command stopped by signal sig (its message in S->err): the code it
+ * ends with.  SIGTERM and SIGHUP end the program (128 + the signal, the
+ * message and "exiting" printed); Ctrl-C stops a script (exit status 130,
+ * the error line names where) and leaves the prompt going. */
+int session_stopped_by(dmf_session *S, int sig);
 
 /* Plots (cmd_plot.c). */
 int cmd_plot(dmf_session *S, int argc, char **argv);

@@ -66,6 +66,34 @@ static int progress_sink(void *ctx, dmf_sim *sim)
     return 0;
 }
 
+/* The aero model's set-up, once it has taken a second: one line with its
+ * stage, cleared when it ends (the run layer reports the end, stage NULL). */
+static int setup_display(void *ctx, const char *stage, double done)
+{
+    progress_bar *p = ctx;
+    double t = dmf_clock_seconds();
+    if (!stage) {
+        bar_clear(p);
+        *p = (progress_bar){0};
+        return 0;
+    }
+    if (!p->looked) {
+        p->looked = 1;
+        p->start = t;
+    }
+    if (t - p->start < 1.0 || t - p->last_draw < 0.1) return 0;
+    p->last_draw = t;
+    snprintf(p->text, sizeof p->text, "aero model set-up: %s %3.0f%%  (Ctrl-C cancels)", stage, 100 * done);
+    bar_draw(p);
+    return 0;
+}
+
+void session_show_setup(dmf_session *S)
+{
+    static progress_bar line;
+    if (!S->quiet && isatty(STDERR_FILENO)) S->ws.setup_progress = (dmf_progress){&line, setup_display};
+}
+
 /* The sinks' and hooks' context during an advance. */
 typedef struct {
     dmf_session *S;
@@ -163,9 +191,14 @@ int session_advance(dmf_session *S, long nsteps)
             S->exit_status = 128 + res.signal;
             return CMD_QUIT;
         }
-        fprintf(stderr, "interrupted at t = %.6g s after %ld steps; the state is kept\n",
-                sim->now.t, res.steps);
-        return CMD_OK;
+        if (S->interactive && S->source_depth == 0) {
+            fprintf(stderr, "interrupted at t = %.6g s after %ld steps; the state is kept\n",
+                    sim->now.t, res.steps);
+            return CMD_OK;
+        }
+        cli_error(S, "interrupted at t = %.6g s after %ld steps (Ctrl-C); the state is kept, the "
+                  "script stops", sim->now.t, res.steps);
+        return session_stopped_by(S, res.signal);
     default: return cli_error(S, "%s", res.message);
     }
 }

@@ -69,9 +69,12 @@ const dmf_command dmf_commands[] = {
      {COMP_SHOW, COMP_SHOW, COMP_SHOW}},
     {"run", NULL, 0, 3, cmd_run, "run [continue] [TIME [s]] | run show ID",
      "advance the simulation by TIME, or up to the case's tend; or show a stored run",
-     "A run longer than about a second shows a progress bar on a terminal; Ctrl-C stops "
-     "it and keeps what was computed (SIGTERM and SIGHUP too, then the program exits with "
-     "128 + the signal). A diverging run stops with the time and step. "
+     "A run longer than about a second shows a progress bar on a terminal (watched lines "
+     "print above it), and so does a long set-up of the aero model (64 x 64 uvlm panels: "
+     "about 30 s); Ctrl-C stops the run and keeps what was computed, or cancels the set-up "
+     "(at the prompt the session goes on; a script stops there with exit status 130); "
+     "SIGTERM and SIGHUP too, then the program exits with 128 + the signal. A diverging "
+     "run stops with the time and step. "
      "With store.runs on, the run is stored while it goes on (one sample per store.dt of "
      "flight, or every store.every-th step, and the last), every half second of wall time "
      "and after each run or step, until `reset` starts a new one (so does making another "

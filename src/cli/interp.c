@@ -129,7 +129,22 @@ static int exec_command(dmf_session *S, char *buf)
             return cli_error(S, "%s: unknown sub-command '%.40s'; one of:%s", c->name, argv[1], list);
         }
     }
-    return c->fn(S, argc, argv);
+    int rc = c->fn(S, argc, argv);
+    int sig = S->ws.setup_signal; /* a set-up it needed was stopped */
+    S->ws.setup_signal = 0;
+    return sig ? session_stopped_by(S, sig) : rc;
+}
+
+int session_stopped_by(dmf_session *S, int sig)
+{
+    if (sig == SIGTERM || sig == SIGHUP) {
+        fprintf(stderr, "%s; exiting\n", S->err);
+        S->err[0] = '\0';
+        S->exit_status = 128 + sig;
+        return CMD_QUIT;
+    }
+    if (!S->interactive) S->exit_status = 128 + sig; /* a script: it stops here */
+    return CMD_ERROR;
 }
 
 int session_exec_line(dmf_session *S, const char *line)

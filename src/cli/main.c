@@ -93,6 +93,7 @@ int main(int argc, char **argv)
     dmf_session S;
     session_init(&S, dmf_commands, dmf_ncommands);
     S.quiet = quiet;
+    session_show_setup(&S);
     if (db) snprintf(S.ws.db_path, sizeof S.ws.db_path, "%s", db);
     /* A full file (ulimit -f) must be a write error, not a fatal signal. */
     signal(SIGXFSZ, SIG_IGN);

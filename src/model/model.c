@@ -29,7 +29,7 @@ dmf_airframe dmf_vehicle_airframe(const dmf_vehicle *v)
 dmf_aero_setup dmf_aero_setup_of(const dmf_vehicle *v, const dmf_case *c)
 {
     dmf_aero_setup su = {v->name, dmf_vehicle_airframe(v), dmf_vehicle_aero_cfg(v, c->aero),
-                         dmf_case_aero_cfg(c, c->aero), c->dt, c->g, c->captive, {0}};
+                         dmf_case_aero_cfg(c, c->aero), c->dt, c->g, c->captive, {0}, NULL};
     dmf_case_initial_state(c, su.U0);
     return su;
 }

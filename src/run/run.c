@@ -8,15 +8,61 @@
 #include "dmf/clock.h"
 #include "dmf/run.h"
 
-/* The signal that stopped the run (0: none).  SIGINT (Ctrl-C), SIGTERM and
- * SIGHUP (a closed terminal) all stop it between steps, state kept and
- * stored; the caller decides what comes next (the prompt goes on after
+/* The signal that stopped the run or its set-up (0: none).  SIGINT
+ * (Ctrl-C), SIGTERM and SIGHUP (a closed terminal) all stop a run between
+ * steps, state kept and stored, and the aero model's set-up at its next
+ * report; the caller decides what comes next (the prompt goes on after
  * Ctrl-C; a program exits after SIGTERM or SIGHUP). */
 static volatile sig_atomic_t interrupted;
 static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
 #define NSTOP ((int)(sizeof stop_signals / sizeof stop_signals[0]))
 
 static void on_stop_signal(int sig) { interrupted = sig; }
+
+/* Catch the stop signals while a run or a set-up goes on; then give them
+ * back to whoever had them. */
+static void catch_stop_signals(struct sigaction old[NSTOP])
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    interrupted = 0;
+    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &sa, &old[i]);
+}
+
+static void release_stop_signals(const struct sigaction old[NSTOP])
+{
+    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &old[i], NULL);
+}
+
+static const char *stop_reason(int sig)
+{
+    return sig == SIGTERM ? "terminated (SIGTERM)" : sig == SIGHUP ? "hung up (SIGHUP)"
+                                                                   : "interrupted by the user";
+}
+
+/* The set-up's reports: a stop signal cancels it, else the caller's display. */
+static int setup_report(void *ctx, const char *stage, double done)
+{
+    return interrupted ? 1 : dmf_progress_report(ctx, stage, done);
+}
+
+dmf_sim *dmf_ws_build_sim(dmf_workspace *w, const dmf_vehicle *v, const dmf_case *c,
+                          dmf_recording recording, char *err, size_t n)
+{
+    struct sigaction old[NSTOP];
+    catch_stop_signals(old);
+    dmf_progress watched = {&w->setup_progress, setup_report};
+    dmf_sim *sim = dmf_sim_create_reporting(v, c, recording, &watched, err, n);
+    release_stop_signals(old);
+    dmf_progress_report(&w->setup_progress, NULL, 1); /* the end: the display goes */
+    w->setup_signal = interrupted;
+    if (interrupted)
+        snprintf(err, n, "%s during the set-up of aero %s", stop_reason(interrupted),
+                 dmf_aero_models[c->aero]->name);
+    return sim;
+}
 
 long dmf_steps_for(double T, double dt)
 {
@@ -158,22 +204,17 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     store_chunks chunks = {w, start, start - before_begin, start, sim->step, 1, 0};
     if (w->run_id != 0 && w->store) all[nsinks++] = (dmf_sink){&chunks, 1, store_chunk_sink};
 
-    struct sigaction sa, old[NSTOP];
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    interrupted = 0;
-    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &sa, &old[i]);
+    struct sigaction old[NSTOP];
+    catch_stop_signals(old);
     long before = sim->step;
     res->status = dmf_sim_advance(sim, nsteps, all, nsinks, &interrupted);
     double end = dmf_clock_seconds();
     res->wall = end - start;
-    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &old[i], NULL);
+    release_stop_signals(old);
     res->steps = sim->step - before;
     res->signal = interrupted;
     if (res->status == DMF_RUN_INTERRUPTED)
-        snprintf(res->message, sizeof res->message, "%s", interrupted == SIGTERM ? "terminated (SIGTERM)"
-                 : interrupted == SIGHUP ? "hung up (SIGHUP)" : "interrupted by the user");
+        snprintf(res->message, sizeof res->message, "%s", stop_reason(interrupted));
     else if (res->status != DMF_RUN_OK) snprintf(res->message, sizeof res->message, "%s", sim->err);
 
     char why[256];
@@ -197,8 +238,9 @@ static int sim_from_run(dmf_workspace *w, int64_t id, const dmf_stored_run *r, c
 {
     char why[256];
     dmf_recording rec = dmf_recording_for(&r->settings, &r->vehicle, &r->cas);
-    dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, rec, why, sizeof why);
-    if (!sim) {
+    dmf_sim *sim = dmf_ws_build_sim(w, &r->vehicle, &r->cas, rec, why, sizeof why);
+    if (!sim || w->setup_signal) { /* the current run stays */
+        dmf_sim_free(sim);
         snprintf(err, n, "run %lld: %s", (long long)id, why);
         return -1;
     }

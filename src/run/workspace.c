@@ -188,9 +188,9 @@ static dmf_sim *rebuild(dmf_workspace *w, char *err, size_t n)
 {
     const dmf_vehicle *v = dmf_ws_vehicle(w);
     const dmf_case *c = dmf_ws_case(w);
-    dmf_sim *sim = dmf_sim_create(v, c, dmf_recording_for(&w->settings, v, c), err, n);
+    dmf_sim *sim = dmf_ws_build_sim(w, v, c, dmf_recording_for(&w->settings, v, c), err, n);
     if (sim) dmf_ws_new_sim(w, sim);
-    return sim;
+    return w->setup_signal ? NULL : sim;
 }
 
 dmf_sim *dmf_ws_sim(dmf_workspace *w, char *err, size_t n)

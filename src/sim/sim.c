@@ -46,6 +46,12 @@ dmf_recording dmf_recording_for(const dmf_settings *s, const dmf_vehicle *v, con
 dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, dmf_recording recording,
                         char *err, size_t errlen)
 {
+    return dmf_sim_create_reporting(v, c, recording, NULL, err, errlen);
+}
+
+dmf_sim *dmf_sim_create_reporting(const dmf_vehicle *v, const dmf_case *c, dmf_recording recording,
+                                  const dmf_progress *progress, char *err, size_t errlen)
+{
     const dmf_aero_type *aero = dmf_aero_models[c->aero];
     const dmf_stepper_type *stepper = dmf_steppers[c->stepper];
     if (stepper->needs_trial && !aero->trial_ok) {
@@ -64,6 +70,7 @@ dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, dmf_recording r
     sim->body = (dmf_body){v->m, v->Ix, v->Iy, v->Iz, v->Ixz, c->g};
     sim->aero_type = aero;
     dmf_aero_setup setup = dmf_aero_setup_of(&sim->vehicle, &sim->cas);
+    setup.progress = progress;
     snprintf(err, errlen, "aero model %s could not be built", aero->name); /* unless it says why */
     sim->aero = aero->create(&setup, err, errlen);
     if (!sim->aero) {

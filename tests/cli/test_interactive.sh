@@ -11,16 +11,7 @@ TAB=$(printf '\t')
 CR=$(printf '\r')
 EVERY=$("$DMF" -c 'help parameters' | awk '$1 ~ /^(record|store)\.every$/ { print $1; exit }')
 
-if ! command -v tmux >/dev/null 2>&1; then
-    not_ok "tmux is installed (scripts/deps.sh installs it; \`make deps\`)" "tmux not found in PATH=$PATH"
-    done_testing
-fi
-
-# A private tmux server: nothing of the user's is touched, and it goes at exit.
-unset TMUX
-SOCK=dmf-test-$$
-tmx() { tmux -L "$SOCK" "$@"; }
-trap 'tmx kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
+. tests/tmux.sh # a private tmux server: tmx, screen
 
 # start NAME HOMEDIR [ARGS]: the binary at the repo top in a 200x50 terminal;
 # its exit status goes to $TMPD/NAME.rc when it ends.
@@ -31,7 +22,6 @@ start() {
         "HOME=$2 DYMOFLAPS_DB=$TMPD/interactive.db $EXTRA_ENV $DMF $3; echo \$? >$TMPD/$1.rc"
     tmx set-option -t "$1" history-limit 20000 >/dev/null
 }
-screen() { tmx capture-pane -p -J -t "$1" -S -20000 2>/dev/null; }
 # wait_for NAME REGEX: poll the screen for up to 3 s.
 wait_for() {
     _i=0
