@@ -156,6 +156,20 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
 int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n);
 int dmf_ws_load_run(dmf_workspace *w, int64_t id, dmf_stored_run *out, char *err, size_t n);
 
+/* A look at the clock from a sink called after every step, about every
+ * `interval` s of wall time whatever a step costs (0.1 us with option 1,
+ * 0.2 ms with option 2, far more with a large lattice or on a loaded
+ * machine): the steps in between are counted down.  Start it as
+ * {interval, max_steps, clock now, step now, 1}. */
+typedef struct {
+    double interval;   /* s between looks, about */
+    long max_steps;    /* steps between looks, at most */
+    double last;       /* wall clock and step of the last look */
+    long last_step, countdown;
+} dmf_clock_looks;
+/* 1 with the clock in *now when a look is due at this step, else 0. */
+int dmf_clock_look(dmf_clock_looks *l, long step, double *now);
+
 /* For a progress display: the seconds left until end_step at the rate
  * since a first look at (look_time, look_step), so that what came before
  * the steps (the set-up, the database's first write) does not count; NAN

@@ -15,6 +15,7 @@ typedef struct {
     double look_time;            /* the first look: the ETA's rate is measured from there */
     long first_step, look_step, end_step;
     int looked, drawn, shares_terminal;
+    dmf_clock_looks looks;       /* when the sink, called every step, reads the clock */
     char text[200];
 } progress_bar;
 
@@ -47,7 +48,8 @@ static void bar_show_again(progress_bar *bar)
 static int progress_sink(void *ctx, dmf_sim *sim)
 {
     progress_bar *p = ctx;
-    double t = dmf_clock_seconds();
+    double t;
+    if (!dmf_clock_look(&p->looks, sim->step, &t)) return 0;
     if (!p->looked) { /* what came before (the database, the first output) is no part of the rate */
         p->looked = 1;
         p->look_time = t;
@@ -160,15 +162,16 @@ int session_advance(dmf_session *S, long nsteps)
     if (nsteps <= 0) return CMD_OK;
     if (dmf_sim_reserve(sim, nsteps) != 0) return cli_error(S, "%s", sim->err); /* before any output */
     long before = sim->step;
-    progress_bar bar = {.start = dmf_clock_seconds(), .first_step = before, .end_step = before + nsteps,
-                        .shares_terminal = isatty(STDOUT_FILENO)};
+    double now = dmf_clock_seconds();
+    progress_bar bar = {.start = now, .first_step = before, .end_step = before + nsteps,
+                        .shares_terminal = isatty(STDOUT_FILENO), .looks = {0.05, 4096, now, before, 1}};
     int show_progress = !S->quiet && isatty(STDERR_FILENO);
     advance_ui ui = {S, show_progress ? &bar : NULL};
     dmf_sink sinks[3];
     int nsinks = 0;
     nsinks += session_live_sink(S, &sinks[nsinks]);
     if (S->nwatch > 0) sinks[nsinks++] = (dmf_sink){&ui, S->watch_every, watch_sink};
-    if (show_progress) sinks[nsinks++] = (dmf_sink){&bar, 1024, progress_sink};
+    if (show_progress) sinks[nsinks++] = (dmf_sink){&bar, 1, progress_sink};
     if (S->nwatch > 0 && before == 0) watch_sink(&ui, sim); /* the initial state */
     dmf_run_hooks hooks = {&ui, print_warning};
     dmf_run_result res;

@@ -71,6 +71,19 @@ long dmf_steps_for(double T, double dt)
     return (long)ceil(T / dt - 1e-6);
 }
 
+int dmf_clock_look(dmf_clock_looks *l, long step, double *now)
+{
+    if (--l->countdown > 0) return 0;
+    *now = dmf_clock_seconds();
+    /* at least one step since the last look: the countdown is at least 1 */
+    double per_step = (*now - l->last) / (double)(step - l->last_step);
+    double ahead = per_step > 0 ? l->interval / per_step : (double)l->max_steps;
+    l->countdown = ahead < 1 ? 1 : ahead > l->max_steps ? l->max_steps : (long)ahead;
+    l->last = *now;
+    l->last_step = step;
+    return 1;
+}
+
 double dmf_eta_seconds(double look_time, long look_step, double now, long step, long end_step)
 {
     if (step <= look_step) return NAN;
@@ -124,26 +137,17 @@ typedef struct {
     dmf_workspace *w;
     double mark;      /* wall clock of the last write */
     double spent;     /* s spent writing chunks */
-    double last_look; /* wall clock and step of the last look at the clock */
-    long look_step, countdown;
+    dmf_clock_looks looks;
     int failed;
 } store_chunks;
 
-/* Called every step: the clock is read about every CHUNK_LOOK s, the steps
- * in between counted down, whatever a step costs (0.1 us with option 1,
- * 0.2 ms with option 2, far more on a loaded machine). */
+/* Called every step: the clock is read about every CHUNK_LOOK s. */
 static int store_chunk_sink(void *ctx, dmf_sim *sim)
 {
     store_chunks *c = ctx;
-    if (c->failed || --c->countdown > 0) return 0;
+    double now;
+    if (c->failed || !dmf_clock_look(&c->looks, sim->step, &now)) return 0;
     dmf_workspace *w = c->w;
-    double now = dmf_clock_seconds();
-    /* at least one step since the last look: the sink runs after each */
-    double per_step = (now - c->last_look) / (double)(sim->step - c->look_step);
-    double ahead = per_step > 0 ? CHUNK_LOOK / per_step : CHUNK_LOOK_STEPS;
-    c->countdown = ahead < 1 ? 1 : ahead > CHUNK_LOOK_STEPS ? CHUNK_LOOK_STEPS : (long)ahead;
-    c->last_look = now;
-    c->look_step = sim->step;
     if (now - c->mark < CHUNK_WALL && sim->trace.n - w->run_written < CHUNK_SAMPLES) return 0;
     if (dmf_sim_current_loads(sim) != 0) return 0; /* the loop stops on it and says why */
     char err[1024];
@@ -201,7 +205,8 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     if (nsinks > DMF_RUN_MAX_SINKS) nsinks = DMF_RUN_MAX_SINKS;
     memcpy(all, sinks, sizeof *all * (size_t)nsinks);
     double start = dmf_clock_seconds();
-    store_chunks chunks = {w, start, start - before_begin, start, sim->step, 1, 0};
+    store_chunks chunks = {w, start, start - before_begin,
+                           {CHUNK_LOOK, CHUNK_LOOK_STEPS, start, sim->step, 1}, 0};
     if (w->run_id != 0 && w->store) all[nsinks++] = (dmf_sink){&chunks, 1, store_chunk_sink};
 
     struct sigaction old[NSTOP];
