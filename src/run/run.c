@@ -8,9 +8,10 @@
 #include "dmf/clock.h"
 #include "dmf/run.h"
 
-/* The signal that stopped the run (0: none).  SIGINT (Ctrl-C), SIGTERM and
- * SIGHUP (a closed terminal) all stop it between steps, state kept and
- * stored; the caller decides what comes next (the prompt goes on after
+/* The signal that stopped the run or its set-up (0: none).  SIGINT
+ * (Ctrl-C), SIGTERM and SIGHUP (a closed terminal) all stop a run between
+ * steps, state kept and stored, and the aero model's set-up at its next
+ * report; the caller decides what comes next (the prompt goes on after
  * Ctrl-C; a program exits after SIGTERM or SIGHUP). */
 static volatile sig_atomic_t interrupted;
 static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
@@ -18,11 +19,75 @@ static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
 
 static void on_stop_signal(int sig) { interrupted = sig; }
 
+/* Catch the stop signals while a run or a set-up goes on; then give them
+ * back to whoever had them. */
+static void catch_stop_signals(struct sigaction old[NSTOP])
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    interrupted = 0;
+    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &sa, &old[i]);
+}
+
+static void release_stop_signals(const struct sigaction old[NSTOP])
+{
+    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &old[i], NULL);
+}
+
+static const char *stop_reason(int sig)
+{
+    return sig == SIGTERM ? "terminated (SIGTERM)" : sig == SIGHUP ? "hung up (SIGHUP)"
+                                                                   : "interrupted by the user";
+}
+
+/* The set-up's reports: a stop signal cancels it, else the caller's display. */
+static int setup_report(void *ctx, const char *stage, double done)
+{
+    return interrupted ? 1 : dmf_progress_report(ctx, stage, done);
+}
+
+dmf_sim *dmf_ws_build_sim(dmf_workspace *w, const dmf_vehicle *v, const dmf_case *c,
+                          dmf_recording recording, char *err, size_t n)
+{
+    struct sigaction old[NSTOP];
+    catch_stop_signals(old);
+    dmf_progress watched = {&w->setup_progress, setup_report};
+    dmf_sim *sim = dmf_sim_create_reporting(v, c, recording, &watched, err, n);
+    release_stop_signals(old);
+    dmf_progress_report(&w->setup_progress, NULL, 1); /* the end: the display goes */
+    w->setup_signal = interrupted;
+    if (interrupted)
+        snprintf(err, n, "%s during the set-up of aero %s", stop_reason(interrupted),
+                 dmf_aero_models[c->aero]->name);
+    return sim;
+}
+
 long dmf_steps_for(double T, double dt)
 {
     /* 200 s at 0.00065 s is 307 693 steps (the last one ends just past T);
      * the tolerance keeps 10 s at 0.001 s at 10 000 steps. */
     return (long)ceil(T / dt - 1e-6);
+}
+
+int dmf_clock_look(dmf_clock_looks *l, long step, double *now)
+{
+    if (--l->countdown > 0) return 0;
+    *now = dmf_clock_seconds();
+    /* at least one step since the last look: the countdown is at least 1 */
+    double per_step = (*now - l->last) / (double)(step - l->last_step);
+    double ahead = per_step > 0 ? l->interval / per_step : (double)l->max_steps;
+    l->countdown = ahead < 1 ? 1 : ahead > l->max_steps ? l->max_steps : (long)ahead;
+    l->last = *now;
+    l->last_step = step;
+    return 1;
+}
+
+double dmf_eta_seconds(double look_time, long look_step, double now, long step, long end_step)
+{
+    if (step <= look_step) return NAN;
+    return (now - look_time) / (double)(step - look_step) * (double)(end_step - step);
 }
 
 /* A warning: to the caller's hook now (a long run should not hide it until
@@ -72,26 +137,17 @@ typedef struct {
     dmf_workspace *w;
     double mark;      /* wall clock of the last write */
     double spent;     /* s spent writing chunks */
-    double last_look; /* wall clock and step of the last look at the clock */
-    long look_step, countdown;
+    dmf_clock_looks looks;
     int failed;
 } store_chunks;
 
-/* Called every step: the clock is read about every CHUNK_LOOK s, the steps
- * in between counted down, whatever a step costs (0.1 us with option 1,
- * 0.2 ms with option 2, far more on a loaded machine). */
+/* Called every step: the clock is read about every CHUNK_LOOK s. */
 static int store_chunk_sink(void *ctx, dmf_sim *sim)
 {
     store_chunks *c = ctx;
-    if (c->failed || --c->countdown > 0) return 0;
+    double now;
+    if (c->failed || !dmf_clock_look(&c->looks, sim->step, &now)) return 0;
     dmf_workspace *w = c->w;
-    double now = dmf_clock_seconds();
-    /* at least one step since the last look: the sink runs after each */
-    double per_step = (now - c->last_look) / (double)(sim->step - c->look_step);
-    double ahead = per_step > 0 ? CHUNK_LOOK / per_step : CHUNK_LOOK_STEPS;
-    c->countdown = ahead < 1 ? 1 : ahead > CHUNK_LOOK_STEPS ? CHUNK_LOOK_STEPS : (long)ahead;
-    c->last_look = now;
-    c->look_step = sim->step;
     if (now - c->mark < CHUNK_WALL && sim->trace.n - w->run_written < CHUNK_SAMPLES) return 0;
     if (dmf_sim_current_loads(sim) != 0) return 0; /* the loop stops on it and says why */
     char err[1024];
@@ -149,25 +205,21 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     if (nsinks > DMF_RUN_MAX_SINKS) nsinks = DMF_RUN_MAX_SINKS;
     memcpy(all, sinks, sizeof *all * (size_t)nsinks);
     double start = dmf_clock_seconds();
-    store_chunks chunks = {w, start, start - before_begin, start, sim->step, 1, 0};
+    store_chunks chunks = {w, start, start - before_begin,
+                           {CHUNK_LOOK, CHUNK_LOOK_STEPS, start, sim->step, 1}, 0};
     if (w->run_id != 0 && w->store) all[nsinks++] = (dmf_sink){&chunks, 1, store_chunk_sink};
 
-    struct sigaction sa, old[NSTOP];
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    interrupted = 0;
-    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &sa, &old[i]);
+    struct sigaction old[NSTOP];
+    catch_stop_signals(old);
     long before = sim->step;
     res->status = dmf_sim_advance(sim, nsteps, all, nsinks, &interrupted);
     double end = dmf_clock_seconds();
     res->wall = end - start;
-    for (int i = 0; i < NSTOP; i++) sigaction(stop_signals[i], &old[i], NULL);
+    release_stop_signals(old);
     res->steps = sim->step - before;
     res->signal = interrupted;
     if (res->status == DMF_RUN_INTERRUPTED)
-        snprintf(res->message, sizeof res->message, "%s", interrupted == SIGTERM ? "terminated (SIGTERM)"
-                 : interrupted == SIGHUP ? "hung up (SIGHUP)" : "interrupted by the user");
+        snprintf(res->message, sizeof res->message, "%s", stop_reason(interrupted));
     else if (res->status != DMF_RUN_OK) snprintf(res->message, sizeof res->message, "%s", sim->err);
 
     char why[sizeof res->warnings[0]];
@@ -191,8 +243,9 @@ static int sim_from_run(dmf_workspace *w, int64_t id, const dmf_stored_run *r, c
 {
     char why[256];
     dmf_recording rec = dmf_recording_for(&r->settings, &r->vehicle, &r->cas);
-    dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, rec, why, sizeof why);
-    if (!sim) {
+    dmf_sim *sim = dmf_ws_build_sim(w, &r->vehicle, &r->cas, rec, why, sizeof why);
+    if (!sim || w->setup_signal) { /* the current run stays */
+        dmf_sim_free(sim);
         snprintf(err, n, "run %lld: %s", (long long)id, why);
         return -1;
     }
