@@ -41,7 +41,7 @@ static const unknown_row unknowns[K_N] = {
     [K_UB] = {"uB", "m/s", 0, -1000, -0.5, "beyond any speed these models hold",
               "the forward speed going to zero"},
     [K_WB] = {"wB", "m/s", 0, -1000, 1000, "beyond any speed", "beyond any speed"},
-    [K_Q] = {"q", "deg/s", 1, -1, 1, "a pitch rate of a loop, not a cycle of flight",
+    [K_Q] = {"q", "deg/s", 1, -3, 3, "a pitch rate of a loop, not a cycle of flight",
              "a pitch rate of a loop, not a cycle of flight"},
     [K_THETA] = {"theta", "deg", 1, -80 * DEG, 80 * DEG, "a vertical attitude",
                  "a vertical attitude"},
@@ -120,27 +120,30 @@ static int fly_fail(dmf_sim *sim, char *err, size_t errlen)
     return -1;
 }
 
-int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int ncycles,
-                       double (*x)[DMF_TRIM_NX], double (*means)[4], char *err, size_t errlen)
+/* Fly sim from t = 0 through ncycles periods T (see dmf_trim_cycle_map;
+ * x may be NULL too); it stops at the first step at or past ncycles T,
+ * U_end (may be NULL) the state at ncycles T exactly.  -1 with sim->err. */
+static int fly_cycles(dmf_sim *sim, double T, int ncycles, double (*x)[DMF_TRIM_NX],
+                      double (*means)[4], double *U_end)
 {
-    dmf_sim *sim = dmf_sim_create(v, c, (dmf_recording){0, 0}, err, errlen);
-    if (!sim) return -1;
-    if (dmf_sim_current_loads(sim) != 0) return fly_fail(sim, err, errlen);
-    double f_prev[4], t_prev = 0, integral[4] = {0};
-    body_of(sim->now.U, x[0], f_prev);
+    if (dmf_sim_current_loads(sim) != 0) return -1;
+    double f_prev[4], t_prev = 0, integral[4] = {0}, unkept[DMF_TRIM_NX];
+    body_of(sim->now.U, x ? x[0] : unkept, f_prev);
+    if (U_end) memcpy(U_end, sim->now.U, sizeof(double) * DMF_NSTATE);
     int k = 1;
     while (k <= ncycles) {
         double U0[DMF_NSTATE], dU0[DMF_NSTATE], t0 = sim->now.t;
         memcpy(U0, sim->now.U, sizeof U0);
         memcpy(dU0, sim->dU, sizeof dU0);
-        if (dmf_sim_advance(sim, 1, NULL, 0, NULL) != DMF_RUN_OK) return fly_fail(sim, err, errlen);
-        if (dmf_sim_current_loads(sim) != 0) return fly_fail(sim, err, errlen);
+        if (dmf_sim_advance(sim, 1, NULL, 0, NULL) != DMF_RUN_OK) return -1;
+        if (dmf_sim_current_loads(sim) != 0) return -1;
         double t1 = sim->now.t, xs[DMF_TRIM_NX], f1[4];
         /* Cycle starts within this step: close the cycle's mean there. */
         while (k <= ncycles && t1 >= k * T) {
             double UT[DMF_NSTATE], fT[4];
             hermite(t0, U0, dU0, t1, sim->now.U, sim->dU, k * T, UT);
-            body_of(UT, x[k], fT);
+            body_of(UT, x ? x[k] : unkept, fT);
+            if (U_end) memcpy(U_end, UT, sizeof UT);
             for (int i = 0; i < 4; i++) {
                 integral[i] += (k * T - t_prev) * (f_prev[i] + fT[i]) / 2;
                 if (means) means[k - 1][i] = integral[i] / T;
@@ -157,8 +160,30 @@ int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int nc
         }
         t_prev = t1;
     }
+    return 0;
+}
+
+int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int ncycles,
+                       double (*x)[DMF_TRIM_NX], double (*means)[4], char *err, size_t errlen)
+{
+    dmf_sim *sim = dmf_sim_create(v, c, (dmf_recording){0, 0}, err, errlen);
+    if (!sim) return -1;
+    if (fly_cycles(sim, T, ncycles, x, means, NULL) != 0) return fly_fail(sim, err, errlen);
     dmf_sim_free(sim);
     return 0;
+}
+
+dmf_sim *dmf_trim_sim(const dmf_trim_result *r, int cycles, double U_start[DMF_NSTATE],
+                      char *err, size_t errlen)
+{
+    dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, (dmf_recording){0, 0}, err, errlen);
+    if (!sim) return NULL;
+    int n = r->periodic && cycles > 0 ? cycles : 0;
+    if (fly_cycles(sim, r->period, n, NULL, NULL, U_start) != 0) {
+        fly_fail(sim, err, errlen);
+        return NULL;
+    }
+    return sim;
 }
 
 double dmf_trim_period(const dmf_vehicle *v, const dmf_case *c)
@@ -438,7 +463,7 @@ static void setup_periodic(trim_ctx *t, const double *x0, double *x)
     double vT = hypot(x0[DMF_TRIM_UB], x0[DMF_TRIM_WB]);
     add_unknown(t, K_UB, row(K_UB)->lo, row(K_UB)->hi, 0.2 * vT, 1e-6 * vT);
     add_unknown(t, K_WB, row(K_WB)->lo, row(K_WB)->hi, 0.2 * vT, 1e-6 * vT);
-    add_unknown(t, K_Q, row(K_Q)->lo, row(K_Q)->hi, 0.1, 1e-6);
+    add_unknown(t, K_Q, row(K_Q)->lo, row(K_Q)->hi, 0.5, 1e-6);
     add_unknown(t, K_THETA, row(K_THETA)->lo, row(K_THETA)->hi, 3 * DEG, 1e-6);
     memcpy(x, x0, sizeof(double) * DMF_TRIM_NX);
     set_equation(t, 0, "uB(T)-uB(0)", "m/s", 0, vT);
