@@ -40,6 +40,7 @@ sim.h sim
 vars.h sim
 analysis.h analysis
 trim.h analysis
+trim_modes.h analysis
 store.h store
 plot.h plot
 run.h run

@@ -43,6 +43,10 @@ int dmf_linear_matrix(const dmf_vehicle *v, double g, dmf_linsys sys, dmf_linmod
  * the case) about the reference state of the vehicle. */
 int dmf_full_jacobian(const dmf_vehicle *v, const dmf_case *c, dmf_linmodel *out, char *err,
                       size_t errlen);
+/* The same about any state, in the full model's coordinates z = (x y z uB
+ * vB wB p q r phi theta psi) (body velocity and rates, 3-2-1 Euler angles). */
+int dmf_full_jacobian_at(const dmf_vehicle *v, const dmf_case *c, const double z0[DMF_FULL_N],
+                         dmf_linmodel *out, char *err, size_t errlen);
 
 /* Eigen-analysis and naming.  Returns the number of modes (conjugate pairs
  * count once, the positive-imaginary member kept; neutral roots of the

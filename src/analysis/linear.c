@@ -138,6 +138,16 @@ static int full_rhs(const full_model *fm, const double *z, double *zdot)
 int dmf_full_jacobian(const dmf_vehicle *v, const dmf_case *c, dmf_linmodel *out, char *err,
                       size_t errlen)
 {
+    const dmf_linear_config *L = dmf_vehicle_linear(v);
+    double z0[DMF_FULL_N] = {0};
+    z0[3] = -L->u0; /* reference: body velocity (-u0, 0, 0), pitched by theta0 */
+    z0[10] = L->theta0;
+    return dmf_full_jacobian_at(v, c, z0, out, err, errlen);
+}
+
+int dmf_full_jacobian_at(const dmf_vehicle *v, const dmf_case *c, const double z0[DMF_FULL_N],
+                         dmf_linmodel *out, char *err, size_t errlen)
+{
     if (dmf_vehicle_check(v, err, errlen) != 0) return -1;
     if (!dmf_aero_models[c->aero]->memoryless) {
         snprintf(err, errlen, "aero %s has memory (its wake): its loads are no function of the "
@@ -150,14 +160,10 @@ int dmf_full_jacobian(const dmf_vehicle *v, const dmf_case *c, dmf_linmodel *out
     snprintf(err, errlen, "aero model %s could not be built", fm.aero_type->name);
     fm.aero = fm.aero_type->create(&setup, err, errlen);
     if (!fm.aero) return -1;
-    const dmf_linear_config *L = dmf_vehicle_linear(v);
-    double z0[DMF_FULL_N] = {0};
-    z0[3] = -L->u0; /* reference: body velocity (-u0, 0, 0), pitched by theta0 */
-    z0[10] = L->theta0;
     memset(out, 0, sizeof *out);
     out->sys = DMF_FULL;
     out->n = DMF_FULL_N;
-    out->u0 = L->u0;
+    out->u0 = fmax(hypot(z0[3], hypot(z0[4], z0[5])), 1e-9); /* scales the eigenvectors */
     int rc = 0;
     for (int j = 0; j < DMF_FULL_N && rc == 0; j++) {
         double zp[DMF_FULL_N], zm[DMF_FULL_N], fp[DMF_FULL_N], fmn[DMF_FULL_N];

@@ -4,13 +4,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
+#include "dmf/trim_modes.h"
 
 static int parse_system(dmf_session *S, const char *word, dmf_linsys *sys)
 {
     if (strcmp(word, "long") == 0) *sys = DMF_LONG;
     else if (strcmp(word, "lat") == 0) *sys = DMF_LAT;
     else if (strcmp(word, "full") == 0) *sys = DMF_FULL;
-    else return cli_error(S, "'%.40s' is not a system: long, lat or full", word), -1;
+    else return cli_error(S, "'%.40s' is not a system: long, lat, full or trim", word), -1;
     return 0;
 }
 
@@ -49,6 +50,12 @@ static int derivatives_all_zero(dmf_session *S, dmf_linsys sys)
     return 1;
 }
 
+static void print_mode_header(void)
+{
+    printf("# %-20s %14s %14s %10s %12s %12s %12s %12s\n", "mode", "re[1/s]", "im[rad/s]",
+           "zeta", "wn[rad/s]", "period[s]", "t_half[s]", "t_double[s]");
+}
+
 static void print_mode(const dmf_mode *m)
 {
     double re = creal(m->lambda), im = cimag(m->lambda);
@@ -60,8 +67,32 @@ static void print_mode(const dmf_mode *m)
     else printf("%12s %12s\n", "-", "-");
 }
 
+/* `modes trim`: trim a copy of the case (the case itself is not changed)
+ * and print the modes of that flight. */
+static int modes_of_trim(dmf_session *S)
+{
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
+    dmf_trim_result tr;
+    if (dmf_trim(cur_vehicle(S), cur_case(S), &rq, &tr, S->err, sizeof S->err) != 0) return CMD_ERROR;
+    dmf_mode modes[DMF_MAX_MODES];
+    dmf_trim_fit fit;
+    int n = dmf_trim_modes(&tr, DMF_TRIM_MODES_WINDOW, modes, &fit, S->err, sizeof S->err);
+    if (n < 0) return CMD_ERROR;
+    printf("# modes of the trimmed flight (vT = %.6g m/s, alpha = %.6g deg, gamma = %.6g deg), aero %s: ",
+           tr.vT, tr.alpha * 180 / M_PI, tr.gamma * 180 / M_PI, dmf_aero_names[tr.cas.aero]);
+    if (fit.runs == 0) printf("the full model's Jacobian about the trim\n");
+    else
+        printf("identified from %d runs of %.3g s, fit residual %.2g %%\n", fit.runs, fit.window,
+               100 * fit.residual);
+    print_mode_header();
+    if (n == 0) printf("# no modes: every root is neutral\n");
+    for (int i = 0; i < n; i++) print_mode(&modes[i]);
+    return CMD_OK;
+}
+
 int cmd_modes(dmf_session *S, int argc, char **argv)
 {
+    if (argc == 2 && strcmp(argv[1], "trim") == 0) return modes_of_trim(S);
     dmf_linsys systems[2] = {DMF_LONG, DMF_LAT};
     int nsys = 2;
     if (argc == 2) {
@@ -73,8 +104,7 @@ int cmd_modes(dmf_session *S, int argc, char **argv)
     for (int k = 0; k < nsys; k++) /* all or nothing: no header before an error */
         if ((n[k] = session_modes(S, systems[k], modes[k])) < 0) return CMD_ERROR;
     if (systems[0] != DMF_FULL) note_option1(cur_case(S)->aero, "modes");
-    printf("# %-20s %14s %14s %10s %12s %12s %12s %12s\n", "mode", "re[1/s]", "im[rad/s]",
-           "zeta", "wn[rad/s]", "period[s]", "t_half[s]", "t_double[s]");
+    print_mode_header();
     if (nsys == 2 && derivatives_all_zero(S, DMF_LONG) && derivatives_all_zero(S, DMF_LAT)) {
         printf("# no modes: the vehicle's option-1 derivatives are all zero (set Cxu ... Cnr, "
                "or source drone.dmf or jetstar.dmf)\n");

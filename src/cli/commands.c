@@ -115,7 +115,7 @@ const dmf_command dmf_commands[] = {
      "A header line starting with # names the variables and units; then one tab-separated "
      "line every N steps (default 1) and after the last step. Names as for `print`.",
      COMPLETE({"^", COMP_VAR, "off"}, {"every", COMP_NONE, NULL}, {"", COMP_VAR, "every"})},
-    {"modes", NULL, 0, 1, cmd_modes, "modes [long|lat|full]",
+    {"modes", NULL, 0, 1, cmd_modes, "modes [long|lat|full|trim]",
      "eigenvalues of the linear model and the named modes",
      "Longitudinal (eq. 3.5) and lateral (eq. 3.6) state matrices about the reference "
      "condition, or `full`: the numerical Jacobian of the nonlinear model of the case's "
@@ -123,8 +123,10 @@ const dmf_command dmf_commands[] = {
      "frequency, period, time to half (or double) amplitude. Modes are named by the states "
      "that dominate their eigenvectors (phugoid, short-period, dutch-roll, roll-subsidence, "
      "spiral; else unnamed(STATES)). long and lat always use the option-1 derivatives (a note "
-     "says so under another aero model) and ignore CDconst.",
-     COMPLETE({"^", COMP_NONE, "long lat full"})},
+     "says so under another aero model) and ignore CDconst. `trim`: the modes of the trimmed "
+     "flight of the case's own model (the Jacobian about the trim for aero linear; for aero "
+     "uvlm identified from 2-s perturbation runs, with the fit residual).",
+     COMPLETE({"^", COMP_NONE, "long lat full trim"})},
     {"trim", NULL, 0, 3, cmd_trim, "trim [vT SPEED [UNIT]]",
      "find the steady (or periodic) flight of the current vehicle and case and start from it",
      "`trim` finds the steady, wings-level, unaccelerated flight with the controls as set: "
