@@ -48,6 +48,11 @@ int dmf_full_jacobian(const dmf_vehicle *v, const dmf_case *c, dmf_linmodel *out
 int dmf_full_jacobian_at(const dmf_vehicle *v, const dmf_case *c, const double z0[DMF_FULL_N],
                          dmf_linmodel *out, char *err, size_t errlen);
 
+/* All eigenpairs of lm (LAPACK dgeev): lambda[k] and its eigenvector
+ * vec[k * DMF_FULL_N + i], i < lm->n (complex; conjugates both kept). */
+int dmf_eigen(const dmf_linmodel *lm, double complex *lambda, double complex *vec, char *err,
+              size_t errlen);
+
 /* Eigen-analysis and naming.  Returns the number of modes (conjugate pairs
  * count once, the positive-imaginary member kept; neutral roots of the
  * full model -- position and heading -- are dropped), or -1. */

@@ -7,9 +7,8 @@
 #include <string.h>
 #include "dmf/analysis.h"
 
-/* All eigenpairs of lm: lambda[k], vec[k][i] (complex, conjugates both kept). */
-static int eigen(const dmf_linmodel *lm, double complex *lambda, double complex *vec,
-                 char *err, size_t errlen)
+int dmf_eigen(const dmf_linmodel *lm, double complex *lambda, double complex *vec, char *err,
+              size_t errlen)
 {
     int n = lm->n;
     double A[DMF_FULL_N * DMF_FULL_N], wr[DMF_FULL_N], wi[DMF_FULL_N];
@@ -134,7 +133,7 @@ static void name_group(dmf_mode *m, int n, int lat, dmf_linsys sys, double u0)
 int dmf_modes(const dmf_linmodel *lm, dmf_mode *modes, char *err, size_t errlen)
 {
     double complex lambda[DMF_FULL_N], vec[DMF_FULL_N * DMF_FULL_N];
-    if (eigen(lm, lambda, vec, err, errlen) != 0) return -1;
+    if (dmf_eigen(lm, lambda, vec, err, errlen) != 0) return -1;
     double scale = 0;
     for (int k = 0; k < lm->n; k++) scale = fmax(scale, cabs(lambda[k]));
     dmf_mode lon[DMF_MAX_MODES], lat[DMF_MAX_MODES];
@@ -210,7 +209,7 @@ int dmf_compare_linear(const dmf_sim *sim, double g, dmf_linsys sys, double *max
     dmf_linmodel lm;
     if (dmf_linear_matrix(&sim->vehicle, g, sys, &lm, err, errlen) != 0) return -1;
     double complex lambda[DMF_FULL_N], vec[DMF_FULL_N * DMF_FULL_N];
-    if (eigen(&lm, lambda, vec, err, errlen) != 0) return -1;
+    if (dmf_eigen(&lm, lambda, vec, err, errlen) != 0) return -1;
 
     /* x(t) = V exp(Lambda t) c with V c = x0 (LAPACK zgesv). */
     enum { n = DMF_LIN_N };

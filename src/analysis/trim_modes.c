@@ -177,24 +177,16 @@ static int identify(const dmf_trim_result *tr, double window, double *A, dmf_tri
         for (int k = 0; k < NID; k++) A[i * NID + k] = Y[k * NID + i] * s[k];
 
     /* The identified model's own solution against each run. */
-    double Acopy[NID * NID], wr[NID], wi[NID], vr[NID * NID];
-    memcpy(Acopy, A, sizeof Acopy);
-    if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', NID, Acopy, NID, wr, wi, NULL, 1, vr, NID) != 0) {
-        snprintf(err, errlen, "eigenvalues of the identified model failed");
-        goto done;
-    }
-    double complex lam[NID];
+    dmf_linmodel id = {.sys = DMF_FULL, .n = NID, .u0 = tr->vT};
+    memcpy(id.A, A, sizeof(double) * NID * NID);
+    double complex lam[DMF_FULL_N], vec[DMF_FULL_N * DMF_FULL_N];
+    if (dmf_eigen(&id, lam, vec, err, errlen) != 0) goto done;
     lapack_complex_double V[NID * NID], Vinv[NID * NID];
-    for (int k = 0; k < NID; k++) {
-        lam[k] = wr[k] + I * wi[k];
+    for (int k = 0; k < NID; k++)
         for (int i = 0; i < NID; i++) {
-            double complex x = vr[i * NID + k];
-            if (wi[k] > 0) x += I * vr[i * NID + k + 1];
-            else if (wi[k] < 0) x = vr[i * NID + k - 1] - I * vr[i * NID + k];
-            V[i * NID + k] = x;
+            V[i * NID + k] = vec[k * DMF_FULL_N + i];
             Vinv[i * NID + k] = i == k;
         }
-    }
     lapack_complex_double Vlu[NID * NID];
     lapack_int ipiv[NID];
     memcpy(Vlu, V, sizeof Vlu);
