@@ -94,6 +94,11 @@ typedef enum { DMF_UVLM_WAKE_PRESCRIBED, DMF_UVLM_WAKE_FREE } dmf_uvlm_wake_mode
 typedef enum { DMF_UVLM_START_PREROLLED, DMF_UVLM_START_IMPULSIVE } dmf_uvlm_start;
 typedef enum { DMF_UVLM_SUCTION_KP, DMF_UVLM_SUCTION_FULL, DMF_UVLM_SUCTION_NONE } dmf_uvlm_suction;
 
+/* Spanwise panel edges: uniform, or cosine (eta_j = -b/2 cos(pi j / ny),
+ * finer at the tips, where the circulation falls to zero steeply). */
+typedef enum { DMF_UVLM_SPACING_UNIFORM, DMF_UVLM_SPACING_COSINE } dmf_uvlm_spacing;
+extern const char *const dmf_uvlm_spacing_names[]; /* by dmf_uvlm_spacing, NULL-terminated */
+
 /* Error codes (all negative). */
 enum { DMF_UVLM_EINVAL = -1, DMF_UVLM_ENOMEM = -2, DMF_UVLM_ESINGULAR = -3, DMF_UVLM_ETIME = -4 };
 
@@ -109,6 +114,7 @@ typedef struct {
 typedef struct {
     double b, c;              /* span, chord, m */
     int nx, ny;               /* chordwise, spanwise panels */
+    dmf_uvlm_spacing spacing; /* spanwise panel edges (uniform) */
     double rho;               /* air density, kg/m^3 */
     double dt;                /* time step, s (wake row spacing, shedding line) */
     double t0;                /* time of the first solution, s */

@@ -7,9 +7,11 @@
 #define DMF_WING_H
 
 #include "dmf/descriptor.h"
+#include "dmf/uvlm.h"
 
 typedef struct {
     long nx, ny;        /* chordwise and spanwise vortex rings */
+    int spacing;        /* spanwise panel edges: dmf_uvlm_spacing (uniform, cosine) */
     double dist;        /* quarter chord aft of the CG, m (table 2.1 dw) */
     double incidence;   /* installation angle alpha_wI, rad */
 } dmf_wing_geometry;
@@ -28,6 +30,8 @@ typedef struct {
                   "option 2: chordwise vortex rings"),                                        \
     DMF_PARAM_INT(PREFIX "ny", DMF_SCOPE_VEHICLE, T, M.ny, "", 20, 1, 400,                    \
                   "option 2: spanwise vortex rings"),                                         \
+    DMF_PARAM_CHOICE(PREFIX "spacing", DMF_SCOPE_VEHICLE, T, M.spacing, dmf_uvlm_spacing_names, \
+                     "cosine", "option 2: spanwise panel edges: cosine (finer at the tips) or uniform"), \
     DMF_PARAM_REAL(PREFIX "dist", DMF_SCOPE_VEHICLE, T, M.dist, "m", 0.008, -100, 100, 0,     \
                    "option 2: wing quarter chord aft of the CG (table 2.1 dw)"),              \
     DMF_PARAM_ANGLE(PREFIX "incidence", DMF_SCOPE_VEHICLE, T, M.incidence, 0, -30, 30,        \

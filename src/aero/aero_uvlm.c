@@ -164,6 +164,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     cfg.c = v->c;
     cfg.nx = (int)vc->wing.nx;
     cfg.ny = (int)vc->wing.ny;
+    cfg.spacing = (dmf_uvlm_spacing)vc->wing.spacing;
     cfg.rho = v->rho;
     cfg.dt = su->dt;
     cfg.t0 = 0;

@@ -81,7 +81,12 @@ struct dmf_uvlm {
     int nx, ny, n, N, np1; /* np1 = ny + 1 */
     double dx, dy, S, dshed, w, xp; /* panel chord, panel span, area, shed offset, omega, pivot x */
     double *xi_row;   /* nx + 1 lattice row positions (plate x) */
-    double *eta;      /* ny + 1 */
+    double *eta;      /* ny + 1 spanwise panel edges */
+    double *eta_c;    /* ny: collocation points' spanwise position */
+    double *eta_m;    /* ny: panel mid-spans, where a panel's load acts */
+    double *deta;     /* ny: panel spans */
+    double *dgy_w;    /* ny: weight of Gamma_{j+1} - Gamma_{j-1} in a panel's spanwise
+                         vortex term, deta_j / (eta_m_{j+1} - eta_m_{j-1}) (1/2 uniform) */
     double *A_lu;     /* n x n LU (column-major, LAPACK) */
     int *ipiv;
     double *T;        /* n x n row-major: normal velocity of the chordwise segments */
@@ -121,6 +126,9 @@ static int fail(dmf_uvlm *s, int code, const char *fmt, const char *what)
     snprintf(s->err, sizeof s->err, fmt, what);
     return code;
 }
+
+const char *const dmf_uvlm_spacing_names[] = {[DMF_UVLM_SPACING_UNIFORM] = "uniform",
+                                              [DMF_UVLM_SPACING_COSINE] = "cosine", NULL};
 
 void dmf_uvlm_defaults(dmf_uvlm_config *cfg)
 {
@@ -183,7 +191,7 @@ static mat3 ry(double ct, double st)
  * mid-span. */
 static inline vec3 colloc(const dmf_uvlm *s, int i, int j)
 {
-    return v3(-0.25 * s->cfg.c + (i + 0.75) * s->dx, -0.5 * s->cfg.b + (j + 0.5) * s->dy, 0);
+    return v3(-0.25 * s->cfg.c + (i + 0.75) * s->dx, s->eta_c[j], 0);
 }
 
 /* Plate point (xi, eta, 0) in wing axes. */
@@ -519,7 +527,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
 static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres *E)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
-    const double rho = s->cfg.rho, dx = s->dx, dy = s->dy;
+    const double rho = s->cfg.rho, dx = s->dx;
     /* trailing-segment downwash */
     const int par = n >= 256;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads) if (par)
@@ -546,10 +554,10 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
         double xcen = -0.25 * s->cfg.c + (i + 0.5) * dx;
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
-            double et = colloc(s, i, j).y; /* mid-span */
+            double et = s->eta_m[j], dy = s->deta[j];
             double g = s->gam_t[k];
             double dgx = g - (i > 0 ? s->gam_t[k - ny] : 0);
-            double dgy = 0.5 * ((j < ny - 1 ? s->gam_t[k + 1] : 0) - (j > 0 ? s->gam_t[k - 1] : 0));
+            double dgy = s->dgy_w[j] * ((j < ny - 1 ? s->gam_t[k + 1] : 0) - (j > 0 ? s->gam_t[k - 1] : 0));
             double vrx = -s->vkx[k] + s->vpx[k], vry = -s->vky[k] + s->vpy[k];
             double Nqs = rho * (vrx * dgx * dy + vry * dgy * dx);
             double Nus = rho * s->dphi_t[k] * dx * dy;
@@ -586,12 +594,13 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
     f->CD = qS > 0 ? f->D / qS : 0;
     f->CDi = qS > 0 ? f->Di / qS : 0;
     f->CM = qS > 0 ? f->M[1] / (qS * s->cfg.c) : 0;
-    for (int j = 0; j < ny; j++) s->strip_t[j] = f->q > 0 ? s->strip_t[j] / (f->q * s->cfg.c * dy) : 0;
+    for (int j = 0; j < ny; j++)
+        s->strip_t[j] = f->q > 0 ? s->strip_t[j] / (f->q * s->cfg.c * s->deta[j]) : 0;
     f->h = P->h;
     f->theta = P->th;
     double gte = 0;
-    for (int j = 0; j < ny; j++) gte += s->gam_t[(nx - 1) * ny + j];
-    f->gamma_te = gte / ny;
+    for (int j = 0; j < ny; j++) gte += s->gam_t[(nx - 1) * ny + j] * s->deta[j];
+    f->gamma_te = gte / s->cfg.b;
     f->travel = E->travel;
 }
 
@@ -690,6 +699,8 @@ static int check_config(const dmf_uvlm_config *c, const dmf_uvlm_motion *m0, cha
 #define REFUSE(...) do { snprintf(err, n, __VA_ARGS__); return -1; } while (0)
     if (c->nx < 1 || c->ny < 1)
         REFUSE("uvlm: the wing needs at least one panel each way (nx = %d, ny = %d)", c->nx, c->ny);
+    if (c->spacing != DMF_UVLM_SPACING_UNIFORM && c->spacing != DMF_UVLM_SPACING_COSINE)
+        REFUSE("uvlm: spacing %d is neither uniform nor cosine", (int)c->spacing);
     if ((long)c->nx * c->ny > MAX_PANELS)
         REFUSE("uvlm: %d x %d panels is more than %d", c->nx, c->ny, MAX_PANELS);
     if (!(c->c > 0) || !isfinite(c->c)) REFUSE("uvlm: the chord must be positive and finite (c = %g)", c->c);
@@ -733,7 +744,7 @@ static double *dalloc(size_t n)
 void dmf_uvlm_destroy(dmf_uvlm *s)
 {
     if (!s) return;
-    double **arr[] = {&s->xi_row, &s->eta, &s->A_lu, &s->T, &s->gam, &s->phi, &s->phi_prev,
+    double **arr[] = {&s->xi_row, &s->eta, &s->eta_c, &s->eta_m, &s->deta, &s->dgy_w, &s->A_lu, &s->T, &s->gam, &s->phi, &s->phi_prev,
                       &s->dphi, &s->wx, &s->wy, &s->wz, &s->wg, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
                       &s->vwz, &s->windc, &s->strip_c, &s->lx, &s->ly, &s->lz, &s->lgs, &s->lgc,
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
@@ -799,7 +810,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     size_t neval = (size_t)n > wpts ? (size_t)n : wpts;
     int ok = 1;
 #define AL(p, cnt) do { (p) = dalloc(cnt); ok &= (p) != NULL; } while (0)
-    AL(s->xi_row, s->nx + 1); AL(s->eta, np1); AL(s->A_lu, (size_t)n * n); AL(s->T, (size_t)n * n);
+    AL(s->xi_row, s->nx + 1); AL(s->eta, np1); AL(s->eta_c, ny); AL(s->eta_m, ny); AL(s->deta, ny); AL(s->dgy_w, ny); AL(s->A_lu, (size_t)n * n); AL(s->T, (size_t)n * n);
     AL(s->gam, n); AL(s->phi, n); AL(s->phi_prev, n); AL(s->dphi, n);
     AL(s->wx, wpts); AL(s->wy, wpts); AL(s->wz, wpts); AL(s->wg, (size_t)N * ny); AL(s->gfar, ny);
     AL(s->fex, np1); AL(s->fey, np1); AL(s->fez, np1);
@@ -824,6 +835,41 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     return s;
 }
 
+/* Spanwise panel edges, collocation stations and spans.  Cosine spacing
+ * puts the edges at theta_j = pi j / ny and the collocation points midway
+ * in theta, at pi (j + 1/2) / ny (the "semicircle" rule of lifting-line
+ * and vortex-lattice practice): with them the lift converges about as
+ * h^3 against h^0.7 for uniform panels (man page, Option 2).  Uniform keeps
+ * the arithmetic of a constant dy.  Both are mirror-symmetric to the last
+ * bit, so a symmetric flight stays symmetric. */
+static double cosine_station(double b, double theta_steps, int ny)
+{
+    /* -b/2 cos(pi k / ny) for k = theta_steps, computed on the nearer
+     * half and mirrored */
+    int mirror = 2 * theta_steps > ny;
+    double e = 0.5 * b * cos(M_PI * (mirror ? ny - theta_steps : theta_steps) / ny);
+    return 2 * theta_steps == ny ? 0 : mirror ? e : -e;
+}
+
+static void span_stations(dmf_uvlm *s)
+{
+    const int ny = s->ny, uniform = s->cfg.spacing == DMF_UVLM_SPACING_UNIFORM;
+    const double b = s->cfg.b;
+    for (int j = 0; j <= ny; j++)
+        s->eta[j] = uniform ? -0.5 * b + j * s->dy : cosine_station(b, j, ny);
+    for (int j = 0; j < ny; j++) {
+        s->eta_m[j] = uniform ? -0.5 * b + (j + 0.5) * s->dy : 0.5 * (s->eta[j] + s->eta[j + 1]);
+        s->eta_c[j] = uniform ? s->eta_m[j] : cosine_station(b, j + 0.5, ny);
+        s->deta[j] = uniform ? s->dy : s->eta[j + 1] - s->eta[j];
+    }
+    for (int j = 0; j < ny; j++) {
+        /* beyond a tip, a phantom station one panel span out where Gamma = 0 */
+        double lo = j > 0 ? s->eta_m[j - 1] : s->eta_m[j] - s->deta[j];
+        double hi = j < ny - 1 ? s->eta_m[j + 1] : s->eta_m[j] + s->deta[j];
+        s->dgy_w[j] = uniform ? 0.5 : s->deta[j] / (hi - lo);
+    }
+}
+
 /* Panel sizes, the lattice rows (the last one on the shedding line, at U
  * of t0) and the LU factors of the wing's influence matrix. */
 static int build_geometry(dmf_uvlm *s, double U)
@@ -836,7 +882,7 @@ static int build_geometry(dmf_uvlm *s, double U)
     if (s->cfg.core == 0) s->cfg.core = 0.1 * s->dx;
     for (int i = 0; i < s->nx; i++) s->xi_row[i] = -0.25 * cfg->c + (i + 0.25) * s->dx;
     s->xi_row[s->nx] = 0.75 * cfg->c + s->dshed;
-    for (int j = 0; j <= s->ny; j++) s->eta[j] = -0.5 * cfg->b + j * s->dy;
+    span_stations(s);
     build_matrices(s, s->A_lu);
     lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, s->n, s->n, s->A_lu, s->n, s->ipiv);
     if (info != 0) {

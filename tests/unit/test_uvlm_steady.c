@@ -21,11 +21,11 @@ static dmf_uvlm_motion glide(double U, double alpha)
 /* Steady CL/alpha of a flat rectangular wing of chord 1 and span AR: the
  * prerolled start is the steady solution with a wake to infinity (the far
  * row), so two wake rows suffice. */
-static double lift_slope(double AR, int nx, int ny, double *einv)
+static double lift_slope_spaced(double AR, int nx, int ny, dmf_uvlm_spacing spacing, double *einv)
 {
     dmf_uvlm_config c;
     dmf_uvlm_defaults(&c);
-    c.c = 1; c.b = AR; c.nx = nx; c.ny = ny; c.dt = 0.1; c.wake_rows = 2;
+    c.c = 1; c.b = AR; c.nx = nx; c.ny = ny; c.dt = 0.1; c.wake_rows = 2; c.spacing = spacing;
     double a = 0.5 * DEG;
     dmf_uvlm_motion m = glide(1, a);
     dmf_uvlm *s = make(&c, &m);
@@ -57,6 +57,11 @@ static double lifting_line(double AR, double *einv)
     for (int k = 0; k < N; k++) s += (2 * k + 1) * r[k] * r[k];
     *einv = s / (r[0] * r[0]);
     return M_PI * AR * r[0];
+}
+
+static double lift_slope(double AR, int nx, int ny, double *einv)
+{
+    return lift_slope_spaced(AR, nx, ny, DMF_UVLM_SPACING_UNIFORM, einv);
 }
 
 static double helmbold(double AR) { return 2 * M_PI * AR / (2 + sqrt(AR * AR + 4)); }
@@ -135,6 +140,48 @@ static void test_drone_lattice(void **state)
     /* CM about the quarter chord of a flat plate: ~0 (tip panels put the
      * centre of pressure slightly off c/4) */
     assert_true(fabs(f.CM) < 0.01 * f.CL);
+    dmf_uvlm_destroy(s);
+}
+
+/* Cosine spanwise spacing with semicircle collocation (wing.spacing
+ * cosine, the default): on the drone's AR 16.4 the lift slope converges
+ * in ny at about third order (each doubling divides the change by more
+ * than 4; uniform panels: by 1.6 to 2), the 4 x 20 lattice is within
+ * 0.3 % of the Richardson limit of the sequence (issue 14 asks 0.3 %; it
+ * is about 0.05 %), and both spacings tend to the same limit (the
+ * uniform one's first-order Richardson limit, to 0.5 %: its own error). */
+static void test_cosine_spacing(void **state)
+{
+    (void)state;
+    const dmf_uvlm_spacing cos_ = DMF_UVLM_SPACING_COSINE;
+    double c[4];
+    for (int k = 0; k < 4; k++) c[k] = lift_slope_spaced(16.4, 4, 10 << k, cos_, NULL);
+    double r1 = (c[0] - c[1]) / (c[1] - c[2]), r2 = (c[1] - c[2]) / (c[2] - c[3]);
+    double lim = c[3] + (c[3] - c[2]) / (r2 - 1);
+    double uni = 2 * lift_slope(16.4, 4, 128, NULL) - lift_slope(16.4, 4, 64, NULL);
+    print_message("# cosine ny 10/20/40/80: CLa %.6f %.6f %.6f %.6f  ratios %.2f %.2f  limit %.6f  "
+                  "uniform limit %.6f\n", c[0], c[1], c[2], c[3], r1, r2, lim, uni);
+    assert_true(r1 > 4 && r2 > 4);
+    assert_rel(c[1], lim, 0.003);
+    assert_rel(lim, uni, 0.005);
+    /* chordwise at the cosine spacing: 4 panels vs 16 as with uniform ones */
+    assert_rel(lift_slope_spaced(16.4, 4, 20, cos_, NULL), lift_slope_spaced(16.4, 16, 20, cos_, NULL), 2e-3);
+
+    /* the stations are mirror images to the last bit, so a symmetric flight
+     * loads the wing symmetrically to the solver's round-off */
+    dmf_uvlm_config cfg;
+    dmf_uvlm_defaults(&cfg);
+    cfg.spacing = cos_;
+    cfg.ny = 21; /* odd: a centre panel at eta = 0 */
+    dmf_uvlm_motion m = glide(20, 3 * DEG);
+    dmf_uvlm *s = make(&cfg, &m);
+    double cl[21];
+    assert_int_equal(dmf_uvlm_strip_cl(s, cl), 0);
+    for (int j = 0; j < 21; j++) assert_rel(cl[j], cl[20 - j], 1e-12);
+    assert_true(cl[10] > cl[0] && cl[0] > 0); /* the tips carry less */
+    dmf_uvlm_forces f;
+    assert_int_equal(dmf_uvlm_loads(s, 0, &m, &f), 0);
+    assert_true(fabs(f.F[1]) < 1e-12 * f.F[2] && fabs(f.M[0]) < 1e-12 * f.F[2] * cfg.b);
     dmf_uvlm_destroy(s);
 }
 
@@ -304,6 +351,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lift_slope),
         cmocka_unit_test(test_drone_lattice),
+        cmocka_unit_test(test_cosine_spacing),
         cmocka_unit_test(test_incidence_equals_alpha),
         cmocka_unit_test(test_steady_limit),
         cmocka_unit_test(test_refusals),

@@ -6,17 +6,23 @@ D="$TOP/data/drone.dmf"
 captive() { run_dmf --db :memory: "$D" -c "set aero uvlm; set motion captive; set tail.S 0; set store.every 0; $1; print t alpha CLw CDw CMw wake heave wpitch FzB"; }
 
 # Lift slope of the AR-16.4 wing, 4 x 20 rings: the lattice converges to
-# 5.29 /rad (tests/unit/test_uvlm_steady.c), its coarse tips give 5.42;
-# Prandtl's lifting line gives 5.42 for this rectangular wing.  3 %.
+# 5.29 /rad (tests/unit/test_uvlm_steady.c); the cosine spacing of the
+# drone's lattice is within 0.1 % of that (uniform panels: 5.42, 2.5 %
+# high).  0.5 %: the limit's own uncertainty.
 captive "set init.theta 1; run 0.2"
 assert_rc "captive run" 0
 cla=$(awk -v cl="$(field 3 "$OUT")" 'BEGIN { print cl / (1 * 3.14159265358979 / 180) }')
-assert_rel "captive: CL_alpha of the drone's wing vs lifting line 5.42 /rad" "$cla" 5.42 0.03
+assert_rel "captive: CL_alpha of the drone's wing vs the converged lattice's 5.29 /rad" "$cla" 5.29 0.005
+captive "set wing.spacing uniform; set init.theta 1; run 0.2"
+assert_rel "captive, uniform spacing: CL_alpha 5.42 /rad (the coarse tips, 2.5 % high)" \
+    "$(awk -v cl="$(field 3 "$OUT")" 'BEGIN { print cl / (1 * 3.14159265358979 / 180) }')" 5.42 0.005
+captive "set init.theta 1; run 0.2"
 assert_close "captive: 4-chord wake, 62 rows (+1 far row) at dt = 0.00065 s" "$(field 6 "$OUT")" 63 0
 # Induced drag: CDi = CL^2 / (pi AR e); lifting line for AR 16.4 gives
-# 1/e = 1.137, the lattice 1.113 (unit tests): within 5 % of lifting line.
+# 1/e = 1.137.  Katz & Plotkin's induced drag converges slowly in nx (the
+# cosine lattice: 1/e = 1.195 at nx = 4, 1.114 at 16), so 6 % at 4 x 20.
 cdi=$(awk -v cl="$(field 3 "$OUT")" 'BEGIN { print cl * cl * 1.137 / (3.14159265358979 * 16.4) }')
-assert_rel "captive: induced drag vs lifting line" "$(field 4 "$OUT")" "$cdi" 0.05
+assert_rel "captive: induced drag vs lifting line" "$(field 4 "$OUT")" "$cdi" 0.06
 # Lift is linear in alpha at these angles (flat plate, no stall): 1 %.
 captive "set init.theta 3; run 0.2"
 ratio=$(awk -v a="$(field 3 "$OUT")" -v b="$cla" 'BEGIN { print a / (b * 3 * 3.14159265358979 / 180) }')
