@@ -29,6 +29,7 @@ state.h core
 stepper.h core
 descriptor.h core
 clock.h core
+progress.h core
 aero.h aero
 aero_linear.h aero
 wing.h aero
@@ -39,6 +40,7 @@ units.h model
 sim.h sim
 vars.h sim
 analysis.h analysis
+trim.h analysis
 store.h store
 plot.h plot
 run.h run

@@ -38,6 +38,11 @@ typedef struct {
     size_t run_written;           /* trace samples already in the database */
     int sim_detached;             /* current sim is a loaded run: not stored */
     int aero_warned;              /* the aero model's warning was given for this run */
+    /* A long set-up (the aero model's matrices): the caller's display of
+     * its progress (report NULL: none; called with stage NULL when it
+     * ends), and the signal that stopped the last one (0: none). */
+    dmf_progress setup_progress;
+    int setup_signal;
 } dmf_workspace;
 
 /* A workspace with one default vehicle and case.  -1 only out of memory. */
@@ -72,6 +77,16 @@ void dmf_ws_changed(dmf_workspace *w);
  * edits wait for dmf_ws_reset; dmf_ws_edits names them).  NULL with err
  * when it cannot be built. */
 dmf_sim *dmf_ws_sim(dmf_workspace *w, char *err, size_t n);
+/* Build a run: the aero model's set-up reports to setup_progress, and
+ * SIGINT (Ctrl-C), SIGTERM or SIGHUP stop it (setup_signal says which, err
+ * that it was interrupted; the run is returned when its set-up had ended
+ * as the signal came, else NULL).  dmf_ws_sim, dmf_ws_reset,
+ * dmf_ws_rerun_prepare and dmf_ws_load_run build through it and, when a
+ * signal came, return NULL or -1: the run that was current stays so (but
+ * after dmf_ws_reset, which let it go; dmf_ws_sim keeps a new run whose
+ * set-up had ended). */
+dmf_sim *dmf_ws_build_sim(dmf_workspace *w, const dmf_vehicle *v, const dmf_case *c,
+                          dmf_recording recording, char *err, size_t n);
 /* A new run from the current vehicle and case at t = 0. */
 dmf_sim *dmf_ws_reset(dmf_workspace *w, char *err, size_t n);
 /* Make sim (built by the caller) the current run, a new one: nothing
@@ -140,6 +155,26 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
  * workspace's vehicles and cases are not touched. */
 int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n);
 int dmf_ws_load_run(dmf_workspace *w, int64_t id, dmf_stored_run *out, char *err, size_t n);
+
+/* A look at the clock from a sink called after every step, about every
+ * `interval` s of wall time whatever a step costs (0.1 us with option 1,
+ * 0.2 ms with option 2, far more with a large lattice or on a loaded
+ * machine): the steps in between are counted down.  Start it as
+ * {interval, max_steps, clock now, step now, 1}. */
+typedef struct {
+    double interval;   /* s between looks, about */
+    long max_steps;    /* steps between looks, at most */
+    double last;       /* wall clock and step of the last look */
+    long last_step, countdown;
+} dmf_clock_looks;
+/* 1 with the clock in *now when a look is due at this step, else 0. */
+int dmf_clock_look(dmf_clock_looks *l, long step, double *now);
+
+/* For a progress display: the seconds left until end_step at the rate
+ * since a first look at (look_time, look_step), so that what came before
+ * the steps (the set-up, the database's first write) does not count; NAN
+ * before any step since that look. */
+double dmf_eta_seconds(double look_time, long look_step, double now, long step, long end_step);
 
 /* Steps to cover T seconds at dt (the last one ends at or just past T). */
 long dmf_steps_for(double T, double dt);

@@ -180,6 +180,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     cfg.kin.theta0 = cc->flap.theta0;
     cfg.kin.phi = cc->flap.phase;
     cfg.kin.pivot = cc->flap.pivot;
+    cfg.progress = su->progress;
     /* The dGamma/dt loads carry the wing's added mass, about that of a flat
      * plate in heave, rho pi c^2 b / 4.  Handed over explicitly once per
      * step, they make the coupled motion diverge within tens of steps, at
@@ -389,10 +390,12 @@ static int uvlm_warning(void *self, char *msg, size_t n)
         len = snprintf(msg, n, "uvlm.suction full with drag.model constant: the constant drag replaces "
                        "the wing's force along its airspeed, its leading-edge suction thrust with it "
                        "(drag.model computed keeps it)");
+    /* Enough digits that a travel just past 0.25 does not read as 0.25. */
+    int digits = travel < 0.2505 ? 7 : 3;
     if (steps > 0 && len >= 0 && (size_t)len < n)
-        snprintf(msg + len, n - (size_t)len, "%sthe wing moved more than a quarter chord in %ld steps "
-                 "(up to %.3g chords): the vortex-lattice model wants a smaller dt", len ? "; " : "",
-                 steps, travel);
+        snprintf(msg + len, n - (size_t)len, "%sthe wing moved more than a quarter chord in %ld step%s "
+                 "(up to %.*g chords): the vortex-lattice model wants a smaller dt", len ? "; " : "",
+                 steps, steps == 1 ? "" : "s", digits, travel);
     return m->suction_discarded || steps > 0;
 }
 

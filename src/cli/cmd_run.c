@@ -6,59 +6,167 @@
 #include <unistd.h>
 #include "cli.h"
 #include "dmf/clock.h"
+#include "table.h"
 
-/* Progress bar on stderr, drawn only once a run has taken a second. */
+/* The progress bar on stderr (a terminal), drawn once a run has taken a
+ * second.  When stdout is that terminal too, a watched line or a warning
+ * clears the bar first and draws it again after: they never share a line. */
 typedef struct {
-    double start, last_draw;
-    long first, total;
-    int drawn;
-} progress;
+    double start, last_draw;     /* wall clock */
+    double look_time;            /* the first look: the ETA's rate is measured from there */
+    long first_step, look_step, end_step;
+    int looked, drawn, shares_terminal;
+    dmf_clock_looks looks;       /* when the sink, called every step, reads the clock */
+    char text[200];
+} progress_bar;
+
+static void bar_clear(progress_bar *bar)
+{
+    if (!bar || !bar->drawn) return;
+    fputs("\r\033[K", stderr);
+    bar->drawn = 0;
+}
+
+static void bar_draw(progress_bar *bar)
+{
+    fprintf(stderr, "\r\033[K%s", bar->text);
+    bar->drawn = 1;
+}
+
+/* Before and after a line of ours on stdout or stderr. */
+static void bar_hide(progress_bar *bar)
+{
+    if (bar && bar->shares_terminal) bar_clear(bar);
+}
+
+static void bar_show_again(progress_bar *bar)
+{
+    if (!bar || !bar->shares_terminal || !bar->text[0]) return;
+    fflush(stdout);
+    bar_draw(bar);
+}
 
 static int progress_sink(void *ctx, dmf_sim *sim)
 {
-    progress *p = ctx;
-    double t = dmf_clock_seconds();
+    progress_bar *p = ctx;
+    double t;
+    if (!dmf_clock_look(&p->looks, sim->step, &t)) return 0;
+    if (!p->looked) { /* what came before (the database, the first output) is no part of the rate */
+        p->looked = 1;
+        p->look_time = t;
+        p->look_step = sim->step;
+    }
     if (t - p->start < 1.0 || t - p->last_draw < 0.1) return 0;
     p->last_draw = t;
-    p->drawn = 1;
-    double frac = (double)(sim->step - p->first) / (double)p->total;
+    double frac = (double)(sim->step - p->first_step) / (double)(p->end_step - p->first_step);
     int width = 30, fill = (int)(frac * width);
-    double eta = frac > 0 ? (t - p->start) * (1 - frac) / frac : 0;
-    fprintf(stderr, "\r\033[K[%.*s%*s] %3.0f%%  t = %.6g s  eta %.0f s", fill,
-            "##############################", width - fill, "", 100 * frac, sim->now.t, eta);
+    double eta = dmf_eta_seconds(p->look_time, p->look_step, t, sim->step, p->end_step);
+    char eta_text[32] = "";
+    if (isfinite(eta)) snprintf(eta_text, sizeof eta_text, "  eta %.0f s", eta);
+    snprintf(p->text, sizeof p->text, "[%.*s%*s] %3.0f%%  t = %.6g s%s", fill,
+             "##############################", width - fill, "", 100 * frac, sim->now.t, eta_text);
+    bar_draw(p);
     return 0;
 }
 
+/* On a terminal the watched columns are all one width, enough for a value
+ * of %.10g (16 characters: -1.234567891e-05) and for the longest
+ * name[unit]; elsewhere they are tab-separated (table.h). */
+static int watch_width(void)
+{
+    static int width; /* the same for every watch: found once */
+    if (width) return width;
+    width = 16;
+    for (int k = 0; k < DMF_NVARS; k++) {
+        const dmf_var *v = dmf_var_at(k);
+        int w = (int)(strlen(v->name) + (v->unit[0] ? strlen(v->unit) + 2 : 0));
+        if (w > width) width = w;
+    }
+    return width;
+}
+
+/* The aero model's set-up, once it has taken a second: one line with its
+ * stage, cleared when it ends (the run layer reports the end, stage NULL). */
+static int setup_display(void *ctx, const char *stage, double done)
+{
+    progress_bar *p = ctx;
+    double t = dmf_clock_seconds();
+    if (!stage) {
+        bar_clear(p);
+        *p = (progress_bar){0};
+        return 0;
+    }
+    if (!p->looked) {
+        p->looked = 1;
+        p->start = t;
+    }
+    if (t - p->start < 1.0 || t - p->last_draw < 0.1) return 0;
+    p->last_draw = t;
+    snprintf(p->text, sizeof p->text, "aero model set-up: %s %3.0f%%  (Ctrl-C cancels)", stage, 100 * done);
+    bar_draw(p);
+    return 0;
+}
+
+void session_show_setup(dmf_session *S)
+{
+    static progress_bar line;
+    if (!S->quiet && isatty(STDERR_FILENO)) S->ws.setup_progress = (dmf_progress){&line, setup_display};
+}
+
+/* The sinks' and hooks' context during an advance. */
+typedef struct {
+    dmf_session *S;
+    progress_bar *bar;           /* NULL: none */
+} advance_ui;
+
 static void print_watch_header(dmf_session *S)
 {
-    printf("#");
+    char names[DMF_ARGS_MAX][64];
+    const char *cells[DMF_ARGS_MAX];
     for (int i = 0; i < S->nwatch; i++) {
         const dmf_var *v = dmf_var_at(S->watch[i]);
-        printf("%s%s%s%s%s", i ? "\t" : " ", v->name, v->unit[0] ? "[" : "", v->unit,
-               v->unit[0] ? "]" : "");
+        snprintf(names[i], sizeof names[i], "%s%s%s%s", v->name, v->unit[0] ? "[" : "", v->unit,
+                 v->unit[0] ? "]" : "");
+        cells[i] = names[i];
     }
-    printf("\n");
+    table_line(1, cells, S->nwatch, watch_width());
+}
+
+/* One watched line of the variables var, in the columns of the header. */
+static void print_watch_row(dmf_session *S, const double *var)
+{
+    char text[DMF_ARGS_MAX][32];
+    const char *cells[DMF_ARGS_MAX];
+    for (int i = 0; i < S->nwatch; i++) {
+        snprintf(text[i], sizeof text[i], "%.10g", var[S->watch[i]]);
+        cells[i] = text[i];
+    }
+    table_line(0, cells, S->nwatch, watch_width());
 }
 
 static int watch_sink(void *ctx, dmf_sim *sim)
 {
-    dmf_session *S = ctx;
+    advance_ui *ui = ctx;
+    dmf_session *S = ui->S;
     if (dmf_sim_current_loads(sim) != 0) return 1;
     double var[DMF_NVARS];
     dmf_vars_eval(&sim->now, &sim->vehicle, var);
+    bar_hide(ui->bar);
     if (S->watch_header_due) {
         print_watch_header(S);
         S->watch_header_due = 0;
     }
-    for (int i = 0; i < S->nwatch; i++) printf("%s%.10g", i ? "\t" : "", var[S->watch[i]]);
-    printf("\n");
+    print_watch_row(S, var);
+    bar_show_again(ui->bar);
     return 0;
 }
 
 static void print_warning(void *ctx, const char *line)
 {
-    (void)ctx;
+    advance_ui *ui = ctx;
+    bar_hide(ui->bar);
     fprintf(stderr, "warning: %s\n", line);
+    bar_show_again(ui->bar);
 }
 
 /* One line on stderr after a stored run (stdout stays the script's), and a
@@ -84,22 +192,26 @@ int session_advance(dmf_session *S, long nsteps)
     if (nsteps <= 0) return CMD_OK;
     if (dmf_sim_reserve(sim, nsteps) != 0) return cli_error(S, "%s", sim->err); /* before any output */
     long before = sim->step;
-    progress prog = {dmf_clock_seconds(), 0, before, nsteps, 0};
+    double now = dmf_clock_seconds();
+    progress_bar bar = {.start = now, .first_step = before, .end_step = before + nsteps,
+                        .shares_terminal = isatty(STDOUT_FILENO), .looks = {0.05, 4096, now, before, 1}};
+    int show_progress = !S->quiet && isatty(STDERR_FILENO);
+    advance_ui ui = {S, show_progress ? &bar : NULL};
     dmf_sink sinks[3];
     int nsinks = 0;
     nsinks += session_live_sink(S, &sinks[nsinks]);
-    if (S->nwatch > 0) sinks[nsinks++] = (dmf_sink){S, S->watch_every, watch_sink};
-    int show_progress = !S->quiet && isatty(STDERR_FILENO);
-    if (show_progress) sinks[nsinks++] = (dmf_sink){&prog, 1024, progress_sink};
-    if (S->nwatch > 0 && before == 0) watch_sink(S, sim); /* the initial state */
-    dmf_run_hooks hooks = {S, print_warning};
+    if (S->nwatch > 0) sinks[nsinks++] = (dmf_sink){&ui, S->watch_every, watch_sink};
+    if (show_progress) sinks[nsinks++] = (dmf_sink){&bar, 1, progress_sink};
+    if (S->nwatch > 0 && before == 0) watch_sink(&ui, sim); /* the initial state */
+    dmf_run_hooks hooks = {&ui, print_warning};
     dmf_run_result res;
     int rc = dmf_ws_advance(&S->ws, nsteps, sinks, nsinks, &hooks, &res);
-    if (prog.drawn) fprintf(stderr, "\r%*s\r", 70, "");
+    bar_clear(&bar);
+    ui.bar = NULL; /* gone for good */
     if (rc != 0) return cli_error(S, "%s", res.message);
     /* The last step is always shown when it was not a multiple of `every`. */
     if (S->nwatch > 0 && res.steps > 0 && S->watch_every > 0 && sim->step % S->watch_every != 0)
-        watch_sink(S, sim);
+        watch_sink(&ui, sim);
     session_live_final(S);
     fflush(stdout);
     report_stored(S, &res);
@@ -112,9 +224,14 @@ int session_advance(dmf_session *S, long nsteps)
             S->exit_status = 128 + res.signal;
             return CMD_QUIT;
         }
-        fprintf(stderr, "interrupted at t = %.6g s after %ld steps; the state is kept\n",
-                sim->now.t, res.steps);
-        return CMD_OK;
+        if (S->interactive && S->source_depth == 0) {
+            fprintf(stderr, "interrupted at t = %.6g s after %ld steps; the state is kept\n",
+                    sim->now.t, res.steps);
+            return CMD_OK;
+        }
+        cli_error(S, "interrupted at t = %.6g s after %ld steps (Ctrl-C); the state is kept, the "
+                  "script stops", sim->now.t, res.steps);
+        return session_stopped_by(S, res.signal);
     default: return cli_error(S, "%s", res.message);
     }
 }
@@ -223,7 +340,8 @@ int cmd_reset(dmf_session *S, int argc, char **argv)
     return dmf_ws_reset(&S->ws, S->err, sizeof S->err) ? CMD_OK : CMD_ERROR;
 }
 
-/* Parse variable names into indices; "every N" ends the list for watch. */
+/* Parse variable names (blanks or commas between) into indices; "every N"
+ * ends the list for watch. */
 static int parse_vars(dmf_session *S, int argc, char **argv, int *idx, long *every)
 {
     int n = 0;
@@ -236,9 +354,14 @@ static int parse_vars(dmf_session *S, int argc, char **argv, int *idx, long *eve
                 return cli_error(S, "watch: every '%.40s' is not a step count (1 to 1e9)", argv[i + 1]), -1;
             break;
         }
-        int k = dmf_var_find(argv[i]);
-        if (k < 0) return cli_error(S, "unknown variable '%.60s' (`help variables` lists them)", argv[i]), -1;
-        idx[n++] = k;
+        char list[DMF_LINE_MAX + 1], *save; /* commas separate names too, as in plot */
+        snprintf(list, sizeof list, "%s", argv[i]);
+        for (char *name = strtok_r(list, ",", &save); name; name = strtok_r(NULL, ",", &save)) {
+            int k = dmf_var_find(name);
+            if (k < 0) return cli_error(S, "unknown variable '%.60s' (`help variables` lists them)", name), -1;
+            if (n == DMF_ARGS_MAX) return cli_error(S, "%s: at most %d variables", argv[0], DMF_ARGS_MAX), -1;
+            idx[n++] = k;
+        }
     }
     if (n == 0) return cli_error(S, "%s: no variables named (`help variables` lists them)", argv[0]), -1;
     return n;

@@ -121,15 +121,34 @@ static int exec_command(dmf_session *S, char *buf)
         int ok = 0;
         for (int i = 0; c->subs[i]; i++) ok |= strcmp(c->subs[i], argv[1]) == 0;
         if (!ok) {
-            char list[256] = "";
+            char list[256] = "", hint[200];
+            dmf_suggestion near;
+            suggest_start(&near, argv[1]);
             for (int i = 0; c->subs[i]; i++) {
                 strncat(list, " ", sizeof list - strlen(list) - 1);
                 strncat(list, c->subs[i], sizeof list - strlen(list) - 1);
+                suggest_offer(&near, c->subs[i]);
             }
-            return cli_error(S, "%s: unknown sub-command '%.40s'; one of:%s", c->name, argv[1], list);
+            return cli_error(S, "%s: unknown sub-command '%.40s'%s (one of:%s)", c->name, argv[1],
+                             suggest_text(&near, hint, sizeof hint), list);
         }
     }
-    return c->fn(S, argc, argv);
+    int rc = c->fn(S, argc, argv);
+    int sig = S->ws.setup_signal; /* a set-up it needed was stopped */
+    S->ws.setup_signal = 0;
+    return sig ? session_stopped_by(S, sig) : rc;
+}
+
+int session_stopped_by(dmf_session *S, int sig)
+{
+    if (sig == SIGTERM || sig == SIGHUP) {
+        fprintf(stderr, "%s; exiting\n", S->err);
+        S->err[0] = '\0';
+        S->exit_status = 128 + sig;
+        return CMD_QUIT;
+    }
+    if (!S->interactive) S->exit_status = 128 + sig; /* a script: it stops here */
+    return CMD_ERROR;
 }
 
 int session_exec_line(dmf_session *S, const char *line)

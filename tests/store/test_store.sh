@@ -13,8 +13,8 @@ run_dmf --db "$DB" "$J" -c 'excite short-period 0.01; set store.every 10; run 5'
 assert_rc "short-period run stored" 0
 run_dmf --db "$DB" -c 'runs'
 assert_match "runs: header names the columns" "$OUT" "^# id	case	vehicle	stepper	aero	dt\[s\]	t_end\[s\]	steps	status"
-assert_match "runs: run 1 complete, 60000 steps" "$OUT" "^  1	jetstar-cruise	jetstar	ab2	linear	0.001	60.0	60000	complete	"
-assert_match "runs: run 2 complete, 5000 steps" "$OUT" "^  2	jetstar-cruise	jetstar	ab2	linear	0.001	5.0	5000	complete	"
+assert_match "runs: run 1 complete, 60000 steps" "$OUT" "^  1	jetstar-cruise	jetstar	ab2	linear	0.001	60	60000	complete	"
+assert_match "runs: run 2 complete, 5000 steps" "$OUT" "^  2	jetstar-cruise	jetstar	ab2	linear	0.001	5	5000	complete	"
 run_dmf --db "$DB" -c 'runs last 1'
 assert_lines "runs last 1: header and one row" "$OUT" 2
 run_dmf --db "$DB" -c 'runs case nosuch'
@@ -37,9 +37,9 @@ assert_match "run_params carry units" "$units" "^m/s$"
 run_dmf --db "$DB" -c 'compare 1 2'
 assert_match "compare: header" "$OUT" "^# parameters that differ"
 assert_match "compare: init.theta differs (phugoid vs short-period excitation)" "$OUT" "^  case.init.theta	deg	"
-assert_match "compare: store.every differs" "$OUT" "^  session.store.every		100(.0)?	10(.0)?$"
+assert_match "compare: store.every differs, an integer, with the difference" "$OUT" "^  session.store.every		100	10	-90$"
 assert_no_match "compare: equal parameters are not listed" "$OUT" "^  vehicle.m	"
-assert_match "compare: metrics" "$OUT" "^  final_t	s	60.0	5.0$"
+assert_match "compare: metrics, B - A with its unit" "$OUT" "^  final_t	s	60	5	-55$"
 
 # rerun: bit-identical samples.
 run_dmf --db "$DB" -c 'rerun 1'
@@ -52,7 +52,7 @@ assert_close "rerun: every sample matched" "$same" 601 0
 assert_close "rerun: no sample differs in a single bit" "$diff" 0 0
 bits=$(sqlite3 "$DB" "SELECT hex(a.uB) = hex(b.uB) FROM samples a, samples b WHERE a.run = 1 AND b.run = 3 AND a.step = 60000 AND b.step = 60000")
 run_dmf --db "$DB" -c 'run show 3'
-assert_match "run show: the record" "$OUT" "^  3	jetstar-cruise	jetstar	ab2	linear	0.001	60.0	60000	100	complete	"
+assert_match "run show: the record" "$OUT" "^  3	jetstar-cruise	jetstar	ab2	linear	0.001	60	60000	100	complete	"
 assert_match "run show: metrics" "$OUT" "^  final_vT	"
 assert_match "run show: the snapshot" "$OUT" "^  vehicle	Zw	auto	kg/s$"
 
@@ -199,14 +199,28 @@ assert_eq "full disk mid-run: the script exits 1, the state is there" "$RC $(cat
 assert_match "full disk mid-run: the run is marked error with the reason (as far as the disk allows), its chunks kept" \
     "$(sqlite3 "$TMPD/full2.db" "SELECT status, message, (SELECT count(*) FROM samples) > 100 FROM runs")" \
     "^(error\|its samples could not be stored: database .*full2.db: (disk I/O error|database or disk is full)|running\|)\|1$"
-if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
-    mkdir "$TMPD/ro" && cp "$DB" "$TMPD/ro/r.db" && chmod 555 "$TMPD/ro" && chmod 444 "$TMPD/ro/r.db" && chmod 755 "$TMPD"
-    # The binary and the script where nobody can reach them, wherever the
-    # checkout is (its parent may be private).
-    cp "$DMF" "$TMPD/dmf-as-nobody" && cp "$J" "$TMPD/j-as-nobody.dmf" && chmod 755 "$TMPD/dmf-as-nobody" && chmod 644 "$TMPD/j-as-nobody.dmf"
-    out=$(cd "$TMPD" && setpriv --reuid=nobody --regid=nogroup --clear-groups "$TMPD/dmf-as-nobody" --db "$TMPD/ro/r.db" "$TMPD/j-as-nobody.dmf" -c 'run 1; print t' 2>&1)
-    assert_match "read-only database: the run goes on" "$out" "^1$"
-    assert_match "read-only database: one line naming the file" "$out" "^warning: run not stored: database .*ro/r.db: .*(readonly|read-only|unable to open)"
+# A database in a directory this user cannot write: WAL keeps its -wal and
+# -shm files there, and the message names the directory.  Root may write
+# anywhere, so as root the program runs as nobody; the binary and the
+# script are copied where nobody reaches them, wherever the checkout is
+# (its parent may be private, as a clone under `mktemp -d` is).
+as_user=
+if [ "$(id -u)" -eq 0 ]; then
+    command -v setpriv >/dev/null && as_user="setpriv --reuid=nobody --regid=nogroup --clear-groups"
+fi
+if [ "$(id -u)" -ne 0 ] || [ -n "$as_user" ]; then
+    mkdir "$TMPD/ro" && cp "$DB" "$TMPD/ro/r.db" && chmod 755 "$TMPD"
+    [ -n "$as_user" ] && chown nobody "$TMPD/ro/r.db"
+    cp "$DMF" "$TMPD/dmf-copy" && cp "$J" "$TMPD/j-copy.dmf" && chmod 755 "$TMPD/dmf-copy" && chmod 644 "$TMPD/j-copy.dmf"
+    chmod 555 "$TMPD/ro"
+    out=$(cd "$TMPD" && $as_user "$TMPD/dmf-copy" --db "$TMPD/ro/r.db" "$TMPD/j-copy.dmf" -c 'run 1; print t' 2>&1)
+    assert_match "read-only directory: the run goes on" "$out" "^1$"
+    assert_match "read-only directory: one line naming the directory and why the database needs it" "$out" \
+        "^warning: run not stored: database .*/ro/r.db: the directory .*/ro is not writable, and the database needs it for its -wal and -shm files"
+    out=$(cd "$TMPD" && $as_user "$TMPD/dmf-copy" --db "$TMPD/ro/new.db" -c 'runs' 2>&1)
+    assert_match "read-only directory: a new database cannot be created there, and the message says why" "$out" \
+        "^-c:1: .*database .*/ro/new.db: cannot create it: the directory .*/ro is not writable"
+    chmod 755 "$TMPD/ro" # for the clean-up
 fi
 
 # A process killed in the middle of a run leaves a consistent database.
