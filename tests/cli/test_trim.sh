@@ -39,8 +39,10 @@ assert_match "JetStar: level" "$OUT" "^init\.theta = 0 deg$"
 # them to the issue's 0.2 % (alpha, vT) and 0.5 % (gamma).  That simulation
 # takes minutes, too slow for make check, so its values are written here;
 # that a run from the trim stays put is tested in tests/unit/test_trim.c.
+# The simulation flew the uniform spanwise spacing of the time (the drone
+# now has cosine panels, whose trim is 1.1 % faster): so does this trim.
 run_dmf -q data/drone.dmf -c 'case copy drone-glide c3; set aero uvlm; set init.theta 1.66
-set tail.incidence -2.58; set store.runs off; trim'
+set wing.spacing uniform; set tail.incidence -2.58; set store.runs off; trim'
 assert_match "option 2: the model named" "$OUT" "\(aero uvlm\): vT, alpha, gamma free"
 assert_rel "case 3: alpha of the 150-s simulation to 0.2 %" "$(printf '%s\n' "$OUT" | awk '$1 == "alpha" { print $2 }')" 2.39962 0.002
 assert_rel "case 3: vT to 0.2 %" "$(printf '%s\n' "$OUT" | awk '$1 == "vT" { print $2 }')" 14.7109 0.002

@@ -111,7 +111,7 @@ assert_match "case 3 prints the stationary values' names" "$OUT" "^alpha\[deg\] 
 last=$(printf '%s\n' "$OUT" | tail -1)
 tg=$(awk -v g="$(field 8 "$last")" 'BEGIN { print -sin(g * 3.14159265358979 / 180) / cos(g * 3.14159265358979 / 180) }')
 assert_rel "case 3 at 200 s: tan(gamma) = 1 / (L/D)" "$tg" "$(awk -v ld="$(field 7 "$last")" 'BEGIN { print 1 / ld }')" 0.002
-assert_close "case 3 trims near alpha_B = 2.40 deg (lift slope 5.4 /rad; the seed's 2.73 implies 2.9)" "$(field 1 "$last")" 2.40 0.02
+assert_close "case 3 trims near alpha_B = 2.41 deg (lift slope 5.3 /rad; the seed's 2.73 implies 2.9)" "$(field 1 "$last")" 2.41 0.02
 # modes full needs loads that are a function of the state: refused, with no partial output.
 run_dmf --db :memory: "$D" -c 'set aero uvlm; modes full'
 assert_rc "modes full with a wake model: refused" 1
