@@ -39,6 +39,7 @@ units.h model
 sim.h sim
 vars.h sim
 analysis.h analysis
+metrics.h analysis
 store.h store
 plot.h plot
 run.h run

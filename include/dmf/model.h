@@ -39,6 +39,7 @@ typedef struct {
     double store_dt;           /* s between kept samples; NaN: auto (dmf_record_for) */
     long store_every;          /* N > 0: keep every N-th step instead (and the last); 0: store_dt rules */
     int store_runs;            /* store runs in the database: 0 off, 1 on */
+    double metrics_tol;        /* %: the settling band of the metrics, of the stationary value */
     int plot_term;             /* index into dmf_plot_terms */
     int plot_logx, plot_logy;  /* 0 off, 1 on */
     long plot_width, plot_height; /* pixels for png, svg, pdf (100 px = 1 inch) */

@@ -8,6 +8,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "dmf/metrics.h"
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
@@ -53,7 +54,9 @@ int dmf_store_load_case(dmf_store *st, const char *name, dmf_case *c, char *err,
 
 /* A run: created when a simulation first advances (status 'running'), then
  * brought up to date after every advance: the trace samples not yet
- * written go in one transaction with the status, final state and metrics.
+ * written go in one transaction with the status, final state and metrics
+ * (while 'running' only the final values; after, every metric of
+ * metrics.h, from the whole trace: it holds the run's samples from t = 0).
  * The row records this process as its writer, and store_dt (s between
  * samples, NULL when settings->store_every > 0 rules): settings->store_dt,
  * or when that is auto (NaN) the interval auto chose, store_dt_auto (NaN:
@@ -82,6 +85,10 @@ typedef struct {
 } dmf_stored_run;
 int dmf_store_load_run(dmf_store *st, int64_t run_id, dmf_stored_run *out, char *err,
                        size_t errlen);
+
+/* Every metric of a run computed from its samples as stored (what the
+ * table metrics holds for it, to round-off, with the reasons for NULL). */
+int dmf_store_metrics_of(dmf_store *st, int64_t run_id, dmf_run_metrics *out, char *err, size_t errlen);
 
 /* Delete a run with its rows (*samples, may be NULL: how many samples
  * went) and give its pages back to the file at once. */

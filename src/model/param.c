@@ -71,6 +71,9 @@ static const dmf_param core_params[] = {
     DMF_PARAM_INT("store.every", DMF_SCOPE_SETTINGS, dmf_settings, store_every, "", 0, 0, 1e9,
                   "N > 0: keep every N-th step of a run (and the last) instead of one sample every "
                   "store.dt; 0: store.dt rules"),
+    DMF_PARAM_REAL("metrics.tol", DMF_SCOPE_SETTINGS, dmf_settings, metrics_tol, "%", 0.1, 0, 100, 1,
+                   "the settling band of a run's metrics (settle_VAR): the time after which a "
+                   "variable stays within this fraction of its stationary value (the seed's 0.1 %)"),
     SCHOICE("plot.term", plot_term, dmf_plot_terms, "auto",
             "gnuplot terminal; auto: a window if there is a display, else text sized to the terminal"),
     SCHOICE("plot.logx", plot_logx, dmf_onoff_names, "off", "logarithmic x axis"),

@@ -282,6 +282,11 @@ static int mark_orphans_body(dmf_store *st, void *ctx, char *err, size_t n)
     return step_done(st, s, b, err, n, "cannot mark an interrupted run");
 }
 
+static int recompute_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    return store_recompute_metrics(st, *(const int64_t *)ctx, err, n);
+}
+
 static int mark_orphans(dmf_store *st, char *err, size_t n)
 {
     sqlite3_stmt *s;
@@ -309,7 +314,12 @@ static int mark_orphans(dmf_store *st, char *err, size_t n)
     }
     sqlite3_finalize(s);
     rc = rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read runs");
-    for (size_t i = 0; rc == 0 && i < nfound; i++) rc = write_tx(st, mark_orphans_body, &found[i], err, n);
+    for (size_t i = 0; rc == 0 && i < nfound; i++) {
+        rc = write_tx(st, mark_orphans_body, &found[i], err, n);
+        /* Its metrics from the samples it left (a best effort: the run is marked). */
+        char ignored[256];
+        if (rc == 0) write_tx(st, recompute_body, &found[i].id, ignored, sizeof ignored);
+    }
     free(found);
     return rc;
 }
@@ -901,7 +911,8 @@ static int write_samples(dmf_store *st, int64_t run, const dmf_sim *sim, size_t 
     return 0;
 }
 
-static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *sim, char *err, size_t n)
+static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *sim, int all, char *err,
+                                   size_t n)
 {
     sqlite3_stmt *s;
     if (store_prepare(st, "INSERT OR REPLACE INTO run_state (run, i, value) VALUES (?1, ?2, ?3)", &s, err, n) != 0)
@@ -916,26 +927,7 @@ static int write_state_and_metrics(dmf_store *st, int64_t run, const dmf_sim *si
         if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return store_fail(st, err, n, "cannot write state"); }
     }
     sqlite3_finalize(s);
-    /* The final value of every variable: final_<name>, in its unit. */
-    double var[DMF_NVARS];
-    dmf_sample now = sim->now;
-    dmf_vars_eval(&now, &sim->vehicle, var);
-    if (store_prepare(st, "INSERT OR REPLACE INTO metrics (run, name, value, unit) VALUES (?1, ?2, ?3, ?4)",
-                &s, err, n) != 0)
-        return -1;
-    for (int k = 0; k < DMF_NVARS; k++) {
-        char name[32];
-        snprintf(name, sizeof name, "final_%s", dmf_var_at(k)->name);
-        sqlite3_reset(s);
-        b |= sqlite3_bind_int64(s, 1, run);
-        b |= sqlite3_bind_text(s, 2, name, -1, SQLITE_TRANSIENT);
-        b |= sqlite3_bind_double(s, 3, var[k]);
-        b |= sqlite3_bind_text(s, 4, dmf_var_at(k)->unit, -1, SQLITE_STATIC);
-        if (bind_failed(st, s, b, err, n) != 0) return -1;
-        if (sqlite3_step(s) != SQLITE_DONE) { sqlite3_finalize(s); return store_fail(st, err, n, "cannot write metrics"); }
-    }
-    sqlite3_finalize(s);
-    return 0;
+    return store_write_metrics(st, run, sim, all, err, n);
 }
 
 typedef struct {
@@ -970,7 +962,7 @@ static int run_update_body(dmf_store *st, void *ctx, char *err, size_t n)
         return -1;
     }
     if (write_samples(st, r->run, r->sim, r->written, err, n) != 0) return -1;
-    return write_state_and_metrics(st, r->run, r->sim, err, n);
+    return write_state_and_metrics(st, r->run, r->sim, strcmp(r->status, "running") != 0, err, n);
 }
 
 int dmf_store_run_update(dmf_store *st, int64_t run, const dmf_sim *sim, size_t *written,

@@ -37,4 +37,10 @@ int store_prepare(dmf_store *st, const char *sql, sqlite3_stmt **s, char *err, s
  * runs, or may (another host's, or not known). */
 int store_writer_gone(const dmf_store *st, const dmf_run_writer *w, char *why, size_t n);
 
+/* A run's metrics (store_metrics.c), in the caller's transaction: the
+ * final values only, or (all) every metric from the samples of sim's
+ * trace; or every metric recomputed from the samples stored. */
+int store_write_metrics(dmf_store *st, int64_t run, const dmf_sim *sim, int all, char *err, size_t n);
+int store_recompute_metrics(dmf_store *st, int64_t run, char *err, size_t n);
+
 #endif

@@ -1,0 +1,190 @@
+/* test_metrics.c - the signal metrics against analytic signals: a damped
+ * sinusoid of known period and damping ratio sampled at several rates, a
+ * pure sine (amplitude A, rms A / sqrt 2), a constant, a ramp, a first-
+ * order decay (settling time tau ln(1 / tol)), and the names KIND_VAR. */
+#include "testutil.h"
+#include <stdlib.h>
+#include "dmf/metrics.h"
+
+#define NMAX 200001
+
+static double t[NMAX], x[NMAX];
+
+/* x = c + A exp(-sigma t) cos(wd t + phi) on [0, tend] every dt. */
+static size_t damped(double T, double zeta, double dt, double tend, double c, double phi)
+{
+    double wd = 2 * M_PI / T, sigma = zeta * wd / sqrt(1 - zeta * zeta);
+    size_t n = (size_t)llround(tend / dt) + 1;
+    for (size_t i = 0; i < n; i++) {
+        t[i] = (double)i * dt;
+        x[i] = c + 3 * exp(-sigma * t[i]) * cos(wd * t[i] + phi);
+    }
+    return n;
+}
+
+/* Period and zeta of a damped sinusoid (the Jetstar's phugoid) at 8 to
+ * 1000 samples a period, not a whole number of them (the peaks fall at
+ * every phase between samples): the error of the parabolic peaks falls
+ * as the sampling gets finer (3e-5 and 8e-4 at 8, 6e-7 and 2e-6 at 50). */
+static void test_damped_sinusoid(void **state)
+{
+    (void)state;
+    const double T = 81.3, zeta = 0.0558;
+    const double per[] = {8, 20, 50, 1000}, tol_T[] = {2e-4, 2e-5, 2e-6, 1e-8},
+                 tol_z[] = {3e-3, 1e-4, 1e-5, 3e-8};
+    for (int k = 0; k < 4; k++) {
+        size_t n = damped(T, zeta, T / (per[k] + 0.37), 600, -136.33, 0.3); /* peaks at every phase */
+        dmf_oscillation o;
+        dmf_oscillation_measure(t, x, n, &o);
+        assert_null(o.why);
+        assert_true(o.nextrema >= 13);
+        assert_close(o.period / T, 1, tol_T[k]);
+        assert_close(o.zeta / zeta, 1, tol_z[k]);
+    }
+}
+
+/* A growing oscillation has a negative damping ratio. */
+static void test_growing(void **state)
+{
+    (void)state;
+    size_t n = damped(10, -0.02, 0.05, 100, 0, 0);
+    dmf_oscillation o;
+    dmf_oscillation_measure(t, x, n, &o);
+    assert_close(o.period, 10, 1e-3);
+    assert_close(o.zeta, -0.02, 1e-4);
+}
+
+/* A drift does not change the damping measured: the amplitudes are taken
+ * about the mean of the neighbouring extrema. */
+static void test_drift(void **state)
+{
+    (void)state;
+    size_t n = damped(10, 0.05, 0.01, 100, 0, 0);
+    for (size_t i = 0; i < n; i++) x[i] += 0.05 * t[i];
+    dmf_oscillation o;
+    dmf_oscillation_measure(t, x, n, &o);
+    assert_close(o.period, 10, 0.02); /* the peaks shift a little as the amplitude decays */
+    assert_close(o.zeta, 0.05, 2e-3);
+}
+
+/* Fewer than 8 samples a period: not measured, and said why. */
+static void test_too_fast(void **state)
+{
+    (void)state;
+    size_t n = damped(1, 0, 1.0 / 6, 60, 0, 0.1);
+    dmf_oscillation o;
+    dmf_oscillation_measure(t, x, n, &o);
+    assert_true(isnan(o.period) && isnan(o.zeta));
+    assert_non_null(strstr(o.why, "8 samples"));
+}
+
+static void test_constant_and_ramp(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < 1001; i++) t[i] = 0.1 * (double)i, x[i] = 2.5;
+    dmf_oscillation o;
+    dmf_oscillation_measure(t, x, 1001, &o);
+    assert_true(isnan(o.period));
+    assert_non_null(strstr(o.why, "constant"));
+    dmf_window_stats w;
+    const char *why = NULL;
+    assert_int_equal(dmf_window_stats_of(t, x, 1001, 90, &w, &why), 0);
+    assert_close(w.mean, 2.5, 1e-15);
+    assert_close(w.amp, 0, 0);
+    assert_close(w.rms, 0, 1e-15);
+    assert_close(dmf_settling_time(t, x, 1001, w.mean, 1e-3, 90, &why), 0, 0);
+    /* A ramp: no oscillation; the trapezoids give the window's midpoint exactly; it never settles. */
+    for (size_t i = 0; i < 1001; i++) x[i] = 3 * t[i] - 1;
+    dmf_oscillation_measure(t, x, 1001, &o);
+    assert_true(isnan(o.period));
+    assert_int_equal(dmf_window_stats_of(t, x, 1001, 90.05, &w, &why), 0);
+    assert_close(w.mean, 3 * 95.025 - 1, 1e-12);
+    assert_close(w.amp, 3 * 9.95 / 2, 1e-12);
+    assert_close(w.rms, 3 * 9.95 / sqrt(12), 1e-3); /* the trapezoids' rms of a line: O(dt^2) off */
+    why = NULL;
+    assert_true(isnan(dmf_settling_time(t, x, 1001, w.mean, 1e-3, 90.05, &why)));
+    assert_non_null(why);
+}
+
+/* A sine over whole periods, at 50 samples a period, the window starting
+ * on a sample or between two: mean and rms exact but for the
+ * interpolated start; the amplitude from the parabolic peaks. */
+static void test_sine(void **state)
+{
+    (void)state;
+    const double A = 0.7, T = 4, dt = T / 50;
+    size_t n = 2501;
+    for (size_t i = 0; i < n; i++) t[i] = (double)i * dt, x[i] = 1.25 + A * sin(2 * M_PI * t[i] / T + 0.4);
+    dmf_window_stats w;
+    const char *why;
+    assert_int_equal(dmf_window_stats_of(t, x, n, t[n - 1] - T, &w, &why), 0);
+    assert_close(w.mean, 1.25, 1e-13);
+    assert_close(w.rms, A / sqrt(2), 1e-13);
+    assert_close(w.amp, A, 1e-5 * A);
+    assert_close(w.max, 1.25 + A, 1e-5 * A);
+    assert_close(w.min, 1.25 - A, 1e-5 * A);
+    /* The last sample off the grid (a run's last state) and the window of
+     * three periods starting between samples: the first point linearly
+     * interpolated, an error O(dt^2 / window). */
+    t[n - 1] = t[n - 2] + 0.63 * dt;
+    x[n - 1] = 1.25 + A * sin(2 * M_PI * t[n - 1] / T + 0.4);
+    assert_int_equal(dmf_window_stats_of(t, x, n, t[n - 1] - 3 * T, &w, &why), 0);
+    assert_close(w.mean, 1.25, 1e-4 * A);
+    assert_close(w.rms, A / sqrt(2), 1e-3 * A);
+    x[n - 1] = 1.25 + A * sin(2 * M_PI * (t[n - 1] = t[n - 2] + dt) / T + 0.4);
+    /* Its cycle mean is the offset, from one period after the start. */
+    static double ym[NMAX];
+    size_t first;
+    size_t m = dmf_cycle_mean(t, x, n, T, ym, &first);
+    assert_int_equal(first, 50);
+    assert_int_equal(m, n - 50);
+    for (size_t k = 0; k < m; k++) assert_close(ym[k], 1.25, 1e-12);
+    /* Too few samples in the window. */
+    assert_int_equal(dmf_window_stats_of(t, x, n, t[n - 2], &w, &why), -1);
+    assert_true(isnan(w.mean));
+}
+
+/* x = 1 + exp(-t / tau): within 0.1 % of 1 after tau ln 1000 (to the
+ * linear interpolation between samples). */
+static void test_settling(void **state)
+{
+    (void)state;
+    const double tau = 5, dt = 0.01;
+    size_t n = 10001;
+    for (size_t i = 0; i < n; i++) t[i] = (double)i * dt, x[i] = 1 + exp(-t[i] / tau);
+    const char *why = NULL;
+    assert_close(dmf_settling_time(t, x, n, 1, 1e-3, 90, &why), tau * log(1000), 1e-4);
+    /* A damped oscillation about 0: the band is tol times its largest excursion. */
+    n = damped(10, 0.1, 0.01, 200, 0, 0);
+    double sigma = 0.1 * 2 * M_PI / 10 / sqrt(1 - 0.01), ts = dmf_settling_time(t, x, n, 0, 1e-3, 190, &why);
+    assert_true(ts < log(1000) / sigma && ts > log(1000) / sigma - 10);
+}
+
+static void test_names(void **state)
+{
+    (void)state;
+    int kind, var;
+    assert_int_equal(dmf_metric_parse("period_uB", &kind, &var), 0);
+    assert_int_equal(kind, DMF_METRIC_period);
+    assert_int_equal(var, dmf_var_find("uB"));
+    assert_string_equal(dmf_metric_unit(kind, var), "s");
+    assert_string_equal(dmf_metric_unit(DMF_METRIC_amp, dmf_var_find("alpha")), "deg");
+    assert_string_equal(dmf_metric_unit(DMF_METRIC_freq, var), "Hz");
+    char name[64];
+    dmf_metric_name(DMF_METRIC_settle, dmf_var_find("CL"), name, sizeof name);
+    assert_string_equal(name, "settle_CL");
+    assert_int_equal(dmf_metric_parse("final_nosuch", &kind, &var), -1);
+    assert_int_equal(dmf_metric_parse("average_uB", &kind, &var), -1);
+    assert_int_equal(dmf_metric_parse("uB", &kind, &var), -1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_damped_sinusoid), cmocka_unit_test(test_growing),
+        cmocka_unit_test(test_drift),           cmocka_unit_test(test_too_fast),
+        cmocka_unit_test(test_constant_and_ramp), cmocka_unit_test(test_sine),
+        cmocka_unit_test(test_settling),        cmocka_unit_test(test_names),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
