@@ -169,10 +169,15 @@ int dmf_run_metrics_compute(size_t n, dmf_columns_fn fill, void *ctx, double P, 
         snprintf(out->cycle_of, sizeof out->cycle_of, "the flapping period");
         if (span < P * (1 - 1e-9)) no_window = "the run is shorter than one flapping period";
     } else {
+        /* The longest, as measured in the first variable (the state comes
+         * first) within 1 % of it: the same oscillation seen in many. */
         int longest = -1;
-        for (int k = 0; k < DMF_NVARS; k++) {
+        double T_max = 0;
+        for (int k = 0; k < DMF_NVARS; k++) T_max = fmax(T_max, out->var[k].value[DMF_METRIC_period] <= span
+                                                       ? out->var[k].value[DMF_METRIC_period] : 0);
+        for (int k = 0; k < DMF_NVARS && longest < 0; k++) {
             double T = out->var[k].value[DMF_METRIC_period];
-            if (T <= span && (longest < 0 || T > cycle)) longest = k, cycle = T;
+            if (T_max > 0 && T <= span && T >= 0.99 * T_max) longest = k, cycle = T;
         }
         if (longest >= 0) snprintf(out->cycle_of, sizeof out->cycle_of, "the oscillation of %s",
                                    dmf_var_at(longest)->name);

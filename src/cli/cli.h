@@ -121,6 +121,7 @@ int cmd_help(dmf_session *S, int argc, char **argv);
 
 /* Store (cmd_store.c) and the advance that stores. */
 int cmd_runs(dmf_session *S, int argc, char **argv);
+int cmd_metrics(dmf_session *S, int argc, char **argv);
 int cmd_rerun(dmf_session *S, int argc, char **argv);
 int cmd_save(dmf_session *S, int argc, char **argv);
 int cmd_load(dmf_session *S, int argc, char **argv);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 #include "cli.h"
 #include "dmf/clock.h"
+#include "dmf/metrics.h"
 #include "dmf/plot.h"
 
 #define PLOT_MAX_Y 16
@@ -81,11 +82,13 @@ static int is_keyword(const char *w)
            !strcmp(w, "every") || !strcmp(w, "last");
 }
 
-/* A name in a series: a variable, or in `plot runs` a metric final_<variable>. */
+/* A name in a series: a variable, or in `plot runs` a metric KIND_VAR
+ * (metrics.h), as kind * DMF_NVARS + variable. */
 static int lookup(const plot_request *p, const char *name)
 {
     if (!p->over_runs) return dmf_var_find(name);
-    return strncmp(name, "final_", 6) == 0 ? dmf_var_find(name + 6) : -1;
+    int kind, var;
+    return dmf_metric_parse(name, &kind, &var) == 0 ? kind * DMF_NVARS + var : -1;
 }
 
 /* The data column (2, 3, ...) of variable k, added if new. */
@@ -121,7 +124,8 @@ static int add_series(dmf_session *S, plot_request *p, const char *text)
         return 0;
     }
     if (text[strspn(text, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")] == '\0')
-        return cli_error(S, p->over_runs ? "plot runs: unknown metric '%.60s' (final_ and a variable name)"
+        return cli_error(S, p->over_runs ? "plot runs: unknown metric '%.60s' (KIND_VAR: final, mean, min, max, "
+                                           "amp, rms, period, freq, zeta or settle, _ and a variable name)"
                                          : "plot: unknown variable '%.60s' (`help variables` lists them)", text);
     s->var = -1;
     char why[512];
@@ -290,10 +294,10 @@ static int data_over_runs(dmf_session *S, const plot_request *p, plot_data *pd)
 {
     dmf_store *st = session_store(S);
     if (!st) return -1;
-    char names[DMF_NVARS][40];
+    char names[DMF_NVARS][96];
     const char *metrics[DMF_NVARS];
     for (int j = 0; j < p->ncols; j++) {
-        snprintf(names[j], sizeof names[j], "final_%s", dmf_var_at(p->cols[j])->name);
+        dmf_metric_name(p->cols[j] / DMF_NVARS, p->cols[j] % DMF_NVARS, names[j], sizeof names[j]);
         metrics[j] = names[j];
     }
     run_row *rows = malloc(sizeof *rows * (size_t)p->nruns);

@@ -130,6 +130,24 @@ const dmf_command dmf_commands[] = {
      "A table of the runs in the database, oldest first: id, case, vehicle, stepper, aero "
      "model, time step, end time, steps, status, wall time, start time.",
      {COMP_NONE, COMP_CASE, COMP_NONE}},
+    {"metrics", NULL, 0, -1, cmd_metrics, "metrics [ID] [VAR...]",
+     "a run's metrics: stationary values, amplitudes, period, damping, settling time",
+     "Prints the metrics of stored run ID (without one, the current run: from the database "
+     "if it is stored, else from its samples in memory), one row per variable: final, and "
+     "over the last whole cycle (the last flapping period when the wing flaps, else the last "
+     "period of the run's longest oscillation, else the last tenth of the run) mean, min, "
+     "max, amp (half the peak-to-peak) and rms (of the deviation from the mean); where the "
+     "variable oscillates period [s], freq [Hz] and zeta (the damping ratio, from the decay "
+     "of successive peaks), and settle [s], the time after which it stays within metrics.tol "
+     "(default 0.1 %) of its stationary value. With a flapping wing period, freq, zeta and "
+     "settle are those of the cycle mean (the flight under the flapping). `-` marks what "
+     "cannot be measured (NULL in the database); with VAR names every metric of those "
+     "variables is printed in full precision, with the reason for each one not measured. "
+     "Every run gets them at the end of each `run` or `step`, from the samples it keeps "
+     "(store.dt, store.every): a period must span at least 8 samples to be measured. "
+     "In the database they are the rows of the table metrics named KIND_VAR (period_uB), "
+     "which `compare` and `plot runs` use.",
+     {COMP_VAR, COMP_VAR, COMP_VAR}},
     {"rerun", NULL, 1, 1, cmd_rerun, "rerun ID", "run a stored run again from its snapshot",
      "Rebuilds the vehicle, case and settings the run started from and runs as many steps "
      "again; with store.runs on the result is stored as a new run, bit-identical to the "

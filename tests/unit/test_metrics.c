@@ -5,6 +5,7 @@
 #include "testutil.h"
 #include <stdlib.h>
 #include "dmf/metrics.h"
+#include "dmf/store.h"
 
 #define NMAX 200001
 
@@ -178,6 +179,64 @@ static void test_names(void **state)
     assert_int_equal(dmf_metric_parse("uB", &kind, &var), -1);
 }
 
+/* A stored run's metrics: only the final values while it is 'running';
+ * after, every metric, the same (to round-off: the store derives theta
+ * with sqrt where dymoflaps uses hypot) as those computed again from the
+ * samples stored, the path of a run whose process was killed. */
+static void test_stored_run(void **state)
+{
+    (void)state;
+    dmf_vehicle v;
+    dmf_case c;
+    dmf_settings set;
+    test_load_script("data/jetstar.dmf", &v, &c);
+    dmf_settings_defaults(&set);
+    c.dt = 0.01;
+    c.q = 0.02; /* rad/s: the short period and the phugoid */
+    dmf_sim *sim = test_sim(&v, &c, 10);
+    char err[1024];
+    dmf_store *st;
+    assert_int_equal(dmf_store_open(&st, ":memory:", err, sizeof err), 0);
+    int64_t id;
+    size_t written = 0;
+    assert_int_equal(dmf_store_run_begin(st, sim, &set, NAN, &id, err, sizeof err), 0);
+    test_advance(sim, 10000);
+    assert_int_equal(dmf_store_run_update(st, id, sim, &written, "running", NULL, 0, err, sizeof err), 0);
+    dmf_metric_row *rows;
+    size_t n;
+    assert_int_equal(dmf_store_run_metrics(st, id, &rows, &n, err, sizeof err), 0);
+    assert_int_equal(n, DMF_NVARS);
+    free(rows);
+    test_advance(sim, 50000);
+    assert_int_equal(dmf_store_run_update(st, id, sim, &written, "complete", NULL, 0, err, sizeof err), 0);
+    assert_int_equal(dmf_store_run_metrics(st, id, &rows, &n, err, sizeof err), 0);
+    assert_int_equal(n, DMF_NVARS * DMF_NMETRIC_KINDS + 2);
+    dmf_run_metrics *again = malloc(sizeof *again);
+    assert_int_equal(dmf_store_metrics_of(st, id, again, err, sizeof err), 0);
+    int measured = 0;
+    for (size_t i = 0; i < n; i++) {
+        int kind, var;
+        if (dmf_metric_parse(rows[i].name, &kind, &var) != 0) continue;
+        double a = again->var[var].value[kind], b = rows[i].value;
+        if (isnan(a) || isnan(b)) {
+            if (isnan(a) != isnan(b)) fail_msg("%s: %g stored, %g from the samples", rows[i].name, b, a);
+            continue;
+        }
+        measured += kind == DMF_METRIC_period;
+        if (!(fabs(a - b) <= 1e-9 * fmax(fabs(b), 1e-12)))
+            fail_msg("%s: %.17g stored, %.17g from the samples", rows[i].name, b, a);
+    }
+    assert_true(measured >= 10);
+    /* The phugoid: theta's period is the window's. */
+    int theta = dmf_var_find("theta");
+    assert_rel(again->cycle, again->var[theta].value[DMF_METRIC_period], 0.01);
+    assert_rel(again->var[theta].value[DMF_METRIC_period], 81.29, 0.01);
+    free(again);
+    free(rows);
+    dmf_store_close(st);
+    dmf_sim_free(sim);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -185,6 +244,7 @@ int main(void)
         cmocka_unit_test(test_drift),           cmocka_unit_test(test_too_fast),
         cmocka_unit_test(test_constant_and_ramp), cmocka_unit_test(test_sine),
         cmocka_unit_test(test_settling),        cmocka_unit_test(test_names),
+        cmocka_unit_test(test_stored_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,154 @@
+/* cmd_metrics.c - `metrics [ID] [VAR...]`: a run's metrics (metrics.h),
+ * one row per variable, or every metric of the variables named with the
+ * reason for each one not measured. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "dmf/metrics.h"
+
+/* A stored run's metrics as the table holds them (no reasons). */
+static int stored_metrics(dmf_session *S, dmf_store *st, int64_t id, dmf_run_metrics *m)
+{
+    dmf_metric_row *rows;
+    size_t n;
+    if (dmf_store_run_metrics(st, id, &rows, &n, S->err, sizeof S->err) != 0) return -1;
+    m->window_start = m->cycle = NAN;
+    m->cycle_of[0] = '\0';
+    for (int k = 0; k < DMF_NVARS; k++)
+        for (int j = 0; j < DMF_NMETRIC_KINDS; j++) m->var[k].value[j] = NAN, m->var[k].why[j] = NULL;
+    for (size_t i = 0; i < n; i++) {
+        int kind, var;
+        if (strcmp(rows[i].name, "window_start") == 0) m->window_start = rows[i].value;
+        else if (strcmp(rows[i].name, "window_cycle") == 0) m->cycle = rows[i].value;
+        else if (dmf_metric_parse(rows[i].name, &kind, &var) == 0) m->var[var].value[kind] = rows[i].value;
+    }
+    free(rows);
+    return 0;
+}
+
+static int has_value(const dmf_var_metrics *v)
+{
+    for (int j = 0; j < DMF_NMETRIC_KINDS; j++)
+        if (!isnan(v->value[j])) return 1;
+    return 0;
+}
+
+static void print_window(const char *which, const dmf_run_metrics *m, double t_end)
+{
+    if (isnan(m->window_start)) {
+        printf("# %s: no whole cycle to average over\n", which);
+        return;
+    }
+    printf("# %s: over t = %.10g .. %.10g s (", which, m->window_start, t_end);
+    if (isnan(m->cycle)) printf("the last tenth: no oscillation");
+    else printf("the last whole cycle, %.6g s", m->cycle);
+    if (m->cycle_of[0] && !isnan(m->cycle)) printf(": %s", m->cycle_of);
+    printf(")\n");
+}
+
+/* One row per variable that has a value (another aero model's outputs have none). */
+static void print_table(const dmf_run_metrics *m)
+{
+    printf("# variable\tunit");
+    for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
+        const dmf_metric_kind_info *k = dmf_metric_kind_at(j);
+        printf("\t%s%s%s%s", k->name, k->unit && k->unit[0] ? "[" : "", k->unit ? k->unit : "",
+               k->unit && k->unit[0] ? "]" : "");
+    }
+    printf("\n");
+    int missing = 0;
+    for (int k = 0; k < DMF_NVARS; k++) {
+        const dmf_var_metrics *v = &m->var[k];
+        if (!has_value(v)) continue;
+        printf("  %s\t%s", dmf_var_at(k)->name, dmf_var_at(k)->unit[0] ? dmf_var_at(k)->unit : "-");
+        for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
+            if (isnan(v->value[j])) printf("\t-"), missing = 1;
+            else printf("\t%.7g", v->value[j]);
+        }
+        printf("\n");
+    }
+    if (missing) printf("# -: not measurable (NULL in the database); `metrics ID VAR` says why\n");
+}
+
+/* Every metric of the variables named, full precision, with the reasons. */
+static void print_long(const dmf_run_metrics *m, const int *vars, int nvars)
+{
+    printf("# metric\tvalue\tunit\twhy not measured\n");
+    for (int i = 0; i < nvars; i++)
+        for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
+            const dmf_var_metrics *v = &m->var[vars[i]];
+            char name[96], value[64] = "-";
+            dmf_metric_name(j, vars[i], name, sizeof name);
+            if (!isnan(v->value[j])) dmf_store_format_real(v->value[j], value, sizeof value);
+            const char *unit = dmf_metric_unit(j, vars[i]);
+            printf("  %s\t%s\t%s\t%s\n", name, value, unit[0] ? unit : "-",
+                   isnan(v->value[j]) && v->why[j] ? v->why[j] : "");
+        }
+}
+
+int cmd_metrics(dmf_session *S, int argc, char **argv)
+{
+    int64_t id = 0;
+    int first_var = 1;
+    if (argc > 1 && strspn(argv[1], "0123456789") == strlen(argv[1])) {
+        if (parse_run_id(S, argv[1], &id) != 0) return CMD_ERROR;
+        first_var = 2;
+    }
+    int vars[DMF_ARGS_MAX], nvars = 0;
+    for (int i = first_var; i < argc; i++) {
+        int k = dmf_var_find(argv[i]);
+        if (k < 0)
+            return cli_error(S, "metrics: unknown variable '%.60s' (`help variables` lists them); "
+                             "usage: metrics [ID] [VAR...]", argv[i]);
+        vars[nvars++] = k;
+    }
+    dmf_workspace *w = &S->ws;
+    if (id == 0 && w->sim && w->run_id != 0 && w->store) id = w->run_id;
+    dmf_run_metrics *m = malloc(sizeof *m);
+    if (!m) return cli_error(S, "out of memory");
+    int rc = CMD_ERROR;
+    char which[96];
+    double t_end;
+    if (id == 0) {
+        /* The current run, not stored: from its trace. */
+        if (!w->sim || w->sim->trace.n == 0) {
+            cli_error(S, "metrics: no run yet (`run` one, or `metrics ID` for a stored run: `runs` lists them)");
+            goto done;
+        }
+        const dmf_sim *sim = w->sim;
+        const dmf_aero_type *aero = sim->aero_type;
+        dmf_aero_setup setup = dmf_aero_setup_of(&sim->vehicle, &sim->cas);
+        double P = aero->motion_period ? aero->motion_period(&setup) : 0;
+        if (dmf_trace_metrics(&sim->trace, &sim->vehicle, P, w->settings.metrics_tol / 100, m, S->err,
+                              sizeof S->err) != 0)
+            goto done;
+        snprintf(which, sizeof which, "the current run (not stored)");
+        t_end = sim->trace.s[sim->trace.n - 1].t;
+    } else {
+        dmf_store *st = session_store(S);
+        dmf_run_record rec;
+        if (!st || dmf_store_get_run(st, id, &rec, S->err, sizeof S->err) != 0) goto done;
+        /* The values stored; the reasons, where the variables are named, recomputed from the samples. */
+        if (nvars > 0 && dmf_store_metrics_of(st, id, m, S->err, sizeof S->err) != 0) goto done;
+        dmf_run_metrics *stored = nvars > 0 ? malloc(sizeof *stored) : m;
+        if (!stored || stored_metrics(S, st, id, stored) != 0) {
+            if (stored != m) free(stored);
+            goto done;
+        }
+        if (stored != m) {
+            for (int k = 0; k < DMF_NVARS; k++)
+                memcpy(m->var[k].value, stored->var[k].value, sizeof m->var[k].value);
+            free(stored);
+        }
+        snprintf(which, sizeof which, "run %lld (%.40s, %s)", (long long)id, rec.case_name, rec.status);
+        t_end = rec.t_end;
+    }
+    print_window(which, m, t_end);
+    if (nvars) print_long(m, vars, nvars);
+    else print_table(m);
+    rc = CMD_OK;
+done:
+    free(m);
+    return rc;
+}
