@@ -1,6 +1,6 @@
 /* cmd_metrics.c - `metrics [ID] [VAR...]`: a run's metrics (metrics.h),
- * one row per variable, or every metric of the variables named with the
- * reason for each one not measured. */
+ * one row per variable (every one, or those named, then the reason for
+ * each of their metrics not measured). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,20 +47,22 @@ static void print_window(const char *which, const dmf_run_metrics *m, double t_e
     printf(")\n");
 }
 
-/* One row per variable that has a value (another aero model's outputs have none). */
-static void print_table(const dmf_run_metrics *m)
+/* One row per variable (those named, else every one that has a value:
+ * another aero model's outputs have none). */
+static void print_table(const dmf_run_metrics *m, const int *vars, int nvars)
 {
     printf("# variable\tunit");
     for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
         const dmf_metric_kind_info *k = dmf_metric_kind_at(j);
-        printf("\t%s%s%s%s", k->name, k->unit && k->unit[0] ? "[" : "", k->unit ? k->unit : "",
-               k->unit && k->unit[0] ? "]" : "");
+        int unit = k->unit && k->unit[0];
+        printf("\t%s%s%s%s", k->name, unit ? "[" : "", unit ? k->unit : "", unit ? "]" : "");
     }
     printf("\n");
     int missing = 0;
-    for (int k = 0; k < DMF_NVARS; k++) {
+    for (int i = 0; i < (nvars ? nvars : DMF_NVARS); i++) {
+        int k = nvars ? vars[i] : i;
         const dmf_var_metrics *v = &m->var[k];
-        if (!has_value(v)) continue;
+        if (!nvars && !has_value(v)) continue;
         printf("  %s\t%s", dmf_var_at(k)->name, dmf_var_at(k)->unit[0] ? dmf_var_at(k)->unit : "-");
         for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
             if (isnan(v->value[j])) printf("\t-"), missing = 1;
@@ -68,23 +70,31 @@ static void print_table(const dmf_run_metrics *m)
         }
         printf("\n");
     }
-    if (missing) printf("# -: not measurable (NULL in the database); `metrics ID VAR` says why\n");
+    if (missing && !nvars) printf("# -: not measurable (NULL in the database); `metrics [ID] VAR...` says why\n");
 }
 
-/* Every metric of the variables named, full precision, with the reasons. */
-static void print_long(const dmf_run_metrics *m, const int *vars, int nvars)
+/* Why each metric of the variables named is not measured: one line per
+ * variable and reason ("# period_vB, freq_vB, zeta_vB: constant: ..."). */
+static void print_reasons(const dmf_run_metrics *m, const int *vars, int nvars)
 {
-    printf("# metric\tvalue\tunit\twhy not measured\n");
-    for (int i = 0; i < nvars; i++)
+    for (int i = 0; i < nvars; i++) {
+        const dmf_var_metrics *v = &m->var[vars[i]];
+        int done[DMF_NMETRIC_KINDS] = {0};
         for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
-            const dmf_var_metrics *v = &m->var[vars[i]];
-            char name[96], value[64] = "-";
-            dmf_metric_name(j, vars[i], name, sizeof name);
-            if (!isnan(v->value[j])) dmf_store_format_real(v->value[j], value, sizeof value);
-            const char *unit = dmf_metric_unit(j, vars[i]);
-            printf("  %s\t%s\t%s\t%s\n", name, value, unit[0] ? unit : "-",
-                   isnan(v->value[j]) && v->why[j] ? v->why[j] : "");
+            if (done[j] || !isnan(v->value[j])) continue;
+            const char *why = v->why[j] ? v->why[j] : "not measured";
+            printf("#");
+            for (int k = j; k < DMF_NMETRIC_KINDS; k++) {
+                const char *w = v->why[k] ? v->why[k] : "not measured";
+                if (done[k] || !isnan(v->value[k]) || strcmp(w, why) != 0) continue;
+                char name[96];
+                dmf_metric_name(k, vars[i], name, sizeof name);
+                printf("%s %s", k == j ? "" : ",", name);
+                done[k] = 1;
+            }
+            printf(": %s\n", why);
         }
+    }
 }
 
 int cmd_metrics(dmf_session *S, int argc, char **argv)
@@ -145,8 +155,8 @@ int cmd_metrics(dmf_session *S, int argc, char **argv)
         t_end = rec.t_end;
     }
     print_window(which, m, t_end);
-    if (nvars) print_long(m, vars, nvars);
-    else print_table(m);
+    print_table(m, vars, nvars);
+    print_reasons(m, vars, nvars);
     rc = CMD_OK;
 done:
     free(m);

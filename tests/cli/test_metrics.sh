@@ -7,7 +7,11 @@
 command -v sqlite3 >/dev/null || { not_ok "sqlite3 shell installed (scripts/deps.sh)"; done_testing; }
 J="$TOP/data/jetstar.dmf"
 db=$TMPD/m.db
-metric() { printf '%s\n' "$1" | awk -v m="$2" '$1 == m { print $2 }'; }
+# metric TEXT KIND VAR: the cell of the (last) table `metrics` printed.
+metric() {
+    printf '%s\n' "$1" | awk -v k="$2" -v v="$3" 'BEGIN { n = split("final mean min max amp rms period freq zeta settle", K, " ")
+        for (i = 1; i <= n; i++) col[K[i]] = i + 2 } $1 == v { c = $col[k] } END { print c }'
+}
 
 # The phugoid excited with amplitude 0.01 for 600 s (7 periods): its
 # period and damping ratio from the peaks of uB against the eigenvalue of
@@ -18,18 +22,18 @@ assert_rc "metrics after a run" 0
 T=$(printf '%s\n' "$OUT" | awk '$1 == "phugoid" { print $6 }')
 zeta=$(printf '%s\n' "$OUT" | awk '$1 == "phugoid" { print $4 }')
 thalf=$(printf '%s\n' "$OUT" | awk '$1 == "phugoid" { print $7 }')
-assert_rel "period_uB: the phugoid period of modes long to 0.5 %" "$(metric "$OUT" period_uB)" "$T" 0.005
-assert_rel "zeta_uB: its damping ratio to 5 %" "$(metric "$OUT" zeta_uB)" "$zeta" 0.05
-assert_rel "freq_uB = 1 / period_uB" "$(metric "$OUT" freq_uB)" "$(awk -v t="$T" 'BEGIN { print 1 / t }')" 0.005
+assert_rel "period_uB: the phugoid period of modes long to 0.5 %" "$(metric "$OUT" period uB)" "$T" 0.005
+assert_rel "zeta_uB: its damping ratio to 5 %" "$(metric "$OUT" zeta uB)" "$zeta" 0.05
+assert_rel "freq_uB = 1 / period_uB" "$(metric "$OUT" freq uB)" "$(awk -v t="$T" 'BEGIN { print 1 / t }')" 0.005
 assert_match "the window: the last whole period of the phugoid" "$OUT" \
     "^# run 1 \(jetstar-cruise, complete\): over t = 518\.[0-9]+ \.\. 600 s \(the last whole cycle, 81\.[0-9]+ s: the oscillation of "
-assert_match "one row per variable, every kind" "$OUT" \
+assert_match "one row per variable, every kind" "$(printf '%s\n' "$OUT" | sed -n '/^# variable/,/^# -/p')" \
     "^  uB	m/s	-136\.2[0-9]*	-136\.3[0-9]*	(-?[0-9.e-]+	){4}81\.2[0-9]*	0\.0123[0-9]*	0\.055[0-9]*	[0-9.]+$"
 assert_match "another model's outputs have no row" "$(printf '%s\n' "$OUT" | awk '$1 == "CLw"')" "^$"
-assert_match "a constant: no period, and why" "$OUT" "^  period_vB	-	s	constant: no oscillation$"
-assert_match "a constant settles at once" "$OUT" "^  settle_vB	0\.0	s	$"
-assert_eq "sqlite3 finds them by name" "$(sqlite3 "$db" "SELECT value FROM metrics WHERE run = 1 AND name = 'period_uB'")" \
-    "$(metric "$OUT" period_uB)"
+assert_match "a constant: no period, and why" "$OUT" "^# period_vB, freq_vB, zeta_vB: constant: no oscillation$"
+assert_eq "a constant settles at once" "$(metric "$OUT" settle vB)" 0
+assert_rel "sqlite3 finds them by name" "$(sqlite3 "$db" "SELECT value FROM metrics WHERE run = 1 AND name = 'period_uB'")" \
+    "$(metric "$OUT" period uB)" 1e-6
 assert_eq "NULL where not measured" "$(sqlite3 "$db" "SELECT count(*) FROM metrics WHERE run = 1 AND name = 'period_vB' AND value IS NULL")" 1
 assert_eq "units" "$(sqlite3 "$db" "SELECT group_concat(unit, ' ') FROM metrics WHERE run = 1 AND name IN ('amp_alpha', 'freq_q', 'settle_q', 'zeta_q') ORDER BY name")" "deg Hz s "
 
@@ -39,8 +43,8 @@ assert_eq "a continued run: the same metrics as one run" \
     "$(sqlite3 "$db" "SELECT count(*) FROM metrics a JOIN metrics b ON a.name = b.name WHERE a.run = 1 AND b.run = 2 AND a.value IS NOT b.value")" 0
 run_dmf -q --db "$db" "$J" -c 'set store.runs off; excite phugoid 0.01; run 600; metrics uB'
 assert_match "not stored: from the samples in memory" "$OUT" "^# the current run \(not stored\): over t = 518\."
-assert_eq "not stored: the same values" "$(metric "$OUT" period_uB) $(metric "$OUT" settle_uB)" \
-    "$(sqlite3 "$db" "SELECT group_concat(value, ' ') FROM metrics WHERE run = 1 AND name IN ('period_uB', 'settle_uB') ORDER BY name")"
+assert_eq "not stored: the same values" "$(metric "$OUT" period uB) $(metric "$OUT" settle uB)" \
+    "$(sqlite3 "$db" "SELECT printf('%.7g %.7g', (SELECT value FROM metrics WHERE run = 1 AND name = 'period_uB'), (SELECT value FROM metrics WHERE run = 1 AND name = 'settle_uB'))")"
 
 # A run whose process was killed (made so: its row 'running' with a writer
 # that is gone, its metrics the final values of a chunk): they are computed
@@ -58,7 +62,7 @@ assert_eq "a killed run: its metrics from the stored samples, as a finished run'
 # envelope 0.01 u0 exp(-sigma t) above 0.005 u0: in the half period
 # before t_half.
 run_dmf -q --db "$db" "$J" -c 'set metrics.tol 0.5; excite phugoid 0.01; run 600; metrics uB'
-settle=$(metric "$OUT" settle_uB)
+settle=$(metric "$OUT" settle uB)
 assert_lt "settle_uB at tol 0.5 %: after t_half - T/2" "$(awk -v h="$thalf" -v t="$T" 'BEGIN { print h - t / 2 - 2 }')" "$settle"
 assert_lt "settle_uB at tol 0.5 %: before t_half" "$settle" "$(awk -v h="$thalf" 'BEGIN { print h + 2 }')"
 assert_eq "the run's tol is in its snapshot" "$(sqlite3 "$db" "SELECT value || ' ' || unit FROM run_params WHERE run = 3 AND name = 'metrics.tol'")" "0.5 %"
@@ -66,9 +70,9 @@ assert_eq "the run's tol is in its snapshot" "$(sqlite3 "$db" "SELECT value || '
 # A period shorter than 8 samples cannot be measured: NULL, and why.
 run_dmf -q --db "$db" "$J" -c 'set store.dt 0.5; excite short-period 0.01; run 20; metrics q'
 assert_match "the short period at 5 samples a period: not measured" "$OUT" \
-    "^  period_q	-	s	no oscillation of at least 8 samples a period \(a faster one needs a smaller store.dt or store.every\)$"
+    "^# period_q, freq_q, zeta_q: no oscillation of at least 8 samples a period \(a faster one needs a smaller store.dt or store.every\)$"
 run_dmf -q --db "$db" "$J" -c 'modes long; set store.dt 0.02; excite short-period 0.01; run 20; metrics q'
-assert_rel "the short period at 129 samples a period" "$(metric "$OUT" period_q)" \
+assert_rel "the short period at 129 samples a period" "$(metric "$OUT" period q)" \
     "$(printf '%s\n' "$OUT" | awk '$1 == "short-period" { print $6 }')" 0.005
 
 # plot runs over any metric; errors.
