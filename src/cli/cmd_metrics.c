@@ -73,28 +73,43 @@ static void print_table(const dmf_run_metrics *m, const int *vars, int nvars)
     if (missing && !nvars) printf("# -: not measurable (NULL in the database); `metrics [ID] VAR...` says why\n");
 }
 
-/* Why each metric of the variables named is not measured: one line per
- * variable and reason ("# period_vB, freq_vB, zeta_vB: constant: ..."). */
+/* Why the metrics of the variables named are not measured: one line per
+ * reason and set of kinds ("# period, freq, zeta of vB, p: constant: ..."). */
+typedef struct {
+    unsigned kinds;   /* bit j: kind j */
+    const char *why;
+    int vars[DMF_ARGS_MAX], nvars;
+} reason_line;
+
 static void print_reasons(const dmf_run_metrics *m, const int *vars, int nvars)
 {
-    for (int i = 0; i < nvars; i++) {
+    reason_line *lines = calloc((size_t)nvars * DMF_NMETRIC_KINDS, sizeof *lines);
+    int nlines = 0;
+    for (int i = 0; lines && i < nvars; i++) {
         const dmf_var_metrics *v = &m->var[vars[i]];
-        int done[DMF_NMETRIC_KINDS] = {0};
+        unsigned done = 0;
         for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
-            if (done[j] || !isnan(v->value[j])) continue;
+            if (done >> j & 1 || !isnan(v->value[j])) continue;
             const char *why = v->why[j] ? v->why[j] : "not measured";
-            printf("#");
-            for (int k = j; k < DMF_NMETRIC_KINDS; k++) {
-                const char *w = v->why[k] ? v->why[k] : "not measured";
-                if (done[k] || !isnan(v->value[k]) || strcmp(w, why) != 0) continue;
-                char name[96];
-                dmf_metric_name(k, vars[i], name, sizeof name);
-                printf("%s %s", k == j ? "" : ",", name);
-                done[k] = 1;
-            }
-            printf(": %s\n", why);
+            unsigned kinds = 0;
+            for (int k = j; k < DMF_NMETRIC_KINDS; k++)
+                if (isnan(v->value[k]) && strcmp(v->why[k] ? v->why[k] : "not measured", why) == 0) kinds |= 1u << k;
+            done |= kinds;
+            int l = 0;
+            while (l < nlines && !(lines[l].kinds == kinds && strcmp(lines[l].why, why) == 0)) l++;
+            if (l == nlines) lines[nlines++] = (reason_line){kinds, why, {0}, 0};
+            lines[l].vars[lines[l].nvars++] = vars[i];
         }
     }
+    for (int l = 0; l < nlines; l++) {
+        printf("#");
+        for (int j = 0, first = 1; j < DMF_NMETRIC_KINDS; j++)
+            if (lines[l].kinds >> j & 1) printf("%s %s", first ? "" : ",", dmf_metric_kind_at(j)->name), first = 0;
+        printf(" of");
+        for (int i = 0; i < lines[l].nvars; i++) printf("%s %s", i ? "," : "", dmf_var_at(lines[l].vars[i])->name);
+        printf(": %s\n", lines[l].why);
+    }
+    free(lines);
 }
 
 int cmd_metrics(dmf_session *S, int argc, char **argv)

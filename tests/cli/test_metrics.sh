@@ -30,7 +30,7 @@ assert_match "the window: the last whole period of the phugoid" "$OUT" \
 assert_match "one row per variable, every kind" "$(printf '%s\n' "$OUT" | sed -n '/^# variable/,/^# -/p')" \
     "^  uB	m/s	-136\.2[0-9]*	-136\.3[0-9]*	(-?[0-9.e-]+	){4}81\.2[0-9]*	0\.0123[0-9]*	0\.055[0-9]*	[0-9.]+$"
 assert_match "another model's outputs have no row" "$(printf '%s\n' "$OUT" | awk '$1 == "CLw"')" "^$"
-assert_match "a constant: no period, and why" "$OUT" "^# period_vB, freq_vB, zeta_vB: constant: no oscillation$"
+assert_match "a constant: no period, and why" "$OUT" "^# period, freq, zeta of vB: constant: no oscillation$"
 assert_eq "a constant settles at once" "$(metric "$OUT" settle vB)" 0
 assert_rel "sqlite3 finds them by name" "$(sqlite3 "$db" "SELECT value FROM metrics WHERE run = 1 AND name = 'period_uB'")" \
     "$(metric "$OUT" period uB)" 1e-6
@@ -70,7 +70,7 @@ assert_eq "the run's tol is in its snapshot" "$(sqlite3 "$db" "SELECT value || '
 # A period shorter than 8 samples cannot be measured: NULL, and why.
 run_dmf -q --db "$db" "$J" -c 'set store.dt 0.5; excite short-period 0.01; run 20; metrics q'
 assert_match "the short period at 5 samples a period: not measured" "$OUT" \
-    "^# period_q, freq_q, zeta_q: no oscillation of at least 8 samples a period \(a faster one needs a smaller store.dt or store.every\)$"
+    "^# period, freq, zeta of q: no oscillation of at least 8 samples a period \(a faster one needs a smaller store.dt or store.every\)$"
 run_dmf -q --db "$db" "$J" -c 'modes long; set store.dt 0.02; excite short-period 0.01; run 20; metrics q'
 assert_rel "the short period at 129 samples a period" "$(metric "$OUT" period q)" \
     "$(printf '%s\n' "$OUT" | awk '$1 == "short-period" { print $6 }')" 0.005

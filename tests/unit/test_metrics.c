@@ -179,6 +179,68 @@ static void test_names(void **state)
     assert_int_equal(dmf_metric_parse("uB", &kind, &var), -1);
 }
 
+/* A run whose every variable is a slow damped oscillation (period 10 s,
+ * zeta 0.05) under a flapping one (period 1 s, amplitude 0.3) about 2:
+ * with the flapping period the window is its last cycle, the mean there
+ * is the cycle mean, the amplitude the flapping's (to the slow change
+ * over one cycle), and period and zeta those of the slow oscillation,
+ * measured on the cycle mean (a moving average keeps both exactly). */
+typedef struct {
+    double dt;
+} synthetic;
+
+static double slow(double tt)
+{
+    double wd = 2 * M_PI / 10, sigma = 0.05 * wd / sqrt(1 - 0.05 * 0.05);
+    return exp(-sigma * tt) * cos(wd * tt);
+}
+
+static int fill_synthetic(void *ctx, int first, int count, double *cols, size_t n, char *err, size_t errlen)
+{
+    (void)err, (void)errlen;
+    const synthetic *sy = ctx;
+    for (int j = 0; j < count; j++)
+        for (size_t i = 0; i < n; i++) {
+            double tt = (double)i * sy->dt;
+            cols[(size_t)j * n + i] = first + j == DMF_VAR_t ? tt : 2 + slow(tt) + 0.3 * sin(2 * M_PI * tt);
+        }
+    return 0;
+}
+
+static void test_flapping_run(void **state)
+{
+    (void)state;
+    synthetic sy = {0.02}; /* 50 samples a flapping period */
+    size_t n = 10001;      /* 200 s */
+    dmf_run_metrics *m = malloc(sizeof *m);
+    char err[256];
+    assert_int_equal(dmf_run_metrics_compute(n, fill_synthetic, &sy, 1.0, 1e-3, m, err, sizeof err), 0);
+    assert_close(m->window_start, 199, 1e-9);
+    assert_close(m->cycle, 1, 0);
+    assert_string_equal(m->cycle_of, "the flapping period");
+    const dmf_var_metrics *v = &m->var[dmf_var_find("alpha")];
+    double tail = fabs(slow(200)); /* what is left of the slow oscillation */
+    assert_close(v->value[DMF_METRIC_final], 2 + slow(200), 1e-12);
+    assert_close(v->value[DMF_METRIC_mean], 2, 1.1 * tail);
+    assert_close(v->value[DMF_METRIC_amp], 0.3, 1.1 * tail);
+    assert_close(v->value[DMF_METRIC_rms], 0.3 / sqrt(2), 1.1 * tail);
+    assert_rel(v->value[DMF_METRIC_period], 10, 1e-3);
+    assert_rel(v->value[DMF_METRIC_zeta], 0.05, 1e-2);
+    /* The cycle mean settles within 0.1 % of 2 when the envelope of the
+     * slow oscillation, attenuated by the moving average (sinc(pi / 10)),
+     * falls below 0.002. */
+    double sigma = 0.05 * 2 * M_PI / 10 / sqrt(1 - 0.05 * 0.05), gain = sin(M_PI / 10) / (M_PI / 10);
+    double t_env = log(gain / 0.002) / sigma;
+    assert_true(v->value[DMF_METRIC_settle] > t_env - 6 && v->value[DMF_METRIC_settle] < t_env + 1);
+    /* A run shorter than one flapping period: no window, and why. */
+    assert_int_equal(dmf_run_metrics_compute(40, fill_synthetic, &sy, 1.0, 1e-3, m, err, sizeof err), 0);
+    v = &m->var[dmf_var_find("alpha")];
+    assert_true(isnan(v->value[DMF_METRIC_mean]) && isnan(v->value[DMF_METRIC_period]));
+    assert_string_equal(v->why[DMF_METRIC_mean], "the run is shorter than one flapping period");
+    assert_false(isnan(v->value[DMF_METRIC_final]));
+    free(m);
+}
+
 /* A stored run's metrics: only the final values while it is 'running';
  * after, every metric, the same (to round-off: the store derives theta
  * with sqrt where dymoflaps uses hypot) as those computed again from the
@@ -244,7 +306,7 @@ int main(void)
         cmocka_unit_test(test_drift),           cmocka_unit_test(test_too_fast),
         cmocka_unit_test(test_constant_and_ramp), cmocka_unit_test(test_sine),
         cmocka_unit_test(test_settling),        cmocka_unit_test(test_names),
-        cmocka_unit_test(test_stored_run),
+        cmocka_unit_test(test_flapping_run),    cmocka_unit_test(test_stored_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
