@@ -185,7 +185,7 @@ const dmf_command dmf_commands[] = {
      "expression of variables, numbers and gnuplot's functions, e.g. 'z + 9.81/2*t**2'. "
      "Without `run` the current run's recorded samples are plotted; with `run ID` "
      "(repeatable) or `last N` stored runs overlay, each named in the legend. `plot runs` "
-     "plots metrics (final_VAR, or expressions of them) of stored runs against one of "
+     "plots metrics (KIND_VAR of `help metrics`: final_z, period_uB, ..., or expressions of them) of stored runs against one of "
      "their parameters, one point per run: convergence studies on log axes. `to FILE` picks the terminal from the extension (.png, "
      ".svg, .pdf, .txt); otherwise plot.term decides (auto: a window when there is a "
      "display and gnuplot has a window terminal, else text sized to the terminal). "
