@@ -2,7 +2,8 @@
 # Jetstar's phugoid measured against `modes long`, the settling time
 # against the envelope's, the same metrics for a run continued, not
 # stored, or left by a killed process; NULL with the reason for a period
-# the samples cannot resolve; `plot runs` and sqlite3 by name.
+# the samples cannot resolve; a flapping case script's cycle means;
+# `plot runs` and sqlite3 by name.
 . tests/lib.sh
 command -v sqlite3 >/dev/null || { not_ok "sqlite3 shell installed (scripts/deps.sh)"; done_testing; }
 J="$TOP/data/jetstar.dmf"
@@ -74,6 +75,22 @@ assert_match "the short period at 5 samples a period: not measured" "$OUT" \
 run_dmf -q --db "$db" "$J" -c 'modes long; set store.dt 0.02; excite short-period 0.01; run 20; metrics q'
 assert_rel "the short period at 129 samples a period" "$(metric "$OUT" period q)" \
     "$(printf '%s\n' "$OUT" | awk '$1 == "short-period" { print $6 }')" 0.005
+
+# A flapping case script (case 5, h0/c = 0.5, shortened to 9 s at a
+# quarter chord a step): the means over the last flapping period, which
+# are the trapezoids of the stored samples over [5, 9] s.
+printf 'case use drone-glide\nset dt 0.0025\n' > "$TMPD/fast.dmf"
+sed 's/^set tend 200$/set tend 9/' "$TOP/scripts/thesis/case5.dmf" > "$TMPD/case5.dmf"
+run_dmf -q --db "$TMPD/f.db" "$TOP/data/drone.dmf" "$TMPD/fast.dmf" "$TMPD/case5.dmf"
+assert_rc "scripts/thesis/case5.dmf (9 s) runs" 0
+assert_match "case 5: over the last flapping period" "$OUT" \
+    "^# run 1 \(thesis-case5, complete\): over t = 5 \.\. 9 s \(the last whole cycle, 4 s: the flapping period\)$"
+for v in alpha vT gamma; do
+    assert_rel "case 5: mean_$v, the time average over the last flapping period" "$(metric "$OUT" mean $v)" \
+        "$(sqlite3 "$TMPD/f.db" "SELECT sum((t - pt) * ($v + pv) / 2) / 4 FROM (SELECT t, $v, lag(t) OVER (ORDER BY step) AS pt,
+            lag($v) OVER (ORDER BY step) AS pv FROM samples WHERE run = 1 AND t > 5 - 1e-9) WHERE pt IS NOT NULL")" 1e-6
+done
+assert_lt "case 5: the flapping moves alpha (amp_alpha > 0.1 deg)" 0.1 "$(metric "$OUT" amp alpha)"
 
 # plot runs over any metric; errors.
 cd "$TMPD" || exit 1
