@@ -113,13 +113,13 @@ void dmf_oscillation_measure(const double *t, const double *x, size_t n, dmf_osc
         return;
     }
     extremum *e = malloc(sizeof *e * n);
-    double *scratch = malloc(sizeof *scratch * 3 * n);
-    if (!e || !scratch) {
+    size_t ne = e ? find_extrema(t, x, n, HYSTERESIS * (hi - lo), e) : 0;
+    double *scratch = e ? malloc(sizeof *scratch * 3 * (ne + 1)) : NULL;
+    if (!scratch) {
         out->why = "out of memory";
-        free(e), free(scratch);
+        free(e);
         return;
     }
-    size_t ne = find_extrema(t, x, n, HYSTERESIS * (hi - lo), e);
     /* The half-periods, and the latest longest run of them that agree with their median. */
     size_t nh = ne > 1 ? ne - 1 : 0, best = 0, best_len = 0;
     double *h = scratch;

@@ -43,8 +43,9 @@ const char *dmf_metric_unit(int kind, int var)
 }
 
 /* Columns of at most this many bytes at a time: a long run's variables
- * are read in several passes rather than all at once. */
-#define COLUMN_BUDGET ((size_t)64 << 20)
+ * are read in several passes rather than all at once (a run of 10 000
+ * samples in one, of the most a trace holds, 1e7, in 16 of 3 variables). */
+#define COLUMN_BUDGET ((size_t)256 << 20)
 
 typedef struct {
     size_t n;

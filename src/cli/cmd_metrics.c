@@ -133,7 +133,7 @@ int cmd_metrics(dmf_session *S, int argc, char **argv)
     dmf_run_metrics *m = malloc(sizeof *m);
     if (!m) return cli_error(S, "out of memory");
     int rc = CMD_ERROR;
-    char which[96];
+    char which[128];
     double t_end;
     if (id == 0) {
         /* The current run, not stored: from its trace. */
@@ -148,7 +148,7 @@ int cmd_metrics(dmf_session *S, int argc, char **argv)
         if (dmf_trace_metrics(&sim->trace, &sim->vehicle, P, w->settings.metrics_tol / 100, m, S->err,
                               sizeof S->err) != 0)
             goto done;
-        snprintf(which, sizeof which, "the current run (not stored)");
+        snprintf(which, sizeof which, "the current run (not stored; samples from t = %.6g s)", sim->trace.s[0].t);
         t_end = sim->trace.s[sim->trace.n - 1].t;
     } else {
         dmf_store *st = session_store(S);

@@ -43,7 +43,7 @@ run_dmf -q --db "$db" "$J" -c 'excite phugoid 0.01; run 300; run 300'
 assert_eq "a continued run: the same metrics as one run" \
     "$(sqlite3 "$db" "SELECT count(*) FROM metrics a JOIN metrics b ON a.name = b.name WHERE a.run = 1 AND b.run = 2 AND a.value IS NOT b.value")" 0
 run_dmf -q --db "$db" "$J" -c 'set store.runs off; excite phugoid 0.01; run 600; metrics uB'
-assert_match "not stored: from the samples in memory" "$OUT" "^# the current run \(not stored\): over t = 518\."
+assert_match "not stored: from the samples in memory" "$OUT" "^# the current run \(not stored; samples from t = 0 s\): over t = 518\."
 assert_eq "not stored: the same values" "$(metric "$OUT" period uB) $(metric "$OUT" settle uB)" \
     "$(sqlite3 "$db" "SELECT printf('%.7g %.7g', (SELECT value FROM metrics WHERE run = 1 AND name = 'period_uB'), (SELECT value FROM metrics WHERE run = 1 AND name = 'settle_uB'))")"
 
