@@ -100,7 +100,7 @@ typedef struct {
 
 typedef struct {
     double window_start, cycle;  /* the window [window_start, end]; cycle: its period (NAN: the last tenth) */
-    char cycle_of[64];           /* "the flapping period", "the oscillation of VAR", "no cycle: the last tenth" */
+    char cycle_of[64];           /* "the flapping period", "the oscillation of VAR", "no oscillation: ..." */
     dmf_var_metrics var[DMF_NVARS];
 } dmf_run_metrics;
 
@@ -112,6 +112,10 @@ typedef struct {
  * fraction.  0, or -1 with err (out of memory, a failed fill). */
 int dmf_run_metrics_compute(size_t n, dmf_columns_fn fill, void *ctx, double flap_period, double tol,
                             dmf_run_metrics *out, char *err, size_t errlen);
+
+/* The period of the prescribed motion of the wing of vehicle v in case c
+ * (the aero model's: 1 / flap.f when it flaps), 0 when it does not flap. */
+double dmf_flap_period(const dmf_vehicle *v, const dmf_case *c);
 
 /* The same for the samples of a trace (variables of vehicle v). */
 int dmf_trace_metrics(const dmf_trace *trace, const dmf_vehicle *v, double flap_period, double tol,

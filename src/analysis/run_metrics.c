@@ -174,8 +174,10 @@ int dmf_run_metrics_compute(size_t n, dmf_columns_fn fill, void *ctx, double P, 
          * first) within 1 % of it: the same oscillation seen in many. */
         int longest = -1;
         double T_max = 0;
-        for (int k = 0; k < DMF_NVARS; k++) T_max = fmax(T_max, out->var[k].value[DMF_METRIC_period] <= span
-                                                       ? out->var[k].value[DMF_METRIC_period] : 0);
+        for (int k = 0; k < DMF_NVARS; k++) {
+            double T = out->var[k].value[DMF_METRIC_period]; /* NAN compares false */
+            if (T <= span && T > T_max) T_max = T;
+        }
         for (int k = 0; k < DMF_NVARS && longest < 0; k++) {
             double T = out->var[k].value[DMF_METRIC_period];
             if (T_max > 0 && T <= span && T >= 0.99 * T_max) longest = k, cycle = T;
@@ -197,6 +199,14 @@ done:
     free(c.t);
     free(c.work);
     return rc;
+}
+
+double dmf_flap_period(const dmf_vehicle *v, const dmf_case *c)
+{
+    const dmf_aero_type *aero = dmf_aero_models[c->aero];
+    if (!aero->motion_period) return 0;
+    dmf_aero_setup setup = dmf_aero_setup_of(v, c);
+    return aero->motion_period(&setup);
 }
 
 typedef struct {

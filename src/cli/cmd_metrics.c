@@ -142,11 +142,8 @@ int cmd_metrics(dmf_session *S, int argc, char **argv)
             goto done;
         }
         const dmf_sim *sim = w->sim;
-        const dmf_aero_type *aero = sim->aero_type;
-        dmf_aero_setup setup = dmf_aero_setup_of(&sim->vehicle, &sim->cas);
-        double P = aero->motion_period ? aero->motion_period(&setup) : 0;
-        if (dmf_trace_metrics(&sim->trace, &sim->vehicle, P, w->settings.metrics_tol / 100, m, S->err,
-                              sizeof S->err) != 0)
+        if (dmf_trace_metrics(&sim->trace, &sim->vehicle, dmf_flap_period(&sim->vehicle, &sim->cas),
+                              w->settings.metrics_tol / 100, m, S->err, sizeof S->err) != 0)
             goto done;
         snprintf(which, sizeof which, "the current run (not stored; samples from t = %.6g s)", sim->trace.s[0].t);
         t_end = sim->trace.s[sim->trace.n - 1].t;
@@ -154,17 +151,19 @@ int cmd_metrics(dmf_session *S, int argc, char **argv)
         dmf_store *st = session_store(S);
         dmf_run_record rec;
         if (!st || dmf_store_get_run(st, id, &rec, S->err, sizeof S->err) != 0) goto done;
-        /* The values stored; the reasons, where the variables are named, recomputed from the samples. */
-        if (nvars > 0 && dmf_store_metrics_of(st, id, m, S->err, sizeof S->err) != 0) goto done;
-        dmf_run_metrics *stored = nvars > 0 ? malloc(sizeof *stored) : m;
-        if (!stored || stored_metrics(S, st, id, stored) != 0) {
-            if (stored != m) free(stored);
-            goto done;
-        }
-        if (stored != m) {
-            for (int k = 0; k < DMF_NVARS; k++)
-                memcpy(m->var[k].value, stored->var[k].value, sizeof m->var[k].value);
-            free(stored);
+        if (stored_metrics(S, st, id, m) != 0) goto done;
+        if (nvars > 0) {
+            /* The values stored; the reasons (and what the cycle is) from the samples again. */
+            dmf_run_metrics *again = malloc(sizeof *again);
+            if (!again) {
+                cli_error(S, "out of memory");
+                goto done;
+            }
+            int ok = dmf_store_metrics_of(st, id, again, S->err, sizeof S->err) == 0;
+            for (int k = 0; ok && k < DMF_NVARS; k++) memcpy(m->var[k].why, again->var[k].why, sizeof m->var[k].why);
+            if (ok) memcpy(m->cycle_of, again->cycle_of, sizeof m->cycle_of);
+            free(again);
+            if (!ok) goto done;
         }
         snprintf(which, sizeof which, "run %lld (%.40s, %s)", (long long)id, rec.case_name, rec.status);
         t_end = rec.t_end;

@@ -2,7 +2,7 @@
  * with the unit of each: computed from its samples, the trace in memory
  * at the end of an advance or the rows stored (a run whose process was
  * killed), with the run's metrics.tol as snapshotted.  NULL: not
- * measurable (the metrics of a run say why). */
+ * measurable (`metrics ID VAR` says why). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,15 +25,6 @@ static double run_tol(dmf_store *st, int64_t run)
     return tol / 100;
 }
 
-/* The period of the wing's flapping in run of vehicle v and case c (0: it does not flap). */
-static double flap_period(const dmf_vehicle *v, const dmf_case *c)
-{
-    const dmf_aero_type *aero = dmf_aero_models[c->aero];
-    if (!aero->motion_period) return 0;
-    dmf_aero_setup setup = dmf_aero_setup_of(v, c);
-    return aero->motion_period(&setup);
-}
-
 static int insert(dmf_store *st, sqlite3_stmt *s, int64_t run, const char *name, double value, const char *unit,
                   char *err, size_t n)
 {
@@ -49,8 +40,9 @@ static int insert(dmf_store *st, sqlite3_stmt *s, int64_t run, const char *name,
     return sqlite3_step(s) == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot write metrics");
 }
 
-/* The rows: final_VAR from final[] (NULL: only those), else every metric
- * of m (its final values replaced by final[] when given), and the window. */
+/* The rows: with m NULL only final_VAR, from final[]; else every metric of
+ * m (final_VAR from final[] when given) and the window, in place of the
+ * run's old rows. */
 static int write_rows(dmf_store *st, int64_t run, const double *final, const dmf_run_metrics *m, char *err,
                       size_t n)
 {
@@ -87,7 +79,7 @@ int store_write_metrics(dmf_store *st, int64_t run, const dmf_sim *sim, int all,
     if (!all) return write_rows(st, run, final, NULL, err, n);
     dmf_run_metrics *m = malloc(sizeof *m);
     if (!m) return snprintf(err, n, "out of memory"), -1;
-    int rc = dmf_trace_metrics(&sim->trace, &sim->vehicle, flap_period(&sim->vehicle, &sim->cas),
+    int rc = dmf_trace_metrics(&sim->trace, &sim->vehicle, dmf_flap_period(&sim->vehicle, &sim->cas),
                                run_tol(st, run), m, err, n);
     if (rc == 0) rc = write_rows(st, run, final, m, err, n);
     free(m);
@@ -139,7 +131,7 @@ int dmf_store_metrics_of(dmf_store *st, int64_t run, dmf_run_metrics *out, char 
     sqlite3_finalize(s);
     stored_columns sc = {st, run};
     if (rc == 0)
-        rc = dmf_run_metrics_compute(count, fill_from_store, &sc, flap_period(&r->vehicle, &r->cas),
+        rc = dmf_run_metrics_compute(count, fill_from_store, &sc, dmf_flap_period(&r->vehicle, &r->cas),
                                      run_tol(st, run), out, err, n);
     free(r);
     return rc;
