@@ -42,6 +42,7 @@ vars.h sim
 analysis.h analysis
 trim.h analysis
 trim_modes.h analysis
+metrics.h analysis
 store.h store
 plot.h plot
 run.h run
