@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
+#include "table.h"
 #include "dmf/metrics.h"
 
 /* A stored run's metrics as the table holds them (no reasons). */
@@ -51,25 +52,31 @@ static void print_window(const char *which, const dmf_run_metrics *m, double t_e
  * another aero model's outputs have none). */
 static void print_table(const dmf_run_metrics *m, const int *vars, int nvars)
 {
-    printf("# variable\tunit");
+    char heads[2 + DMF_NMETRIC_KINDS][32];
+    const char *names[2 + DMF_NMETRIC_KINDS] = {"variable", "unit"};
     for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
         const dmf_metric_kind_info *k = dmf_metric_kind_at(j);
         int unit = k->unit && k->unit[0];
-        printf("\t%s%s%s%s", k->name, unit ? "[" : "", unit ? k->unit : "", unit ? "]" : "");
+        snprintf(heads[j], sizeof heads[j], "%s%s%s%s", k->name, unit ? "[" : "", unit ? k->unit : "",
+                 unit ? "]" : "");
+        names[2 + j] = heads[j];
     }
-    printf("\n");
+    cli_table t;
+    table_start(&t, 2 + DMF_NMETRIC_KINDS);
+    table_header(&t, names);
     int missing = 0;
     for (int i = 0; i < (nvars ? nvars : DMF_NVARS); i++) {
         int k = nvars ? vars[i] : i;
         const dmf_var_metrics *v = &m->var[k];
         if (!nvars && !has_value(v)) continue;
-        printf("  %s\t%s", dmf_var_at(k)->name, dmf_var_at(k)->unit[0] ? dmf_var_at(k)->unit : "-");
+        table_text(&t, dmf_var_at(k)->name);
+        table_text(&t, dmf_var_at(k)->unit[0] ? dmf_var_at(k)->unit : "-");
         for (int j = 0; j < DMF_NMETRIC_KINDS; j++) {
-            if (isnan(v->value[j])) printf("\t-"), missing = 1;
-            else printf("\t%.7g", v->value[j]);
+            missing |= isnan(v->value[j]);
+            table_real_digits(&t, v->value[j], 7);
         }
-        printf("\n");
     }
+    table_print(&t);
     if (missing && !nvars) printf("# -: not measurable (NULL in the database); `metrics [ID] VAR...` says why\n");
 }
 
