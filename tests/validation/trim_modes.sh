@@ -38,7 +38,7 @@ period=$(mode_of "$OUT" phugoid 6) zeta=$(mode_of "$OUT" phugoid 4)
 run_dmf -q --db :memory: "$TOP/data/drone.dmf" -c "$C3; trim; set init.q 0.5; set store.every 0; watch t theta every 20; run 100"
 assert_rc "case 3 from the trim, kicked, 100 s" 0
 fit=$(printf '%s\n' "$OUT" | awk -v pi=$PI '
-    !/^#/ && $1 > 5 { t[n] = $1; y[n] = $2; n++ }
+    $1 ~ /^[0-9.]+$/ && $1 > 5 { t[n] = $1; y[n] = $2; n++ } # the watched lines after 5 s
     END {
         for (i = 0; i < n; i++) m += y[i]; m /= n
         for (i = 1; i < n; i++) if ((y[i-1] - m) * (y[i] - m) < 0 && y[i] > y[i-1]) { c[nc++] = t[i-1] + (t[i] - t[i-1]) * (m - y[i-1]) / (y[i] - y[i-1]) }
