@@ -43,6 +43,7 @@ typedef struct {
     int plot_logx, plot_logy;  /* 0 off, 1 on */
     long plot_width, plot_height; /* pixels for png, svg, pdf (100 px = 1 inch) */
     char gnuplot[DMF_TEXT_MAX]; /* program name or path */
+    long threads;              /* OpenMP threads of the vortex-lattice kernel; 0: all cores */
 } dmf_settings;
 
 /* gnuplot terminals plot.term chooses from (the plot layer's one list). */

@@ -65,6 +65,11 @@ dmf_param_target dmf_ws_target(dmf_workspace *w);
 /* The current vehicle, case or a setting was edited or switched. */
 void dmf_ws_changed(dmf_workspace *w);
 
+/* The vortex-lattice kernel's threads for the runs built from now on:
+ * settings.threads, or all cores when 0.  Every run this layer builds
+ * applies it first. */
+void dmf_ws_apply_threads(const dmf_workspace *w);
+
 /* The current run: rebuilt from the current vehicle and case when there is
  * none, when another vehicle or case became current (a run belongs to one
  * of each), or when they or the settings were edited and it has not taken
@@ -143,5 +148,83 @@ int dmf_ws_load_run(dmf_workspace *w, int64_t id, dmf_stored_run *out, char *err
 
 /* Steps to cover T seconds at dt (the last one ends at or just past T). */
 long dmf_steps_for(double T, double dt);
+
+/* ---- sweeps (sweep.c) ----
+ * A sweep: every combination of the swept parameters' values (a cartesian
+ * product, the first parameter varying slowest) is one point, a run of the
+ * current vehicle and case with those values set, from the case's initial
+ * state.  The sweep and its points live in the database (store.h); each
+ * point runs in a worker process of its own, which stores its run there. */
+#define DMF_SWEEP_MAX_POINTS 10000
+/* A worker's exit status after a point it stored as failed (diverged,
+ * error) or stopped (interrupted); 0 after a complete one. */
+#define DMF_SWEEP_EXIT_FAILED 10
+#define DMF_SWEEP_EXIT_STOPPED 11
+
+typedef struct {
+    const dmf_param *param;
+    int nvalues;
+    char (*values)[DMF_TEXT_MAX]; /* as `set` takes them: "0.02", "10 kt", "rk4" */
+} dmf_sweep_axis;
+
+typedef struct {
+    int naxes;
+    dmf_sweep_axis axis[DMF_SWEEP_MAX_PARAMS];
+    long npoints;
+} dmf_sweep_spec;
+
+/* Add a swept parameter: LIST is "v1,v2,..." or "A:B:N" (N values from A
+ * to B inclusive; with log, evenly spaced in log), unit ("" for none) is
+ * appended to each value.  -1 with one line in err. */
+int dmf_sweep_add(dmf_sweep_spec *s, const char *param, const char *list, const char *unit, int log,
+                  char *err, size_t n);
+void dmf_sweep_spec_free(dmf_sweep_spec *s);
+
+/* Store a new sweep of spec from the current vehicle, case and settings;
+ * a point whose values are refused is stored at once as 'error' with why.
+ * rec gives name, command, run_time (NAN: tend) and uuid ("": a new one). */
+int dmf_sweep_create(dmf_workspace *w, const dmf_sweep_spec *spec, const dmf_sweep_record *rec,
+                     int64_t *id, char *err, size_t n);
+
+/* Run point `point` of a stored sweep in this process (a worker): its
+ * vehicle, case and settings become current, with threads (> 0) kernel
+ * threads; the run is stored and the point records it.  Returns the run's
+ * status, or DMF_RUN_ERROR (recorded, err says why) when it could not run. */
+dmf_run_status dmf_sweep_run_point(dmf_workspace *w, int64_t sweep, long point, long threads,
+                                   char *err, size_t n);
+
+typedef struct {
+    int64_t sweep;
+    long points, done, failed, running; /* done: points no longer missing, failed among them */
+    long ran;                           /* done by this call */
+    double elapsed, eta;                /* s; eta NAN: not known yet */
+} dmf_sweep_progress;
+
+typedef struct {
+    void *ctx;
+    /* The worker's command line for a point (argv NULL-terminated, its
+     * strings in buf); 0, or -1. */
+    int (*worker_argv)(void *ctx, int64_t sweep, long point, long threads, char **argv, int maxargs,
+                       char *buf, size_t n);
+    void (*progress)(void *ctx, const dmf_sweep_progress *p); /* about twice a second, and at the end */
+} dmf_sweep_hooks;
+
+typedef struct {
+    dmf_sweep_progress last;
+    int signal;                          /* SIGINT, SIGTERM or SIGHUP that stopped it; 0: none */
+    char status[16];                     /* the sweep's: complete or interrupted */
+} dmf_sweep_outcome;
+
+/* Run the missing points (pending, interrupted, killed; only those from
+ * first to last when last > 0) of a stored sweep in `jobs` worker processes at a time, each given cores / workers kernel
+ * threads.  SIGINT, SIGTERM or SIGHUP stops the workers (their runs stored
+ * as interrupted); a worker that dies is seen and its point marked
+ * 'killed'.  The sweep ends 'complete' or 'interrupted'.  -1 when it cannot
+ * start (err). */
+int dmf_sweep_execute(dmf_workspace *w, int64_t sweep, int jobs, long first, long last,
+                      const dmf_sweep_hooks *hooks, dmf_sweep_outcome *out, char *err, size_t n);
+
+/* Cores this process may use. */
+int dmf_sweep_cores(void);
 
 #endif

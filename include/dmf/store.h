@@ -11,7 +11,7 @@
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
-#define DMF_SCHEMA_VERSION 4
+#define DMF_SCHEMA_VERSION 5
 
 typedef struct dmf_store dmf_store;
 
@@ -19,6 +19,7 @@ extern const char dmf_schema_sql[];      /* src/store/schema.sql: a new database
 extern const char dmf_migrate_1_2_sql[]; /* src/store/migrate_1_2.sql */
 extern const char dmf_migrate_2_3_sql[]; /* src/store/migrate_2_3.sql */
 extern const char dmf_migrate_3_4_sql[]; /* src/store/migrate_3_4.sql */
+extern const char dmf_migrate_4_5_sql[]; /* src/store/migrate_4_5.sql */
 extern const char dmf_sample_values_sql[]; /* src/store/sample_values.sql: the view samples */
 
 /* Open (creating and migrating as needed) the database at path; ":memory:"
@@ -180,5 +181,74 @@ int dmf_store_run_values(dmf_store *st, int64_t run_id, const char *param,
  * (may be NULL) receives how many samples were written. */
 int dmf_store_export_csv(dmf_store *st, int64_t run_id, const char *path, long *rows, char *err,
                          size_t errlen);
+
+/* ---- sweeps (schema.sql: sweeps, sweep_base, sweep_points, sweep_values) ----
+ * A sweep is its base (the vehicle, case and settings every point starts
+ * from) and its points, each the swept parameters' values; a point gets a
+ * run when a worker runs it. */
+#define DMF_SWEEP_MAX_PARAMS 8
+
+/* One swept value: text as given ("0.02", "rk4", "10 kt"), value in the
+ * parameter's unit (NAN for a choice, or when it was refused). */
+typedef struct {
+    char name[64], unit[32];
+    char text[DMF_TEXT_MAX];
+    double value;
+} dmf_sweep_value;
+
+typedef struct {
+    long point;                   /* from 1 */
+    int64_t run;                  /* 0: none */
+    char status[16];              /* pending running complete interrupted diverged error killed */
+    char message[512];
+    int nvalues;
+    dmf_sweep_value values[DMF_SWEEP_MAX_PARAMS];
+} dmf_sweep_point;
+
+typedef struct {
+    int64_t id;
+    char uuid[40], name[DMF_NAME_MAX], command[1024];
+    char vehicle_name[DMF_NAME_MAX], case_name[DMF_NAME_MAX];
+    double run_time;              /* s; NAN: the case's tend */
+    long points;
+    char status[16];              /* running complete interrupted */
+    char started_at[32], finished_at[32];
+    long complete, failed, missing; /* failed: diverged, error; missing: the points `sweep resume` runs */
+} dmf_sweep_record;
+
+/* A new sweep (rec: uuid ("" for a new one), name, command, vehicle and
+ * case names, run_time, points) with its base and its points (points[k]
+ * for k < rec->points, status 'pending' or already 'error'); *id its id.
+ * A sweep of that uuid already there is an error. */
+int dmf_store_sweep_create(dmf_store *st, const dmf_sweep_record *rec, const dmf_vehicle *v,
+                           const dmf_case *c, const dmf_settings *s, const dmf_sweep_point *points,
+                           int64_t *id, char *err, size_t errlen);
+int dmf_store_sweep_status(dmf_store *st, int64_t id, const char *status, char *err, size_t errlen);
+/* A point's outcome: its run (0: none), status and message (NULL: none).
+ * With writer_pid > 0 and run 0, the run is the last one that process
+ * began (a worker that was killed). */
+int dmf_store_sweep_point_set(dmf_store *st, int64_t sweep, long point, int64_t run,
+                              long writer_pid, const char *status, const char *message,
+                              char *err, size_t errlen);
+/* The sweeps (oldest first), one sweep, its points in order; the base. */
+int dmf_store_list_sweeps(dmf_store *st, dmf_sweep_record **rows, size_t *nrows, char *err,
+                          size_t errlen);
+int dmf_store_get_sweep(dmf_store *st, int64_t id, dmf_sweep_record *out, char *err, size_t errlen);
+int dmf_store_sweep_points(dmf_store *st, int64_t id, dmf_sweep_point **rows, size_t *nrows,
+                           char *err, size_t errlen);
+int dmf_store_sweep_base(dmf_store *st, int64_t id, dmf_vehicle *v, dmf_case *c, dmf_settings *s,
+                         char *err, size_t errlen);
+/* 1 when a point's status means `sweep resume` runs it again. */
+int dmf_sweep_point_missing(const char *status);
+
+/* Merge the runs (samples, state, parameters, metrics), saved vehicles and
+ * cases, and sweeps of the database files paths[0..n-1] into st, in one
+ * transaction: ids are remapped; a run or a sweep already there (by uuid)
+ * is not copied again (a sweep's points fill in those missing); a saved
+ * vehicle or case of a name already there is kept as it is.  A file of an
+ * older schema is migrated first; a newer, a corrupt or a missing one
+ * refuses the whole merge.  *runs_added, *sweeps_added (may be NULL). */
+int dmf_store_merge(dmf_store *st, const char *const *paths, int npaths, long *runs_added,
+                    long *sweeps_added, char *err, size_t errlen);
 
 #endif

@@ -133,6 +133,18 @@ int compare_runs(dmf_session *S, int argc, char **argv);
  * progress) and report how it went. */
 int session_advance(dmf_session *S, long nsteps);
 
+/* Sweeps (cmd_sweep.c; on a cluster, cmd_slurm.c). */
+int cmd_sweep(dmf_session *S, int argc, char **argv);
+int cmd_sweeps(dmf_session *S, int argc, char **argv);
+/* The runs of sweep IDWORD, in point order (malloc'ed); -1 with S->err. */
+int sweep_run_ids(dmf_session *S, const char *idword, int64_t **ids, int *n);
+int sweep_compare(dmf_session *S, const char *idword);   /* compare sweep ID */
+int sweep_rerun(dmf_session *S, const char *idword);     /* rerun sweep ID */
+int cmd_rerun_runs(dmf_session *S, int argc, char **argv); /* rerun ID | rerun sweep ID */
+int sweep_slurm(dmf_session *S, const dmf_sweep_spec *spec, const dmf_sweep_record *rec, const char *dir,
+                int submit);                              /* sweep ... slurm DIR [submit] */
+int sweep_status(dmf_session *S, int argc, char **argv); /* sweep status ID */
+
 /* Plots (cmd_plot.c). */
 int cmd_plot(dmf_session *S, int argc, char **argv);
 int cmd_replot(dmf_session *S, int argc, char **argv);

@@ -90,6 +90,7 @@ int cmd_excite(dmf_session *S, int argc, char **argv)
 
 int cmd_compare(dmf_session *S, int argc, char **argv)
 {
+    if (argc == 3 && !strcmp(argv[1], "sweep")) return sweep_compare(S, argv[2]);
     if (strcmp(argv[1], "linear") != 0) return compare_runs(S, argc, argv);
     const char *to = NULL;
     if (argc >= 4 && !strcmp(argv[argc - 2], "to")) {

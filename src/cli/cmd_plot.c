@@ -36,6 +36,7 @@ typedef struct {
     int cols[DMF_NVARS], ncols;         /* variables in data columns 2, 3, ... */
     int64_t runs[PLOT_MAX_RUNS];
     int nruns;                   /* 0: the current run */
+    int64_t sweep;               /* `plot runs ... sweep ID`: the runs of a sweep, 0: none */
     char to[1024];               /* output file, "" for the terminal */
     char script[1024];           /* write a standalone gnuplot script instead */
 } plot_request;                  /* a plot as the words asked for it */
@@ -78,7 +79,7 @@ static const char *ext_of(const char *path)
 static int is_keyword(const char *w)
 {
     return !strcmp(w, "vs") || !strcmp(w, "run") || !strcmp(w, "to") || !strcmp(w, "script") ||
-           !strcmp(w, "every") || !strcmp(w, "last");
+           !strcmp(w, "every") || !strcmp(w, "last") || !strcmp(w, "sweep");
 }
 
 /* A name in a series: a variable, or in `plot runs` a metric final_<variable>. */
@@ -184,6 +185,11 @@ static int parse_request(dmf_session *S, int argc, char **argv, int first, plot_
             if (*end || id <= 0) return cli_error(S, "plot: '%.40s' is not a run id (`runs` lists them)", val);
             if (p->nruns == PLOT_MAX_RUNS) return cli_error(S, "plot: at most %d runs", PLOT_MAX_RUNS);
             p->runs[p->nruns++] = id;
+        } else if (!strcmp(kw, "sweep") && p->over_runs) {
+            char *end;
+            long long id = strtoll(val, &end, 10);
+            if (*end || id <= 0) return cli_error(S, "plot runs: '%.40s' is not a sweep id (`sweeps` lists them)", val);
+            p->sweep = id;
         } else if (!strcmp(kw, "to")) {
             const char *e = ext_of(val);
             if (strcmp(e, "png") && strcmp(e, "svg") && strcmp(e, "pdf") && strcmp(e, "txt"))
@@ -203,8 +209,10 @@ static int parse_request(dmf_session *S, int argc, char **argv, int first, plot_
         }
     }
     if (p->over_runs && !p->param) return cli_error(S, "plot runs: needs `vs PARAMETER` (e.g. vs dt)");
-    if (p->over_runs && !p->nruns && !p->last) return cli_error(S, "plot runs: name the runs: run ID... or last N");
-    if (p->last && p->nruns) return cli_error(S, "plot: `run ID` and `last N` do not go together");
+    if (p->over_runs && !p->nruns && !p->last && !p->sweep)
+        return cli_error(S, "plot runs: name the runs: run ID..., last N or sweep ID");
+    if ((p->last != 0) + (p->nruns != 0) + (p->sweep != 0) > 1)
+        return cli_error(S, "plot: `run ID`, `last N` and `sweep ID` do not go together");
     return 0;
 }
 
@@ -310,6 +318,81 @@ static int data_over_runs(dmf_session *S, const plot_request *p, plot_data *pd)
     return 0;
 }
 
+/* A sweep's runs: one curve per combination of the values of the swept
+ * parameters other than the x axis (the second swept parameter's values,
+ * when two are swept), each sorted by x. */
+typedef struct {
+    char key[320];               /* "dt = 0.001, ..." or "" */
+    run_row *rows;
+    long n;
+} sweep_curve;
+
+static dmf_plot_series *add_series_to(dmf_plot_spec *spec, int data, const char *using, int points);
+
+static void point_key(const dmf_sweep_point *pt, const dmf_param *x, char *key, size_t n)
+{
+    key[0] = '\0';
+    for (int j = 0; j < pt->nvalues; j++) {
+        if (!strcmp(pt->values[j].name, x->name)) continue;
+        size_t len = strlen(key);
+        snprintf(key + len, n - len, "%s%s = %s", len ? ", " : "", pt->values[j].name, pt->values[j].text);
+    }
+}
+
+static int data_over_sweep(dmf_session *S, const plot_request *p, dmf_plot_spec *spec, plot_data *pd)
+{
+    dmf_store *st = session_store(S);
+    if (!st) return -1;
+    dmf_sweep_point *pts;
+    size_t npts;
+    if (dmf_store_sweep_points(st, p->sweep, &pts, &npts, S->err, sizeof S->err) != 0) return -1;
+    char names[DMF_NVARS][40];
+    const char *metrics[DMF_NVARS];
+    for (int j = 0; j < p->ncols; j++) {
+        snprintf(names[j], sizeof names[j], "final_%s", dmf_var_at(p->cols[j])->name);
+        metrics[j] = names[j];
+    }
+    sweep_curve curves[PLOT_MAX_RUNS];
+    int ncurves = 0, rc = 0;
+    long used = 0;
+    for (size_t k = 0; k < npts && rc == 0; k++) {
+        if (pts[k].run <= 0 || strcmp(pts[k].status, "complete") != 0) continue;
+        char key[320];
+        point_key(&pts[k], p->param, key, sizeof key);
+        int c;
+        for (c = 0; c < ncurves && strcmp(curves[c].key, key) != 0; c++) {}
+        if (c == ncurves) {
+            if (ncurves == PLOT_MAX_RUNS) {
+                rc = cli_error(S, "plot runs: sweep %" PRId64 " makes more than %d curves (one per value of "
+                               "the swept parameters other than %s)", p->sweep, PLOT_MAX_RUNS, p->param->name);
+                break;
+            }
+            snprintf(curves[c].key, sizeof curves[c].key, "%s", key);
+            curves[c].rows = malloc(sizeof *curves[c].rows * npts);
+            curves[c].n = 0;
+            if (!curves[c].rows) { rc = cli_error(S, "out of memory"); break; }
+            add_data(pd, curves[c].rows->v, 0, p->ncols + 1, DMF_NVARS + 1);
+            ncurves++;
+        }
+        run_row *row = &curves[c].rows[curves[c].n++];
+        rc = dmf_store_run_values(st, pts[k].run, p->param->name, metrics, p->ncols, row->v, S->err,
+                                  sizeof S->err);
+        used++;
+    }
+    free(pts);
+    if (rc != 0) return -1;
+    if (used == 0) return cli_error(S, "plot runs: sweep %" PRId64 " has no complete runs", p->sweep), -1;
+    for (int c = 0; c < ncurves; c++) {
+        qsort(curves[c].rows, (size_t)curves[c].n, sizeof curves[c].rows[0], by_first);
+        pd->d[pd->n - ncurves + c].nrows = curves[c].n;
+        for (int j = 0; j < p->ny; j++)
+            snprintf(add_series_to(spec, pd->n - ncurves + c, p->y[j].using, 1)->title,
+                     sizeof spec->series[0].title, "%.100s%s%.200s", p->y[j].text, curves[c].key[0] ? ", " : "",
+                     curves[c].key);
+    }
+    return 0;
+}
+
 /* ---- the specification ------------------------------------------------ */
 
 /* "a [u], b [v]", or "a, b [u]" when the units agree. */
@@ -398,6 +481,7 @@ static int fill(dmf_session *S, const plot_request *p, dmf_plot_spec *spec, plot
         snprintf(spec->xlabel, sizeof spec->xlabel, "%s%s%s%s", x->name, x->unit[0] ? " [" : "", x->unit,
                  x->unit[0] ? "]" : "");
         texts_label(spec->ylabel, sizeof spec->ylabel, p);
+        if (p->sweep) return data_over_sweep(S, p, spec, pd) == 0 ? CMD_OK : CMD_ERROR;
         if (data_over_runs(S, p, pd) != 0) return CMD_ERROR;
         for (int j = 0; j < p->ny; j++)
             snprintf(add_series_to(spec, 0, p->y[j].using, 1)->title, sizeof spec->series[0].title,

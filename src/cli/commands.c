@@ -117,24 +117,52 @@ const dmf_command dmf_commands[] = {
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
      "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes`.",
      {COMP_MODE, COMP_NONE, COMP_NONE}},
-    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID...",
+    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... | compare sweep ID",
      "the run against the linear solution, or stored runs side by side",
      "`compare linear` propagates the linear model from the run's initial perturbation and "
      "prints, per variable, the largest |nonlinear - linear| over the recorded run, "
      "normalized by u0 for velocities (the seed's epsilon_u, epsilon_v) and by the largest "
      "linear value for rates and angles; `to FILE` also plots these errors over time "
      "(the seed's figures 3.7 and 3.9). `compare ID ID...` prints the parameters that "
-     "differ between stored runs, then their metrics.",
+     "differ between stored runs, then their metrics; `compare sweep ID` those of a sweep's runs.",
      {COMP_COMPARE, COMP_SYSTEM, COMP_NONE}},
     {"runs", NULL, 0, 4, cmd_runs, "runs [case NAME] [last N]", "list the stored runs",
      "A table of the runs in the database, oldest first: id, case, vehicle, stepper, aero "
      "model, time step, end time, steps, status, wall time, start time.",
      {COMP_NONE, COMP_CASE, COMP_NONE}},
-    {"rerun", NULL, 1, 1, cmd_rerun, "rerun ID", "run a stored run again from its snapshot",
+    {"rerun", NULL, 1, 2, cmd_rerun_runs, "rerun ID | rerun sweep ID", "run a stored run again from its snapshot",
      "Rebuilds the vehicle, case and settings the run started from and runs as many steps "
      "again; with store.runs on the result is stored as a new run, bit-identical to the "
      "old one. The session's own vehicles and cases are not touched. A run stored without "
-     "a single step (its process was killed before) cannot be run again: an error says so.",
+     "a single step (its process was killed before) cannot be run again: an error says so. "
+     "`rerun sweep ID` runs every run of a sweep again, in point order.",
+     {COMP_NONE, COMP_NONE, COMP_NONE}},
+    {"sweep", NULL, 1, -1, cmd_sweep,
+     "sweep PARAM LIST [PARAM LIST ...] [jobs N] [run TIME] [name NAME] [slurm DIR [submit]] | "
+     "sweep resume ID [jobs N] | sweep show ID [METRIC...] | sweep status ID",
+     "run the current vehicle and case for every combination of parameter values",
+     "Every combination of the lists (a cartesian product, the first parameter varying slowest) "
+     "is one point: the current vehicle and case with those values set, run from the case's "
+     "initial state for TIME (default tend) and stored as a run of the current database, with "
+     "the sweep and the point's values (tables sweeps, sweep_points, sweep_values). LIST is "
+     "v1,v2,... (a unit after the list applies to each value: `sweep init.uI 30,40 kt`), A:B:N "
+     "(N values from A to B inclusive) or A:B:N log; choices too (`sweep stepper ab2,rk4`). "
+     "Any vehicle, case or session parameter but threads can be swept. "
+     "The points run in N worker processes (default: one per core), each with cores / N "
+     "vortex-lattice threads; a progress line on a terminal says how far it is. A point that "
+     "fails (its values are refused, it diverges) is stored with its error and the others go "
+     "on; a worker that dies is reported and its point marked killed. Ctrl-C stops the "
+     "workers, keeps the finished points and marks the sweep interrupted; `sweep resume ID` "
+     "runs the points that are missing (not run, interrupted, killed). `sweep show ID "
+     "[METRIC...]` prints one line per point: its values, status, run and the metrics named "
+     "(final_gamma, final_vT, ...). `plot runs M vs PARAM sweep ID` plots a sweep, `compare "
+     "sweep ID` and `rerun sweep ID` take its runs. `slurm DIR` writes a Slurm job array for the "
+     "sweep into DIR instead (see SWEEPS AND CLUSTERS in dymoflaps(1)); `submit` also calls "
+     "sbatch, and `sweep status ID` asks Slurm how far it is. `trim` is not available yet.",
+     {COMP_PARAM, COMP_NONE, COMP_NONE}},
+    {"sweeps", NULL, 0, 0, cmd_sweeps, "sweeps", "list the stored sweeps",
+     "A table of the sweeps in the database, oldest first: id, name, points, how many are "
+     "complete, failed and missing, status, vehicle, case, start time and the command.",
      {COMP_NONE, COMP_NONE, COMP_NONE}},
     {"save", save_subs, 1, 2, cmd_save, "save vehicle|case [NAME]",
      "save the current vehicle or case in the database",
@@ -160,7 +188,7 @@ const dmf_command dmf_commands[] = {
      {COMP_SUB, COMP_FILE, COMP_FILE}},
     {"plot", NULL, 1, -1, cmd_plot,
      "plot Y[,Y...] [vs X] [run ID...|last N] [to FILE] [script FILE.gp] | plot traj ... | "
-     "plot runs M[,M...] vs PARAM run ID...|last N [to FILE] | plot live Y[,Y...] [every N] | "
+     "plot runs M[,M...] vs PARAM run ID...|last N|sweep ID [to FILE] | plot live Y[,Y...] [every N] | "
      "plot live off",
      "plot variables with gnuplot: in a window, in the terminal, or to a file",
      "Y and X are names of the variable list (X defaults to t); a Y may also be an "
@@ -168,7 +196,8 @@ const dmf_command dmf_commands[] = {
      "Without `run` the current run's recorded samples are plotted; with `run ID` "
      "(repeatable) or `last N` stored runs overlay, each named in the legend. `plot runs` "
      "plots metrics (final_VAR, or expressions of them) of stored runs against one of "
-     "their parameters, one point per run: convergence studies on log axes. `to FILE` picks the terminal from the extension (.png, "
+     "their parameters, one point per run: convergence studies on log axes; with `sweep ID` the "
+     "complete runs of a sweep, one curve per value of the other swept parameters. `to FILE` picks the terminal from the extension (.png, "
      ".svg, .pdf, .txt); otherwise plot.term decides (auto: a window when there is a "
      "display and gnuplot has a window terminal, else text sized to the terminal). "
      "gnuplot has DYMOFLAPS_PLOT_TIMEOUT seconds (60) to read and draw a plot. `script FILE.gp` writes a standalone "

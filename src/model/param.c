@@ -81,6 +81,10 @@ static const dmf_param core_params[] = {
                   "height of png, svg and pdf plots"),
     DMF_PARAM_TEXT("plot.gnuplot", DMF_SCOPE_SETTINGS, dmf_settings, gnuplot, "gnuplot",
                    "the gnuplot program: a name on PATH or a path"),
+    DMF_PARAM_INT("threads", DMF_SCOPE_SETTINGS, dmf_settings, threads, "", 0, 0, 4096,
+                  "threads of the vortex-lattice kernel (option 2) for the runs built from now on; "
+                  "0: all cores (OMP_NUM_THREADS when set).  A sweep of N workers gives each "
+                  "cores / N.  The result does not depend on it"),
 };
 
 /* The whole table: the core's rows, then each aero model's and each

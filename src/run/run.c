@@ -190,6 +190,7 @@ static int load_stored(dmf_workspace *w, int64_t id, dmf_stored_run *r, char *er
 static int sim_from_run(dmf_workspace *w, int64_t id, const dmf_stored_run *r, char *err, size_t n)
 {
     char why[256];
+    dmf_ws_apply_threads(w); /* this session's, not the stored run's: results do not depend on it */
     dmf_recording rec = dmf_recording_for(&r->settings, &r->vehicle, &r->cas);
     dmf_sim *sim = dmf_sim_create(&r->vehicle, &r->cas, rec, why, sizeof why);
     if (!sim) {

@@ -1,6 +1,7 @@
 /* workspace.c - the session's vehicles and cases (one generic list for
  * both), the current run and the database it is stored in. */
 #include <math.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -184,8 +185,16 @@ void dmf_ws_new_sim(dmf_workspace *w, dmf_sim *sim)
     w->edits_noted = 0;
 }
 
+void dmf_ws_apply_threads(const dmf_workspace *w)
+{
+    static int all_cores; /* OpenMP's own default: the cores, or OMP_NUM_THREADS */
+    if (!all_cores) all_cores = omp_get_max_threads();
+    omp_set_num_threads(w->settings.threads > 0 ? (int)w->settings.threads : all_cores);
+}
+
 static dmf_sim *rebuild(dmf_workspace *w, char *err, size_t n)
 {
+    dmf_ws_apply_threads(w);
     const dmf_vehicle *v = dmf_ws_vehicle(w);
     const dmf_case *c = dmf_ws_case(w);
     dmf_sim *sim = dmf_sim_create(v, c, dmf_recording_for(&w->settings, v, c), err, n);

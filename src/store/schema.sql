@@ -1,4 +1,4 @@
--- dymoflaps database schema, version 4 (PRAGMA user_version = 4): what a new
+-- dymoflaps database schema, version 5 (PRAGMA user_version = 5): what a new
 -- database gets.  An older one is brought here by src/store/migrate_*.sql.
 -- Written for people who query it with sqlite3: parameters are rows with a
 -- value and a unit, the view samples has one REAL column per variable.
@@ -117,3 +117,64 @@ SELECT r.id, r.case_name, r.vehicle_name, r.stepper, r.aero, r.dt, r.t_end, r.st
        (SELECT value FROM metrics m WHERE m.run = r.id AND m.name = 'final_vT') AS final_vT,
        (SELECT value FROM metrics m WHERE m.run = r.id AND m.name = 'final_gamma') AS final_gamma
 FROM runs r;
+
+-- A parameter sweep (`sweep`): every combination of the swept parameters'
+-- values is one point, a run of the vehicle and case the sweep started
+-- from with those values set.  uuid names a sweep across files (`db merge`).
+CREATE TABLE sweeps (
+    id            INTEGER PRIMARY KEY AUTOINCREMENT,
+    uuid          TEXT NOT NULL UNIQUE DEFAULT (lower(hex(randomblob(16)))),
+    name          TEXT,
+    command       TEXT NOT NULL,      -- the sweep command as given
+    vehicle_name  TEXT NOT NULL,
+    case_name     TEXT NOT NULL,
+    run_time      REAL,               -- s each point runs; NULL: the case's tend
+    points        INTEGER NOT NULL,
+    status        TEXT NOT NULL CHECK (status IN ('running', 'complete', 'interrupted')),
+    started_at    TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+    finished_at   TEXT
+);
+
+-- The parameters (vehicle, case, session) every point starts from, as in run_params.
+CREATE TABLE sweep_base (
+    sweep     INTEGER NOT NULL REFERENCES sweeps(id) ON DELETE CASCADE,
+    scope     TEXT NOT NULL,
+    name      TEXT NOT NULL,
+    value     REAL,
+    unit      TEXT NOT NULL,
+    text      TEXT,
+    si        REAL,
+    PRIMARY KEY (sweep, scope, name)
+);
+
+-- One row per point: its run (NULL until it has one, or when its values
+-- were refused) and how it ended.  'killed': its worker process died.
+CREATE TABLE sweep_points (
+    sweep     INTEGER NOT NULL REFERENCES sweeps(id) ON DELETE CASCADE,
+    point     INTEGER NOT NULL,   -- 1 .. points, the first parameter varying slowest
+    run       INTEGER REFERENCES runs(id) ON DELETE SET NULL,
+    status    TEXT NOT NULL CHECK (status IN ('pending', 'running', 'complete', 'interrupted',
+                                              'diverged', 'error', 'killed')),
+    message   TEXT,               -- why it did not complete
+    PRIMARY KEY (sweep, point)
+);
+
+-- The swept values of each point, one row per parameter: `text` as given
+-- (with its unit, or a choice's name), `value` in the parameter's unit
+-- (NULL for a choice).
+CREATE TABLE sweep_values (
+    sweep     INTEGER NOT NULL REFERENCES sweeps(id) ON DELETE CASCADE,
+    point     INTEGER NOT NULL,
+    k         INTEGER NOT NULL,   -- the parameter's place in the command, from 1
+    name      TEXT NOT NULL,
+    text      TEXT NOT NULL,
+    value     REAL,
+    unit      TEXT NOT NULL,
+    PRIMARY KEY (sweep, point, name)
+);
+
+-- One row per point and swept parameter, with the point's status, run and final flight-path angle.
+CREATE VIEW sweep_table AS
+SELECT p.sweep, p.point, v.name, v.text, v.value, v.unit, p.status, p.run,
+       (SELECT value FROM metrics m WHERE m.run = p.run AND m.name = 'final_gamma') AS final_gamma
+FROM sweep_points p JOIN sweep_values v ON v.sweep = p.sweep AND v.point = p.point;

@@ -469,7 +469,7 @@ static int move_v3_samples(dmf_store *st, char *err, size_t n)
 /* Forward migrations: migrations[k] takes version k to k + 1.  An empty
  * file (version 0) gets the current schema at once. */
 static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql, dmf_migrate_2_3_sql,
-                                                            dmf_migrate_3_4_sql};
+                                                            dmf_migrate_3_4_sql, dmf_migrate_4_5_sql};
 
 static int migrate_body(dmf_store *st, void *ctx, char *err, size_t n)
 {
@@ -1079,4 +1079,167 @@ int dmf_store_delete_run(dmf_store *st, int64_t run, long *samples, char *err, s
 int dmf_store_vacuum(dmf_store *st, char *err, size_t n)
 {
     return exec_retry(st, "PRAGMA auto_vacuum = INCREMENTAL; VACUUM", err, n);
+}
+
+/* ---- sweeps ------------------------------------------------------------------ */
+
+typedef struct {
+    const dmf_sweep_record *rec;
+    const dmf_vehicle *v;
+    const dmf_case *c;
+    const dmf_settings *s;
+    const dmf_sweep_point *points;
+    int64_t *id;
+} sweep_start;
+
+static int bind_real_or_null(sqlite3_stmt *s, int k, double v)
+{
+    return isnan(v) ? sqlite3_bind_null(s, k) : sqlite3_bind_double(s, k, v);
+}
+
+static int insert_sweep_points(dmf_store *st, int64_t id, const sweep_start *w, char *err, size_t n)
+{
+    sqlite3_stmt *p, *v;
+    if (store_prepare(st, "INSERT INTO sweep_points (sweep, point, status, message) VALUES (?1, ?2, ?3, ?4)",
+                      &p, err, n) != 0)
+        return -1;
+    if (store_prepare(st, "INSERT INTO sweep_values (sweep, point, k, name, text, value, unit) "
+                      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)", &v, err, n) != 0) {
+        sqlite3_finalize(p);
+        return -1;
+    }
+    int rc = 0;
+    for (long k = 0; rc == 0 && k < w->rec->points; k++) {
+        const dmf_sweep_point *pt = &w->points[k];
+        sqlite3_reset(p);
+        int b = sqlite3_bind_int64(p, 1, id);
+        b |= sqlite3_bind_int64(p, 2, pt->point);
+        b |= sqlite3_bind_text(p, 3, pt->status, -1, SQLITE_TRANSIENT);
+        b |= pt->message[0] ? sqlite3_bind_text(p, 4, pt->message, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(p, 4);
+        if (b != SQLITE_OK || sqlite3_step(p) != SQLITE_DONE) rc = store_fail(st, err, n, "cannot write the sweep's points");
+        for (int j = 0; rc == 0 && j < pt->nvalues; j++) {
+            const dmf_sweep_value *x = &pt->values[j];
+            sqlite3_reset(v);
+            b = sqlite3_bind_int64(v, 1, id);
+            b |= sqlite3_bind_int64(v, 2, pt->point);
+            b |= sqlite3_bind_int(v, 3, j + 1);
+            b |= sqlite3_bind_text(v, 4, x->name, -1, SQLITE_TRANSIENT);
+            b |= sqlite3_bind_text(v, 5, x->text, -1, SQLITE_TRANSIENT);
+            b |= bind_real_or_null(v, 6, x->value);
+            b |= sqlite3_bind_text(v, 7, x->unit, -1, SQLITE_TRANSIENT);
+            if (b != SQLITE_OK || sqlite3_step(v) != SQLITE_DONE)
+                rc = store_fail(st, err, n, "cannot write the sweep's values");
+        }
+    }
+    sqlite3_finalize(p);
+    sqlite3_finalize(v);
+    return rc;
+}
+
+static int sweep_create_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const sweep_start *w = ctx;
+    const dmf_sweep_record *r = w->rec;
+    sqlite3_stmt *s;
+    if (store_prepare(st, "INSERT INTO sweeps (uuid, name, command, vehicle_name, case_name, run_time, "
+                      "points, status) VALUES (coalesce(?1, lower(hex(randomblob(16)))), ?2, ?3, ?4, ?5, "
+                      "?6, ?7, 'running')", &s, err, n) != 0)
+        return -1;
+    int b = r->uuid[0] ? sqlite3_bind_text(s, 1, r->uuid, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(s, 1);
+    b |= r->name[0] ? sqlite3_bind_text(s, 2, r->name, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(s, 2);
+    b |= sqlite3_bind_text(s, 3, r->command, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_text(s, 4, r->vehicle_name, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_text(s, 5, r->case_name, -1, SQLITE_TRANSIENT);
+    b |= bind_real_or_null(s, 6, r->run_time);
+    b |= sqlite3_bind_int64(s, 7, r->points);
+    if (step_done(st, s, b, err, n, "cannot record the sweep") != 0) return -1;
+    int64_t id = sqlite3_last_insert_rowid(st->db);
+    dmf_vehicle v = *w->v;
+    dmf_case c = *w->c;
+    dmf_settings set = *w->s;
+    const char *sql = "INSERT INTO sweep_base (sweep, scope, name, value, unit, text, si) "
+                      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)";
+    for (dmf_scope sc = DMF_SCOPE_VEHICLE; sc <= DMF_SCOPE_SETTINGS; sc++)
+        if (insert_params(st, sql, id, 1, sc, target_for(&v, &c, &set), err, n) != 0) return -1;
+    if (insert_sweep_points(st, id, w, err, n) != 0) return -1;
+    *w->id = id;
+    return 0;
+}
+
+int dmf_store_sweep_create(dmf_store *st, const dmf_sweep_record *rec, const dmf_vehicle *v,
+                           const dmf_case *c, const dmf_settings *s, const dmf_sweep_point *points,
+                           int64_t *id, char *err, size_t n)
+{
+    sweep_start w = {rec, v, c, s, points, id};
+    return write_tx(st, sweep_create_body, &w, err, n);
+}
+
+typedef struct {
+    const char *sql;
+    int64_t id, run, pid;
+    long point;
+    const char *status, *message;
+} sweep_update;
+
+static int sweep_update_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const sweep_update *u = ctx;
+    sqlite3_stmt *s;
+    if (store_prepare(st, u->sql, &s, err, n) != 0) return -1;
+    int b = sqlite3_bind_int64(s, 1, u->id);
+    b |= sqlite3_bind_text(s, 2, u->status, -1, SQLITE_TRANSIENT);
+    if (sqlite3_bind_parameter_count(s) >= 3) {
+        b |= sqlite3_bind_int64(s, 3, u->point);
+        b |= u->run > 0 ? sqlite3_bind_int64(s, 4, u->run) : sqlite3_bind_null(s, 4);
+        b |= u->message ? sqlite3_bind_text(s, 5, u->message, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(s, 5);
+        b |= sqlite3_bind_int64(s, 6, u->pid);
+        b |= sqlite3_bind_text(s, 7, st->me.host, -1, SQLITE_STATIC);
+    }
+    if (step_done(st, s, b, err, n, "cannot update the sweep") != 0) return -1;
+    if (sqlite3_changes(st->db) == 0) {
+        snprintf(err, n, "database %s has no sweep %lld%s", st->path, (long long)u->id,
+                 u->point ? " with that point" : " (`sweeps` lists them)");
+        return -1;
+    }
+    return 0;
+}
+
+int dmf_store_sweep_status(dmf_store *st, int64_t id, const char *status, char *err, size_t n)
+{
+    sweep_update u = {"UPDATE sweeps SET status = ?2, finished_at = CASE WHEN ?2 = 'running' THEN NULL "
+                      "ELSE strftime('%Y-%m-%dT%H:%M:%SZ', 'now') END WHERE id = ?1", id, 0, 0, 0, status, NULL};
+    return write_tx(st, sweep_update_body, &u, err, n);
+}
+
+int dmf_store_sweep_point_set(dmf_store *st, int64_t sweep, long point, int64_t run, long writer_pid,
+                              const char *status, const char *message, char *err, size_t n)
+{
+    sweep_update u = {"UPDATE sweep_points SET status = ?2, message = ?5, run = coalesce(?4, "
+                      "(SELECT max(id) FROM runs WHERE ?6 > 0 AND writer_pid = ?6 AND writer_host = ?7), run) "
+                      "WHERE sweep = ?1 AND point = ?3", sweep, run, writer_pid, point, status, message};
+    return write_tx(st, sweep_update_body, &u, err, n);
+}
+
+int dmf_store_sweep_base(dmf_store *st, int64_t id, dmf_vehicle *v, dmf_case *c, dmf_settings *s,
+                         char *err, size_t n)
+{
+    sqlite3_stmt *q;
+    if (store_prepare(st, "SELECT vehicle_name, case_name FROM sweeps WHERE id = ?1", &q, err, n) != 0) return -1;
+    if (bind_failed(st, q, sqlite3_bind_int64(q, 1, id), err, n) != 0) return -1;
+    int rc = sqlite3_step(q);
+    if (rc != SQLITE_ROW) {
+        sqlite3_finalize(q);
+        if (rc != SQLITE_DONE) return store_fail(st, err, n, "cannot read sweeps");
+        snprintf(err, n, "database %s has no sweep %lld (`sweeps` lists them)", st->path, (long long)id);
+        return -1;
+    }
+    dmf_vehicle_defaults(v, (const char *)sqlite3_column_text(q, 0));
+    dmf_case_defaults(c, (const char *)sqlite3_column_text(q, 1));
+    dmf_settings_defaults(s);
+    sqlite3_finalize(q);
+    if (store_prepare(st, "SELECT name, text, si FROM sweep_base WHERE sweep = ?1", &q, err, n) != 0) return -1;
+    if (bind_failed(st, q, sqlite3_bind_int64(q, 1, id), err, n) != 0) return -1;
+    rc = load_params(st, q, target_for(v, c, s), err, n);
+    sqlite3_finalize(q);
+    return rc;
 }

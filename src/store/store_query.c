@@ -474,3 +474,102 @@ int dmf_store_export_csv(dmf_store *st, int64_t run, const char *path, long *nro
     if (nrows) *nrows = rows;
     return rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read samples");
 }
+
+/* ---- sweeps ---------------------------------------------------------------------- */
+
+int dmf_sweep_point_missing(const char *status)
+{
+    return !strcmp(status, "pending") || !strcmp(status, "running") || !strcmp(status, "interrupted") ||
+           !strcmp(status, "killed");
+}
+
+#define SWEEP_COLUMNS "id, uuid, name, command, vehicle_name, case_name, run_time, points, status, " \
+    "started_at, finished_at, " \
+    "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status = 'complete'), " \
+    "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status IN ('diverged', 'error')), " \
+    "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND " \
+    "p.status IN ('pending', 'running', 'interrupted', 'killed'))"
+
+static void sweep_row(sqlite3_stmt *s, void *out)
+{
+    dmf_sweep_record *r = out;
+    r->id = col_int(s, 0);
+    col_text(s, 1, r->uuid, sizeof r->uuid);
+    col_text(s, 2, r->name, sizeof r->name);
+    col_text(s, 3, r->command, sizeof r->command);
+    col_text(s, 4, r->vehicle_name, sizeof r->vehicle_name);
+    col_text(s, 5, r->case_name, sizeof r->case_name);
+    r->run_time = col_real(s, 6);
+    r->points = (long)col_int(s, 7);
+    col_text(s, 8, r->status, sizeof r->status);
+    col_text(s, 9, r->started_at, sizeof r->started_at);
+    col_text(s, 10, r->finished_at, sizeof r->finished_at);
+    r->complete = (long)col_int(s, 11);
+    r->failed = (long)col_int(s, 12);
+    r->missing = (long)col_int(s, 13);
+}
+
+int dmf_store_list_sweeps(dmf_store *st, dmf_sweep_record **rows, size_t *nrows, char *err, size_t n)
+{
+    sqlite3_stmt *s;
+    if (store_prepare(st, "SELECT " SWEEP_COLUMNS " FROM sweeps w ORDER BY id", &s, err, n) != 0) return -1;
+    return collect(st, s, sizeof **rows, sweep_row, (void **)rows, nrows, err, n);
+}
+
+int dmf_store_get_sweep(dmf_store *st, int64_t id, dmf_sweep_record *out, char *err, size_t n)
+{
+    dmf_sweep_record *r;
+    size_t nr;
+    if (rows_with_int(st, "SELECT " SWEEP_COLUMNS " FROM sweeps w WHERE id = ?1", id, sizeof *r, sweep_row,
+                      (void **)&r, &nr, err, n) != 0)
+        return -1;
+    if (nr == 1) *out = *r;
+    free(r);
+    if (nr == 1) return 0;
+    snprintf(err, n, "database %s has no sweep %lld (`sweeps` lists them)", st->path, (long long)id);
+    return -1;
+}
+
+/* One row per point and value, in point order: point, run, status, message, name, text, value, unit. */
+static void point_value_row(sqlite3_stmt *s, void *out)
+{
+    dmf_sweep_point *p = out;
+    p->point = (long)col_int(s, 0);
+    p->run = col_int(s, 1);
+    if (p->run < 0) p->run = 0;
+    col_text(s, 2, p->status, sizeof p->status);
+    col_text(s, 3, p->message, sizeof p->message);
+    dmf_sweep_value *v = &p->values[0];
+    col_text(s, 4, v->name, sizeof v->name);
+    col_text(s, 5, v->text, sizeof v->text);
+    v->value = col_real(s, 6);
+    col_text(s, 7, v->unit, sizeof v->unit);
+    p->nvalues = sqlite3_column_type(s, 4) == SQLITE_NULL ? 0 : 1;
+}
+
+int dmf_store_sweep_points(dmf_store *st, int64_t id, dmf_sweep_point **rows, size_t *nrows, char *err,
+                           size_t n)
+{
+    dmf_sweep_record rec;
+    if (dmf_store_get_sweep(st, id, &rec, err, n) != 0) return -1;
+    dmf_sweep_point *flat;
+    size_t nflat;
+    if (rows_with_int(st, "SELECT p.point, p.run, p.status, p.message, v.name, v.text, v.value, v.unit "
+                      "FROM sweep_points p LEFT JOIN sweep_values v ON v.sweep = p.sweep AND v.point = p.point "
+                      "WHERE p.sweep = ?1 ORDER BY p.point, v.k", id, sizeof *flat, point_value_row,
+                      (void **)&flat, &nflat, err, n) != 0)
+        return -1;
+    /* Fold the rows of a point into one. */
+    size_t used = 0;
+    for (size_t i = 0; i < nflat; i++) {
+        if (used > 0 && flat[used - 1].point == flat[i].point) {
+            dmf_sweep_point *p = &flat[used - 1];
+            if (flat[i].nvalues && p->nvalues < DMF_SWEEP_MAX_PARAMS) p->values[p->nvalues++] = flat[i].values[0];
+        } else {
+            flat[used++] = flat[i];
+        }
+    }
+    *rows = flat;
+    *nrows = used;
+    return 0;
+}
