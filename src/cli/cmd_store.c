@@ -261,9 +261,13 @@ int cmd_load(dmf_session *S, int argc, char **argv)
     return dmf_ws_put(&S->ws, DMF_CASES, &c, S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
 }
 
+static int db_merge(dmf_session *S, int argc, char **argv);
+
 int cmd_db(dmf_session *S, int argc, char **argv)
 {
     const char *sub = argv[1];
+    if (strcmp(sub, "merge") == 0) return db_merge(S, argc, argv);
+    if (argc > 4) return cli_error(S, "db %s: too many arguments; usage: %s", sub, session_command(S, "db")->usage);
     if (strcmp(sub, "open") == 0) {
         if (argc != 3) return cli_error(S, "usage: db open FILE");
         return dmf_ws_open_db(&S->ws, argv[2], S->err, sizeof S->err) ? CMD_ERROR : CMD_OK;
@@ -310,5 +314,20 @@ int cmd_db(dmf_session *S, int argc, char **argv)
     long rows;
     if (dmf_store_export_csv(st, id, argv[3], &rows, S->err, sizeof S->err) != 0) return CMD_ERROR;
     fprintf(stderr, "wrote %ld samples of run %lld to %s\n", rows, (long long)id, argv[3]);
+    return CMD_OK;
+}
+
+/* db merge FILE...: other databases' runs, sweeps, vehicles and cases, in one transaction. */
+static int db_merge(dmf_session *S, int argc, char **argv)
+{
+    if (argc < 3) return cli_error(S, "usage: db merge FILE...");
+    dmf_store *st = session_store(S);
+    if (!st) return CMD_ERROR;
+    long runs, sweeps;
+    if (dmf_store_merge(st, (const char *const *)argv + 2, argc - 2, &runs, &sweeps, S->err, sizeof S->err) != 0)
+        return CMD_ERROR;
+    if (!S->quiet)
+        fprintf(stderr, "merged %d file%s into %s: %ld new runs, %ld new sweeps\n", argc - 2, argc > 3 ? "s" : "",
+                dmf_store_path(st), runs, sweeps);
     return CMD_OK;
 }

@@ -28,7 +28,7 @@ static const char *const object_subs[] = {"new", "copy", "use", "list", "show", 
 static const char *const save_subs[] = {"vehicle", "case", NULL};
 static const char *const load_subs[] = {"vehicle", "case", "run", NULL};
 static const char *const db_subs[] = {"open", "close", "info", "schema", "delete", "export",
-                                      "vacuum", NULL};
+                                      "vacuum", "merge", NULL};
 
 const dmf_command dmf_commands[] = {
     {"vehicle", object_subs, 1, 3, cmd_vehicle,
@@ -175,8 +175,8 @@ const dmf_command dmf_commands[] = {
      "run's final state current, so `print`, `watch`, `show` and `run` work on it; "
      "continuing it is not stored, since it does not start from a case's initial state.",
      {COMP_SUB, COMP_NONE, COMP_NONE}},
-    {"db", db_subs, 1, 3, cmd_db,
-     "db open FILE | close | info | schema | delete run ID | export ID FILE.csv | vacuum",
+    {"db", db_subs, 1, -1, cmd_db,
+     "db open FILE | close | info | schema | delete run ID | export ID FILE.csv | vacuum | merge FILE...",
      "the SQLite database",
      "The database is ./dymoflaps.db unless --db FILE or DYMOFLAPS_DB says otherwise "
      "(:memory: for a throw-away one); it is opened when first needed. `db info` prints "
@@ -184,7 +184,13 @@ const dmf_command dmf_commands[] = {
      "the embedded schema; `db export` writes a run's samples as CSV with a header row of "
      "names and units; `db delete run ID` deletes a run and gives its pages back to the "
      "file at once (a file made before version 3 after one `db vacuum`). Both say on "
-     "stderr what they did.",
+     "stderr what they did. `db merge FILE...` copies the runs (with their samples, state, "
+     "parameters and metrics), saved vehicles and cases, and sweeps of other database files "
+     "into this one in one transaction (all or nothing): ids are renumbered, a run or sweep "
+     "already here (the same uuid) is not copied again but a sweep's missing points are "
+     "filled in from the files, a saved vehicle or case of a name already here is kept; an "
+     "older file is migrated first, a newer, corrupt or missing one refuses the merge. "
+     "Merging the same files again changes nothing.",
      {COMP_SUB, COMP_FILE, COMP_FILE}},
     {"plot", NULL, 1, -1, cmd_plot,
      "plot Y[,Y...] [vs X] [run ID...|last N] [to FILE] [script FILE.gp] | plot traj ... | "

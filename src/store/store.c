@@ -1243,3 +1243,289 @@ int dmf_store_sweep_base(dmf_store *st, int64_t id, dmf_vehicle *v, dmf_case *c,
     sqlite3_finalize(q);
     return rc;
 }
+
+/* ---- db merge ---------------------------------------------------------------- */
+
+/* Ids of another file's rows (old, in increasing order) and what they are
+ * here (new); copied: the row was copied by this merge, its children are
+ * copied with it (a run or sweep already here keeps its own). */
+typedef struct {
+    int64_t old, new;
+    int copied;
+} id_pair;
+
+typedef struct {
+    id_pair *v;
+    size_t n, cap;
+} id_map;
+
+static int map_add(id_map *m, int64_t old, int64_t new, int copied)
+{
+    if (m->n == m->cap) {
+        size_t cap = m->cap ? m->cap * 2 : 64;
+        id_pair *v = realloc(m->v, cap * sizeof *v);
+        if (!v) return -1;
+        m->v = v;
+        m->cap = cap;
+    }
+    m->v[m->n++] = (id_pair){old, new, copied};
+    return 0;
+}
+
+static const id_pair *map_find(const id_map *m, int64_t old)
+{
+    size_t lo = 0, hi = m->n;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (m->v[mid].old == old) return &m->v[mid];
+        if (m->v[mid].old < old) lo = mid + 1;
+        else hi = mid;
+    }
+    return NULL;
+}
+
+/* Rows of a table of src whose owner (vehicles, cases by name; runs,
+ * sweeps by uuid) is not in st are copied, the others found; map says. */
+static int merge_owners(dmf_store *st, dmf_store *src, const char *table, const char *key,
+                        const char *cols, id_map *map, long *added, char *err, size_t n)
+{
+    sqlite3_stmt *s, *find, *ins;
+    int ncols = 1;
+    for (const char *c = cols; *c; c++) ncols += *c == ',';
+    sqlite3_str *q = sqlite3_str_new(st->db);
+    sqlite3_str_appendf(q, "INSERT INTO %s (%s) VALUES (?1", table, cols);
+    for (int k = 2; k <= ncols; k++) sqlite3_str_appendf(q, ", ?%d", k);
+    sqlite3_str_appendall(q, ")");
+    char *insert = sqlite3_str_finish(q);
+    if (!insert) return snprintf(err, n, "out of memory"), -1;
+    int rc = prepare_f(src, &s, err, n, "SELECT id, %s FROM %s ORDER BY id", cols, table);
+    if (rc == 0 && (rc = prepare_f(st, &find, err, n, "SELECT id FROM %s WHERE %s = ?1", table, key)) != 0)
+        sqlite3_finalize(s);
+    if (rc == 0 && (rc = store_prepare(st, insert, &ins, err, n)) != 0) {
+        sqlite3_finalize(s);
+        sqlite3_finalize(find);
+    }
+    sqlite3_free(insert);
+    if (rc != 0) return -1;
+    /* key is the first of cols */
+    while (rc == 0 && (rc = sqlite3_step(s)) == SQLITE_ROW) {
+        int64_t old = sqlite3_column_int64(s, 0), id;
+        int copied = 0;
+        sqlite3_reset(find);
+        sqlite3_bind_value(find, 1, sqlite3_column_value(s, 1));
+        if (sqlite3_step(find) == SQLITE_ROW) {
+            id = sqlite3_column_int64(find, 0);
+        } else {
+            sqlite3_reset(ins);
+            for (int k = 0; k < ncols; k++) sqlite3_bind_value(ins, k + 1, sqlite3_column_value(s, k + 1));
+            if (sqlite3_step(ins) != SQLITE_DONE) {
+                rc = store_fail(st, err, n, "cannot copy a row of %s from %s", table, src->path);
+                break;
+            }
+            id = sqlite3_last_insert_rowid(st->db);
+            copied = 1;
+            if (added) (*added)++;
+        }
+        rc = map_add(map, old, id, copied) == 0 ? 0 : (snprintf(err, n, "out of memory"), -1);
+    }
+    if (rc == SQLITE_DONE) rc = 0;
+    else if (rc > 0) rc = store_fail(src, err, n, "cannot read %s", table);
+    sqlite3_finalize(s);
+    sqlite3_finalize(find);
+    sqlite3_finalize(ins);
+    return rc;
+}
+
+/* The rows of src's table whose owner column was copied (with its new
+ * id); a second mapped column (runs of sweep_points) may be NULL or
+ * unknown (then NULL). */
+static int merge_children(dmf_store *st, dmf_store *src, const char *table, const char *owner,
+                          const id_map *owners, const char *ref, const id_map *refs, const char *cols,
+                          char *err, size_t n)
+{
+    int ncols = 1;
+    for (const char *c = cols; *c; c++) ncols += *c == ',';
+    int first = ref ? 3 : 2; /* where cols start in the insert */
+    sqlite3_str *q = sqlite3_str_new(st->db);
+    sqlite3_str_appendf(q, "INSERT INTO %s (\"%w\"%s%s, %s) VALUES (?1", table, owner, ref ? ", " : "",
+                        ref ? ref : "", cols);
+    for (int k = 2; k < first + ncols; k++) sqlite3_str_appendf(q, ", ?%d", k);
+    sqlite3_str_appendall(q, ")");
+    char *insert = sqlite3_str_finish(q);
+    if (!insert) return snprintf(err, n, "out of memory"), -1;
+    sqlite3_stmt *s, *ins;
+    int rc = prepare_f(src, &s, err, n, "SELECT \"%w\", %s%s%s FROM %s", owner, ref ? ref : "", ref ? ", " : "",
+                       cols, table);
+    if (rc == 0 && (rc = store_prepare(st, insert, &ins, err, n)) != 0) sqlite3_finalize(s);
+    sqlite3_free(insert);
+    if (rc != 0) return -1;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        const id_pair *o = map_find(owners, sqlite3_column_int64(s, 0));
+        if (!o || !o->copied) continue;
+        sqlite3_reset(ins);
+        sqlite3_bind_int64(ins, 1, o->new);
+        if (ref) {
+            const id_pair *r = sqlite3_column_type(s, 1) == SQLITE_NULL ? NULL
+                               : map_find(refs, sqlite3_column_int64(s, 1));
+            if (r) sqlite3_bind_int64(ins, 2, r->new);
+            else sqlite3_bind_null(ins, 2);
+        }
+        for (int k = 0; k < ncols; k++) sqlite3_bind_value(ins, first + k, sqlite3_column_value(s, first - 1 + k));
+        if (sqlite3_step(ins) != SQLITE_DONE) {
+            sqlite3_finalize(s);
+            sqlite3_finalize(ins);
+            return store_fail(st, err, n, "cannot copy a row of %s from %s", table, src->path);
+        }
+    }
+    sqlite3_finalize(s);
+    sqlite3_finalize(ins);
+    return rc == SQLITE_DONE ? 0 : store_fail(src, err, n, "cannot read %s", table);
+}
+
+/* The points of a sweep already here that are missing here and done in
+ * src take src's outcome (a Slurm task's part of the sweep). */
+static int merge_points(dmf_store *st, dmf_store *src, const id_map *sweeps, const id_map *runs, char *err,
+                        size_t n)
+{
+    static const char missing[] = "('pending', 'running', 'interrupted', 'killed')";
+    sqlite3_stmt *s, *up;
+    if (prepare_f(src, &s, err, n, "SELECT sweep, point, run, status, message FROM sweep_points "
+                  "WHERE status NOT IN %s", missing) != 0)
+        return -1;
+    if (prepare_f(st, &up, err, n, "UPDATE sweep_points SET run = ?3, status = ?4, message = ?5 "
+                  "WHERE sweep = ?1 AND point = ?2 AND status IN %s", missing) != 0) {
+        sqlite3_finalize(s);
+        return -1;
+    }
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        const id_pair *w = map_find(sweeps, sqlite3_column_int64(s, 0));
+        if (!w || w->copied) continue;
+        const id_pair *r = sqlite3_column_type(s, 2) == SQLITE_NULL ? NULL : map_find(runs, sqlite3_column_int64(s, 2));
+        sqlite3_reset(up);
+        sqlite3_bind_int64(up, 1, w->new);
+        sqlite3_bind_value(up, 2, sqlite3_column_value(s, 1));
+        if (r) sqlite3_bind_int64(up, 3, r->new);
+        else sqlite3_bind_null(up, 3);
+        sqlite3_bind_value(up, 4, sqlite3_column_value(s, 3));
+        sqlite3_bind_value(up, 5, sqlite3_column_value(s, 4));
+        if (sqlite3_step(up) != SQLITE_DONE) {
+            rc = store_fail(st, err, n, "cannot merge the points of a sweep");
+            break;
+        }
+    }
+    sqlite3_finalize(s);
+    sqlite3_finalize(up);
+    return rc == SQLITE_DONE ? 0 : rc == SQLITE_ROW || rc < 0 ? -1 : store_fail(src, err, n, "cannot read sweep_points");
+}
+
+/* ", col, col" of src's sample_state that st has too. */
+static int shared_sample_columns(dmf_store *st, dmf_store *src, char *cols, size_t size, char *err, size_t n)
+{
+    column_list *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    int rc = a && b ? 0 : (snprintf(err, n, "out of memory"), -1);
+    if (rc == 0) rc = columns_of(st, "SELECT * FROM sample_state", a, err, n);
+    if (rc == 0) rc = columns_of(src, "SELECT * FROM sample_state", b, err, n);
+    cols[0] = '\0';
+    for (int i = 0; rc == 0 && i < b->n; i++) {
+        if (!strcmp(b->name[i], "run") || !has_column(a, b->name[i])) continue;
+        size_t len = strlen(cols);
+        if (len + strlen(b->name[i]) + 5 >= size) rc = (snprintf(err, n, "too many sample columns"), -1);
+        else snprintf(cols + len, size - len, "%s\"%s\"", len ? ", " : "", b->name[i]);
+    }
+    free(a);
+    free(b);
+    return rc;
+}
+
+typedef struct {
+    const char *const *paths;
+    int npaths;
+    long runs, sweeps;
+} merge_job;
+
+#define PARAM_COLS "name, value, unit, text, si"
+
+static int merge_one(dmf_store *st, dmf_store *src, merge_job *job, char *err, size_t n)
+{
+    id_map v = {0}, c = {0}, r = {0}, w = {0};
+    char samples[8192];
+    int rc = merge_owners(st, src, "vehicles", "name", "name, saved_at", &v, NULL, err, n);
+    if (rc == 0) rc = merge_children(st, src, "vehicle_params", "vehicle", &v, NULL, NULL, PARAM_COLS, err, n);
+    if (rc == 0) rc = merge_owners(st, src, "cases", "name", "name, saved_at", &c, NULL, err, n);
+    if (rc == 0) rc = merge_children(st, src, "case_params", "case", &c, NULL, NULL, PARAM_COLS, err, n);
+    if (rc == 0)
+        rc = merge_owners(st, src, "runs", "uuid", "uuid, case_name, vehicle_name, stepper, aero, dt, t_end, "
+                          "steps, store_every, store_dt, status, message, wall_time, version, build, started_at, "
+                          "finished_at, writer_pid, writer_host, writer_boot, writer_start", &r, &job->runs, err, n);
+    if (rc == 0) rc = merge_children(st, src, "run_params", "run", &r, NULL, NULL, "scope, " PARAM_COLS, err, n);
+    if (rc == 0) rc = merge_children(st, src, "run_state", "run", &r, NULL, NULL, "i, value", err, n);
+    if (rc == 0) rc = merge_children(st, src, "metrics", "run", &r, NULL, NULL, "name, value, unit", err, n);
+    if (rc == 0) rc = shared_sample_columns(st, src, samples, sizeof samples, err, n);
+    if (rc == 0) rc = merge_children(st, src, "sample_state", "run", &r, NULL, NULL, samples, err, n);
+    if (rc == 0)
+        rc = merge_owners(st, src, "sweeps", "uuid", "uuid, name, command, vehicle_name, case_name, run_time, "
+                          "points, status, started_at, finished_at", &w, &job->sweeps, err, n);
+    if (rc == 0) rc = merge_children(st, src, "sweep_base", "sweep", &w, NULL, NULL, "scope, " PARAM_COLS, err, n);
+    if (rc == 0) rc = merge_children(st, src, "sweep_points", "sweep", &w, "run", &r, "point, status, message", err, n);
+    if (rc == 0) rc = merge_children(st, src, "sweep_values", "sweep", &w, NULL, NULL,
+                                     "point, k, name, text, value, unit", err, n);
+    if (rc == 0) rc = merge_points(st, src, &w, &r, err, n);
+    /* A sweep with no point missing any more is complete. */
+    if (rc == 0)
+        rc = exec(st, "UPDATE sweeps SET status = 'complete', finished_at = coalesce(finished_at, "
+                  "strftime('%Y-%m-%dT%H:%M:%SZ', 'now')) WHERE status <> 'complete' AND NOT EXISTS "
+                  "(SELECT 1 FROM sweep_points p WHERE p.sweep = sweeps.id AND p.status IN "
+                  "('pending', 'running', 'interrupted', 'killed'))", err, n);
+    free(v.v);
+    free(c.v);
+    free(r.v);
+    free(w.v);
+    return rc;
+}
+
+/* Open a file to merge: it must exist and be a database of ours (an
+ * older schema is migrated; a newer or corrupt one refused). */
+static int open_part(dmf_store *st, const char *path, dmf_store **src, char *err, size_t n)
+{
+    struct stat sb, me;
+    if (stat(path, &sb) != 0) return snprintf(err, n, "db merge: %s: %s", path, strerror(errno)), -1;
+    if (!S_ISREG(sb.st_mode)) return snprintf(err, n, "db merge: %s is not a file", path), -1;
+    if (sb.st_size == 0) return snprintf(err, n, "db merge: %s is empty, not a dymoflaps database", path), -1;
+    if (st->has_file && stat(st->path, &me) == 0 && me.st_dev == sb.st_dev && me.st_ino == sb.st_ino)
+        return snprintf(err, n, "db merge: %s is the current database itself", path), -1;
+    char why[2048];
+    if (dmf_store_open(src, path, why, sizeof why) != 0) return snprintf(err, n, "db merge: %s", why), -1;
+    sqlite3_stmt *s;
+    int ours = store_prepare(*src, "SELECT uuid FROM runs LIMIT 0", &s, why, sizeof why) == 0;
+    if (ours) sqlite3_finalize(s);
+    else {
+        dmf_store_close(*src);
+        return snprintf(err, n, "db merge: %s is not a dymoflaps database (%s)", path, why), -1;
+    }
+    return 0;
+}
+
+static int merge_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    merge_job *job = ctx;
+    job->runs = job->sweeps = 0;
+    for (int i = 0; i < job->npaths; i++) {
+        dmf_store *src;
+        if (open_part(st, job->paths[i], &src, err, n) != 0) return -1;
+        int rc = merge_one(st, src, job, err, n);
+        dmf_store_close(src);
+        if (rc != 0) return -1;
+    }
+    return 0;
+}
+
+int dmf_store_merge(dmf_store *st, const char *const *paths, int npaths, long *runs_added,
+                    long *sweeps_added, char *err, size_t n)
+{
+    merge_job job = {paths, npaths, 0, 0};
+    if (write_tx(st, merge_body, &job, err, n) != 0) return -1;
+    if (runs_added) *runs_added = job.runs;
+    if (sweeps_added) *sweeps_added = job.sweeps;
+    return 0;
+}
