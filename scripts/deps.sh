@@ -1,9 +1,11 @@
 #!/bin/sh
 # Install dymoflaps' build and test dependencies from Debian 12 packages.
-# Idempotent and quiet when everything is there already.
+# Idempotent and quiet when everything is there already.  slurm-wlm and munge:
+# tests/cli/test_slurm.sh starts a private Slurm cluster of them (as root).
 set -e
 PACKAGES="make gcc libc6-dev libreadline-dev liblapack-dev liblapacke-dev libblas-dev \
-libcmocka-dev libsqlite3-dev sqlite3 libudunits2-dev gnuplot-nox groff-base tmux"
+libcmocka-dev libsqlite3-dev sqlite3 libudunits2-dev gnuplot-nox groff-base tmux \
+slurm-wlm munge"
 missing=""
 for p in $PACKAGES; do
     dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q '^install ok installed$' ||

@@ -1,5 +1,6 @@
 #!/bin/sh
-# Run tests and end with one line "N passed, N failed".
+# Run tests and end with one line "N passed, N failed" (", N skipped" when a
+# test said "ok - ... # SKIP why": it could not run here, e.g. not as root).
 #
 #   tests/run_all.sh [TEST...]             each TEST in turn (default: every test), then the sum
 #   tests/run_all.sh --one TEST LOG        one TEST; its output to LOG, one progress line
@@ -31,12 +32,15 @@ check_man() {
     fi
 }
 
-# counts LOG TEST: sets p and f, the passed and failed lines of TEST's log
-# (plus one failure for a nonzero exit without a failing line, or no log).
+# counts LOG TEST: sets p, f and s, the passed, failed and skipped lines of
+# TEST's log (plus one failure for a nonzero exit without a failing line, or
+# no log).
 counts() {
+    s=0
     if [ ! -f "$1" ]; then p=0; f=1; rc=none; return; fi
     if is_unit "$2"; then ok='^ok '; nok='^not ok '; else ok='^ok - '; nok='^not ok - '; fi
-    p=$(grep -c "$ok" "$1")
+    s=$(grep "$ok" "$1" | grep -c '# SKIP')
+    p=$(($(grep -c "$ok" "$1") - s))
     f=$(grep -c "$nok" "$1")
     rc=$(sed -n 's/^# run_all: exit \([0-9]*\).*/\1/p' "$1")
     [ "${rc:-1}" -ne 0 ] && [ "$f" -eq 0 ] && f=1
@@ -53,18 +57,21 @@ run_one() { # TEST LOG
     echo "# run_all: exit $?, $(($(date +%s) - start)) s" >>"$2"
     counts "$2" "$1"
     case "$1" in man/*) kind=man ;; *.sh) kind=cli ;; *) kind=unit ;; esac
-    printf '%-5s %s: %s passed, %s failed\n' "$kind" "$1" "$p" "$f"
+    printf '%-5s %s: %s passed, %s failed%s\n' "$kind" "$1" "$p" "$f" "$(skipped "$s")"
 }
+
+skipped() { [ "$1" -gt 0 ] && echo ", $1 skipped"; }
 
 summary() { # LOGDIR TEST...
     dir=$1
     shift
-    pass=0 fail=0 failed_names=""
+    pass=0 fail=0 skip=0 failed_names=""
     for t in "$@"; do
         log="$dir/$t.log"
         counts "$log" "$t"
         pass=$((pass + p))
         fail=$((fail + f))
+        skip=$((skip + s))
         [ "$f" -gt 0 ] || continue
         failed_names="$failed_names $t"
         echo "--- $t (exit $rc):"
@@ -75,7 +82,7 @@ summary() { # LOGDIR TEST...
             grep -v '^# run_all: ' "$log" | tail -20
     done
     [ -n "$failed_names" ] && echo "failing:$failed_names"
-    echo "$pass passed, $fail failed"
+    echo "$pass passed, $fail failed$(skipped "$skip")"
     [ "$fail" -eq 0 ]
 }
 

@@ -44,6 +44,9 @@ typedef struct {
     long plot_width, plot_height; /* pixels for png, svg, pdf (100 px = 1 inch) */
     char gnuplot[DMF_TEXT_MAX]; /* program name or path */
     long threads;              /* OpenMP threads of the vortex-lattice kernel; 0: all cores */
+    char slurm_time[DMF_TEXT_MAX];      /* a sweep's job array on Slurm: --time ("auto": estimated), */
+    char slurm_partition[DMF_TEXT_MAX]; /* --partition and --account ("default": Slurm's) */
+    char slurm_account[DMF_TEXT_MAX];
 } dmf_settings;
 
 /* gnuplot terminals plot.term chooses from (the plot layer's one list). */

@@ -11,6 +11,7 @@
 #include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include "dmf/model.h"
 #include "dmf/param.h"
 #include "dmf/sim.h"
@@ -156,6 +157,7 @@ long dmf_steps_for(double T, double dt);
  * state.  The sweep and its points live in the database (store.h); each
  * point runs in a worker process of its own, which stores its run there. */
 #define DMF_SWEEP_MAX_POINTS 10000
+#define DMF_SWEEP_MAX_STEPS 1e11 /* of one point, as `run` allows */
 /* A worker's exit status after a point it stored as failed (diverged,
  * error) or stopped (interrupted); 0 after a complete one. */
 #define DMF_SWEEP_EXIT_FAILED 10
@@ -224,7 +226,24 @@ typedef struct {
 int dmf_sweep_execute(dmf_workspace *w, int64_t sweep, int jobs, long first, long last,
                       const dmf_sweep_hooks *hooks, dmf_sweep_outcome *out, char *err, size_t n);
 
-/* Cores this process may use. */
+/* Cores this process may use (within a Slurm task, its CPUs). */
 int dmf_sweep_cores(void);
+
+/* ---- sweeps on Slurm (slurm.c) ---- */
+/* The current vehicle, case and store.* settings as a command script that
+ * rebuilds them exactly (vehicle new, case new, set lines). */
+int dmf_ws_write_session(dmf_workspace *w, FILE *f, char *err, size_t n);
+
+#define DMF_SLURM_MAX_TASKS 1000 /* array tasks at most (Slurm's MaxArraySize is 1001 by default) */
+typedef struct {
+    long tasks, per_task, cpus;   /* array tasks, points per task (the last may have fewer), CPUs per task */
+    long max_steps;               /* of the points */
+    double step_cost;             /* s per step on one thread here, the largest of the probes */
+    double seconds;               /* --time per task */
+    long mem_mb;                  /* --mem per task */
+} dmf_slurm_plan;
+/* The job array for spec's points run for run_time (NAN: each point's tend). */
+int dmf_slurm_plan_for(dmf_workspace *w, const dmf_sweep_spec *spec, double run_time, dmf_slurm_plan *plan,
+                       char *err, size_t n);
 
 #endif

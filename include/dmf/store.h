@@ -214,6 +214,7 @@ typedef struct {
     char status[16];              /* running complete interrupted */
     char started_at[32], finished_at[32];
     long complete, failed, missing; /* failed: diverged, error; missing: the points `sweep resume` runs */
+    char slurm_dir[1024], slurm_jobs[64]; /* "" unless run on Slurm */
 } dmf_sweep_record;
 
 /* A new sweep (rec: uuid ("" for a new one), name, command, vehicle and
@@ -238,6 +239,11 @@ int dmf_store_sweep_points(dmf_store *st, int64_t id, dmf_sweep_point **rows, si
                            char *err, size_t errlen);
 int dmf_store_sweep_base(dmf_store *st, int64_t id, dmf_vehicle *v, dmf_case *c, dmf_settings *s,
                          char *err, size_t errlen);
+/* A sweep run on Slurm: its directory and job ids ("" while not submitted). */
+int dmf_store_sweep_slurm(dmf_store *st, int64_t id, const char *dir, const char *jobs, char *err,
+                          size_t errlen);
+/* The id of the sweep of that uuid, 0 when there is none. */
+int dmf_store_sweep_by_uuid(dmf_store *st, const char *uuid, int64_t *id, char *err, size_t errlen);
 /* 1 when a point's status means `sweep resume` runs it again. */
 int dmf_sweep_point_missing(const char *status);
 

@@ -141,8 +141,10 @@ int sweep_run_ids(dmf_session *S, const char *idword, int64_t **ids, int *n);
 int sweep_compare(dmf_session *S, const char *idword);   /* compare sweep ID */
 int sweep_rerun(dmf_session *S, const char *idword);     /* rerun sweep ID */
 int cmd_rerun_runs(dmf_session *S, int argc, char **argv); /* rerun ID | rerun sweep ID */
-int sweep_slurm(dmf_session *S, const dmf_sweep_spec *spec, const dmf_sweep_record *rec, const char *dir,
-                int submit);                              /* sweep ... slurm DIR [submit] */
+/* sweep ... slurm DIR [submit]: task_words, the sweep's words for its tasks; set, the settings
+ * with the command's slurm.* options. */
+int sweep_slurm(dmf_session *S, const dmf_sweep_spec *spec, const dmf_sweep_record *rec, const char *task_words,
+                const dmf_settings *set, const char *dir, int submit);
 int sweep_status(dmf_session *S, int argc, char **argv); /* sweep status ID */
 
 /* Plots (cmd_plot.c). */

@@ -49,12 +49,24 @@ typedef struct {
     long jobs, first, last;      /* first..last: the points to run (0: all) */
     const char *slurm_dir;
     int submit;
+    char task_words[DMF_LINE_MAX]; /* the words a Slurm task repeats: the lists, run, name */
+    dmf_settings settings;         /* the session's, with slurm.* options of the command */
 } sweep_request;
+
+/* Append a word to a task's command ('quoted' when it has blanks). */
+static void task_word(sweep_request *r, const char *w)
+{
+    size_t len = strlen(r->task_words);
+    int quote = strpbrk(w, " \t") != NULL;
+    snprintf(r->task_words + len, sizeof r->task_words - len, "%s%s%s%s", len ? " " : "", quote ? "'" : "", w,
+             quote ? "'" : "");
+}
 
 /* PARAM LIST [UNIT...] [log]: the words after LIST up to the next keyword
  * or parameter (one followed by a value list) are its unit. */
 static int parse_axis(dmf_session *S, int *i, int argc, char **argv, sweep_request *r)
 {
+    int from = *i;
     const char *param = argv[(*i)++];
     if (*i >= argc || is_keyword(argv[*i]))
         return cli_error(S, "sweep: %.60s needs a LIST (v1,v2,... or A:B:N [log]); usage: %s", param,
@@ -72,6 +84,7 @@ static int parse_axis(dmf_session *S, int *i, int argc, char **argv, sweep_reque
     char why[512];
     if (dmf_sweep_add(&r->spec, param, list, unit, log, why, sizeof why) != 0)
         return cli_error(S, "sweep: %s", why), -1;
+    for (int k = from; k < *i; k++) task_word(r, argv[k]);
     return 0;
 }
 
@@ -108,9 +121,20 @@ static int parse_request(dmf_session *S, int argc, char **argv, sweep_request *r
     memset(r, 0, sizeof *r);
     r->rec.run_time = NAN;
     r->jobs = dmf_sweep_cores();
+    r->settings = S->ws.settings;
     join_words(r->rec.command, sizeof r->rec.command, argc, argv);
+    task_word(r, "sweep");
     for (int i = 1; i < argc;) {
         const char *w = argv[i];
+        if (!strncmp(w, "slurm.", 6) && dmf_param_find(w)) { /* an option: slurm.time T */
+            char why[512];
+            dmf_param_target t = {NULL, NULL, &r->settings};
+            if (i + 1 >= argc) return cli_error(S, "sweep: %s needs a value", w), -1;
+            if (dmf_param_set(dmf_param_find(w), t, argv[i + 1], why, sizeof why) != 0)
+                return cli_error(S, "sweep: %s", why), -1;
+            i += 2;
+            continue;
+        }
         if (!strcmp(w, "trim"))
             return cli_error(S, "sweep: trim is not available yet (there is no trim command to "
                                 "start the points from); sweep from the case's initial state"), -1;
@@ -126,7 +150,10 @@ static int parse_request(dmf_session *S, int argc, char **argv, sweep_request *r
         }
         if (i >= argc) return cli_error(S, "sweep: %s needs a value; usage: %s", w, sweep_usage), -1;
         if (!strcmp(w, "run")) {
+            int from = i;
             if (parse_time(S, &i, argc, argv, &r->rec.run_time) != 0) return -1;
+            task_word(r, "run");
+            for (int k = from; k < i; k++) task_word(r, argv[k]);
             continue;
         }
         const char *v = argv[i++];
@@ -135,6 +162,8 @@ static int parse_request(dmf_session *S, int argc, char **argv, sweep_request *r
         } else if (!strcmp(w, "name")) {
             if (strlen(v) >= sizeof r->rec.name) return cli_error(S, "sweep: name '%.40s...' is too long", v), -1;
             snprintf(r->rec.name, sizeof r->rec.name, "%s", v);
+            task_word(r, "name");
+            task_word(r, v);
         } else if (!strcmp(w, "slurm")) {
             r->slurm_dir = v;
         } else if (!strcmp(w, "uuid")) {
@@ -340,7 +369,7 @@ static int sweep_new(dmf_session *S, int argc, char **argv)
     sweep_request r;
     int rc = parse_request(S, argc, argv, &r);
     int64_t id = 0;
-    if (rc == 0 && r.slurm_dir) rc = sweep_slurm(S, &r.spec, &r.rec, r.slurm_dir, r.submit);
+    if (rc == 0 && r.slurm_dir) rc = sweep_slurm(S, &r.spec, &r.rec, r.task_words, &r.settings, r.slurm_dir, r.submit);
     else if (rc == 0 && dmf_sweep_create(&S->ws, &r.spec, &r.rec, &id, S->err, sizeof S->err) != 0) rc = -1;
     dmf_sweep_spec_free(&r.spec);
     if (rc != 0) return CMD_ERROR;

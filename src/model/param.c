@@ -85,6 +85,14 @@ static const dmf_param core_params[] = {
                   "threads of the vortex-lattice kernel (option 2) for the runs built from now on; "
                   "0: all cores (OMP_NUM_THREADS when set).  A sweep of N workers gives each "
                   "cores / N.  The result does not depend on it"),
+    DMF_PARAM_TEXT("slurm.time", DMF_SCOPE_SETTINGS, dmf_settings, slurm_time, "auto",
+                   "--time of each task of a sweep's Slurm job array (`sweep ... slurm DIR`): a Slurm "
+                   "time (MM, HH:MM:SS, D-HH:MM:SS); auto: estimated from the points' steps and a "
+                   "calibration run"),
+    DMF_PARAM_TEXT("slurm.partition", DMF_SCOPE_SETTINGS, dmf_settings, slurm_partition, "default",
+                   "--partition of a sweep's Slurm jobs; default: the cluster's default"),
+    DMF_PARAM_TEXT("slurm.account", DMF_SCOPE_SETTINGS, dmf_settings, slurm_account, "default",
+                   "--account of a sweep's Slurm jobs; default: the user's default"),
 };
 
 /* The whole table: the core's rows, then each aero model's and each

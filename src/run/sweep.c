@@ -235,7 +235,11 @@ static int prepare_point(dmf_workspace *w, dmf_store *st, int64_t sweep, long po
     w->settings = s;
     if (dmf_ws_put(w, DMF_VEHICLES, &v, err, n) != 0 || dmf_ws_put(w, DMF_CASES, &c, err, n) != 0) return -1;
     if (!dmf_ws_reset(w, err, n)) return -1;
-    *nsteps = dmf_steps_for(isnan(rec.run_time) ? c.tend : rec.run_time, c.dt);
+    double T = isnan(rec.run_time) ? c.tend : rec.run_time;
+    if (!(T / c.dt <= DMF_SWEEP_MAX_STEPS))
+        return snprintf(err, n, "%g s is %.3g steps of %g s: too many (at most %.0e)", T, T / c.dt, c.dt,
+                        DMF_SWEEP_MAX_STEPS), -1;
+    *nsteps = dmf_steps_for(T, c.dt);
     return 0;
 }
 
@@ -268,7 +272,13 @@ dmf_run_status dmf_sweep_run_point(dmf_workspace *w, int64_t sweep, long point, 
 
 /* ---- the workers ---------------------------------------------------------------- */
 
-int dmf_sweep_cores(void) { return omp_get_num_procs(); }
+int dmf_sweep_cores(void)
+{
+    int cores = omp_get_num_procs();
+    const char *slurm = getenv("SLURM_CPUS_PER_TASK"); /* a task may use its CPUs, not the node's */
+    int cpus = slurm ? atoi(slurm) : 0;
+    return cpus > 0 && cpus < cores ? cpus : cores;
+}
 
 static volatile sig_atomic_t stop_signal;
 static void on_stop(int sig) { stop_signal = sig; }

@@ -15,7 +15,9 @@ CREATE TABLE sweeps (
     points        INTEGER NOT NULL,
     status        TEXT NOT NULL CHECK (status IN ('running', 'complete', 'interrupted')),
     started_at    TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
-    finished_at   TEXT
+    finished_at   TEXT,
+    slurm_dir     TEXT,               -- `sweep ... slurm DIR`: its job scripts and part files
+    slurm_jobs    TEXT                -- the Slurm job ids of its array and merge jobs, when submitted
 );
 
 -- The parameters (vehicle, case, session) every point starts from, as in run_params.

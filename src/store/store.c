@@ -1220,6 +1220,29 @@ int dmf_store_sweep_point_set(dmf_store *st, int64_t sweep, long point, int64_t 
     return write_tx(st, sweep_update_body, &u, err, n);
 }
 
+typedef struct {
+    int64_t id;
+    const char *dir, *jobs;
+} sweep_cluster;
+
+static int sweep_slurm_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const sweep_cluster *u = ctx;
+    sqlite3_stmt *s;
+    if (store_prepare(st, "UPDATE sweeps SET slurm_dir = ?2, slurm_jobs = nullif(?3, '') WHERE id = ?1", &s, err, n) != 0)
+        return -1;
+    int b = sqlite3_bind_int64(s, 1, u->id);
+    b |= sqlite3_bind_text(s, 2, u->dir, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_text(s, 3, u->jobs, -1, SQLITE_TRANSIENT);
+    return step_done(st, s, b, err, n, "cannot update the sweep");
+}
+
+int dmf_store_sweep_slurm(dmf_store *st, int64_t id, const char *dir, const char *jobs, char *err, size_t n)
+{
+    sweep_cluster u = {id, dir, jobs};
+    return write_tx(st, sweep_slurm_body, &u, err, n);
+}
+
 int dmf_store_sweep_base(dmf_store *st, int64_t id, dmf_vehicle *v, dmf_case *c, dmf_settings *s,
                          char *err, size_t n)
 {
@@ -1465,7 +1488,7 @@ static int merge_one(dmf_store *st, dmf_store *src, merge_job *job, char *err, s
     if (rc == 0) rc = merge_children(st, src, "sample_state", "run", &r, NULL, NULL, samples, err, n);
     if (rc == 0)
         rc = merge_owners(st, src, "sweeps", "uuid", "uuid, name, command, vehicle_name, case_name, run_time, "
-                          "points, status, started_at, finished_at", &w, &job->sweeps, err, n);
+                          "points, status, started_at, finished_at, slurm_dir, slurm_jobs", &w, &job->sweeps, err, n);
     if (rc == 0) rc = merge_children(st, src, "sweep_base", "sweep", &w, NULL, NULL, "scope, " PARAM_COLS, err, n);
     if (rc == 0) rc = merge_children(st, src, "sweep_points", "sweep", &w, "run", &r, "point, status, message", err, n);
     if (rc == 0) rc = merge_children(st, src, "sweep_values", "sweep", &w, NULL, NULL,

@@ -488,7 +488,7 @@ int dmf_sweep_point_missing(const char *status)
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status = 'complete'), " \
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status IN ('diverged', 'error')), " \
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND " \
-    "p.status IN ('pending', 'running', 'interrupted', 'killed'))"
+    "p.status IN ('pending', 'running', 'interrupted', 'killed')), slurm_dir, slurm_jobs"
 
 static void sweep_row(sqlite3_stmt *s, void *out)
 {
@@ -507,6 +507,8 @@ static void sweep_row(sqlite3_stmt *s, void *out)
     r->complete = (long)col_int(s, 11);
     r->failed = (long)col_int(s, 12);
     r->missing = (long)col_int(s, 13);
+    col_text(s, 14, r->slurm_dir, sizeof r->slurm_dir);
+    col_text(s, 15, r->slurm_jobs, sizeof r->slurm_jobs);
 }
 
 int dmf_store_list_sweeps(dmf_store *st, dmf_sweep_record **rows, size_t *nrows, char *err, size_t n)
@@ -572,4 +574,18 @@ int dmf_store_sweep_points(dmf_store *st, int64_t id, dmf_sweep_point **rows, si
     *rows = flat;
     *nrows = used;
     return 0;
+}
+
+int dmf_store_sweep_by_uuid(dmf_store *st, const char *uuid, int64_t *id, char *err, size_t n)
+{
+    sqlite3_stmt *s;
+    if (store_prepare(st, "SELECT id FROM sweeps WHERE uuid = ?1", &s, err, n) != 0) return -1;
+    if (bind_text(st, s, 1, uuid, err, n) != 0) {
+        sqlite3_finalize(s);
+        return -1;
+    }
+    int rc = sqlite3_step(s);
+    *id = rc == SQLITE_ROW ? sqlite3_column_int64(s, 0) : 0;
+    sqlite3_finalize(s);
+    return rc == SQLITE_ROW || rc == SQLITE_DONE ? 0 : store_fail(st, err, n, "cannot read sweeps");
 }

@@ -335,6 +335,8 @@ class Gen:
         out = []
         self.expand(self.trees[cmd], out)
         line = " ".join(w for w in out if w != "")
+        if cmd == "sweep":  # never `submit` to a Slurm cluster the machine may belong to
+            line = line.replace(" submit", "")
         if cmd == "source":
             line = "source " + r.choice(["jetstar.dmf", "drone.dmf", "self.dmf", "nosuch.dmf",
                                          "script.dmf", ".", "/", "data"])
