@@ -209,6 +209,7 @@ typedef struct {
     int (*worker_argv)(void *ctx, int64_t sweep, long point, long threads, char **argv, int maxargs,
                        char *buf, size_t n);
     void (*progress)(void *ctx, const dmf_sweep_progress *p); /* about twice a second, and at the end */
+    void (*warning)(void *ctx, const char *line);             /* a worker died: which, how (may be NULL) */
 } dmf_sweep_hooks;
 
 typedef struct {

@@ -225,6 +225,13 @@ static void show_progress(void *ctx, const dmf_sweep_progress *p)
     ui->drawn = 1;
 }
 
+static void worker_warning(void *ctx, const char *line)
+{
+    sweep_ui *ui = ctx;
+    if (ui->drawn) fprintf(stderr, "\r\033[K");
+    fprintf(stderr, "warning: %s\n", line);
+}
+
 /* Run the sweep's missing points (first..last when last > 0) and say how it went. */
 static int execute(dmf_session *S, int64_t id, long jobs, long first, long last)
 {
@@ -232,7 +239,7 @@ static int execute(dmf_session *S, int64_t id, long jobs, long first, long last)
     ssize_t len = readlink("/proc/self/exe", ui.exe, sizeof ui.exe - 1);
     if (len <= 0) return cli_error(S, "sweep: cannot find this program's path (/proc/self/exe) to start workers");
     ui.exe[len] = '\0';
-    dmf_sweep_hooks hooks = {&ui, worker_argv, show_progress};
+    dmf_sweep_hooks hooks = {&ui, worker_argv, show_progress, worker_warning};
     dmf_sweep_outcome out;
     int rc = dmf_sweep_execute(&S->ws, id, (int)jobs, first, last, &hooks, &out, S->err, sizeof S->err);
     if (ui.drawn) fprintf(stderr, "\r\033[K");

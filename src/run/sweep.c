@@ -327,7 +327,7 @@ static pid_t spawn_worker(const dmf_sweep_hooks *hooks, int64_t sweep, long poin
  * worker recorded it (it exits 0, or DMF_SWEEP_EXIT_FAILED after a point
  * that failed, or DMF_SWEEP_EXIT_STOPPED after one it stopped). */
 static int worker_ended(dmf_store *st, int64_t sweep, const worker *wk, int wstatus, int forwarded,
-                        int *failed)
+                        int *failed, const dmf_sweep_hooks *hooks)
 {
     char why[256], ignored[256];
     const char *status = "error";
@@ -352,6 +352,11 @@ static int worker_ended(dmf_store *st, int64_t sweep, const worker *wk, int wsta
         }
     }
     dmf_store_sweep_point_set(st, sweep, wk->point, 0, wk->pid, status, why, ignored, sizeof ignored);
+    if (*failed && hooks->warning) {
+        char line[400];
+        snprintf(line, sizeof line, "sweep %lld: point %ld: %s", (long long)sweep, wk->point, why);
+        hooks->warning(hooks->ctx, line);
+    }
     return !strcmp(status, "interrupted");
 }
 
@@ -423,7 +428,7 @@ int dmf_sweep_execute(dmf_workspace *w, int64_t sweep, int jobs, long first, lon
             int wstatus;
             if (waitpid(running[i].pid, &wstatus, WNOHANG) != running[i].pid) continue;
             int point_failed;
-            if (worker_ended(st, sweep, &running[i], wstatus, forwarded, &point_failed)) {
+            if (worker_ended(st, sweep, &running[i], wstatus, forwarded, &point_failed, hooks)) {
                 stopped++;
             } else {
                 pr->done++;

@@ -78,6 +78,11 @@ assert_eq "the first parameter varies slowest" \
     "$(q "SELECT group_concat(text, ' ') FROM (SELECT text FROM sweep_values WHERE sweep = 3 AND name = 'CDconst' AND point <= 4 ORDER BY point)")" \
     "0.01 0.01 0.01 0.02"
 assert_eq "each point ran for TIME (run 1): t_end" "$(q "SELECT DISTINCT round(t_end, 6) FROM runs WHERE id IN (SELECT run FROM sweep_points WHERE sweep = 3)")" "1.0"
+run_dmf -q --db "$DB" -c "plot runs final_gamma vs CDconst sweep 3 script $TMPD/grid.gp"
+assert_rc "plot runs ... sweep ID of two swept parameters" 0
+assert_eq "one curve per value of the second swept parameter" \
+    "$(grep -o "title 'final_gamma, dt = [0-9.]*'" "$TMPD/grid.gp" | sort | tr '\n' ' ')" \
+    "title 'final_gamma, dt = 0.001' title 'final_gamma, dt = 0.01' title 'final_gamma, dt = 0.1' "
 run_dmf -q --db "$DB" -c "source drone.dmf; sweep init.uI -40,-30 kt run 1"
 assert_eq "a unit after the list applies to each value (kt converted to m/s)" \
     "$(q "SELECT group_concat(round(value, 4), ' ') FROM (SELECT value FROM sweep_values WHERE sweep = 4 ORDER BY point)")" \
@@ -159,6 +164,8 @@ assert_match "a killed worker is seen: its point is killed, with the signal" \
 assert_eq "the killed point keeps its (partial) run" \
     "$(q "SELECT r.writer_pid FROM sweep_points p JOIN runs r ON r.id = p.run WHERE p.sweep = $sid AND p.status = 'killed'")" "$worker"
 assert_eq "the other point completes" "$(q "SELECT count(*) FROM sweep_points WHERE sweep = $sid AND status = 'complete'")" 1
+assert_match "the killed worker is reported on stderr as it happens" "$(cat "$TMPD/kill.err")" \
+    "^warning: sweep $sid: point [12]: its worker \(pid $worker\) was killed by signal 9"
 assert_eq "a sweep with a killed point is not complete (resume runs it)" "$(q "SELECT status FROM sweeps WHERE id = $sid")" interrupted
 
 # ---- the progress line (a terminal) ------------------------------------------------
