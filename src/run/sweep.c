@@ -383,17 +383,19 @@ int dmf_sweep_execute(dmf_workspace *w, int64_t sweep, int jobs, long first, lon
         free(pts), free(todo), free(running);
         return snprintf(err, n, "out of memory"), -1;
     }
-    long ntodo = 0, failed = 0;
+    long ntodo = 0, failed = 0, done = 0;
     for (size_t k = 0; k < npts; k++) {
         int chosen = last == 0 || (pts[k].point >= first && pts[k].point <= last);
-        if (dmf_sweep_point_missing(pts[k].status) && chosen) todo[ntodo++] = pts[k].point;
-        else failed += strcmp(pts[k].status, "complete") != 0;
+        int missing = dmf_sweep_point_missing(pts[k].status);
+        if (missing && chosen) todo[ntodo++] = pts[k].point;
+        done += !missing;
+        failed += !missing && strcmp(pts[k].status, "complete") != 0;
     }
     free(pts);
     dmf_sweep_progress *pr = &out->last;
     pr->sweep = sweep;
     pr->points = (long)npts;
-    pr->done = (long)npts - ntodo;
+    pr->done = done;
     pr->failed = failed;
     pr->eta = NAN;
     if (jobs > ntodo) jobs = ntodo > 0 ? (int)ntodo : 1;
