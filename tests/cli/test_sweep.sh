@@ -174,6 +174,34 @@ assert_match "on a terminal: a progress line with done, failed and eta" "$(tr '\
     "sweep [0-9]+: 1/2 done, 0 failed, eta [0-9]+ s"
 assert_match "and the last line says it is done" "$(tr '\r' '\n' <"$TMPD/tty.out")" "sweep [0-9]+: 2/2 done, 0 failed, "
 
+# ---- Ctrl-C at the prompt (tmux) ---------------------------------------------------
+if command -v tmux >/dev/null 2>&1; then
+    unset TMUX
+    SOCK=dmf-sweep-$$
+    tmx() { tmux -L "$SOCK" "$@"; }
+    trap 'tmx kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
+    tmx new-session -d -s p -x 200 -y 50 -c "$TOP" "HOME=$TMPD $DMF --db $DB; echo \$? >$TMPD/p.rc"
+    screen() { tmx capture-pane -p -J -t p -S -2000 2>/dev/null; }
+    until_screen() { i=0; while ! screen | grep -Eq -- "$1" && [ $i -lt 600 ]; do sleep 0.1; i=$((i + 1)); done; }
+    until_screen '^dymoflaps> $'
+    tmx send-keys -t p "source drone.dmf" Enter "sweep CDconst 0.01,0.02,0.03 run 2500 jobs 1 name tty" Enter
+    until_screen 'sweep [0-9]+: 1/3 done, 0 failed, eta [0-9]+ s'
+    assert_match "at the prompt: the progress line while the sweep runs" "$(screen)" "sweep [0-9]+: 1/3 done, 0 failed, eta"
+    tmx send-keys -t p C-c
+    until_screen 'interrupted; `sweep resume'
+    sid=$(q "SELECT id FROM sweeps WHERE name = 'tty'")
+    assert_match "Ctrl-C at the prompt stops the sweep and says so" "$(screen)" \
+        "^sweep $sid: 1/3 done, 0 failed.*; interrupted; \`sweep resume $sid\` runs the 2 missing"
+    tmx send-keys -t p "sweeps" Enter
+    until_screen "^ +$sid +tty +3 +1 +0 +2 +interrupted" # tmux shows tabs as blanks
+    assert_match "the session goes on: sweeps shows it interrupted" "$(screen)" "^ +$sid +tty +3 +1 +0 +2 +interrupted"
+    tmx send-keys -t p "quit" Enter
+    i=0; while [ ! -s "$TMPD/p.rc" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+    assert_eq "and quits normally" "$(cat "$TMPD/p.rc" 2>/dev/null)" 0
+else
+    not_ok "tmux is installed (scripts/deps.sh installs it)"
+fi
+
 # ---- errors: one line each ---------------------------------------------------------
 err() { # NAME COMMANDS REGEX
     run_dmf -q --db "$DB" -c "$2"
