@@ -447,9 +447,11 @@ int sweep_compare(dmf_session *S, const char *idword)
     int64_t *ids;
     int n;
     if (sweep_run_ids(S, idword, &ids, &n) != 0) return CMD_ERROR;
-    if (n < 2) {
+    const int most = session_command(S, "compare")->max_args; /* runs side by side at most */
+    if (n < 2 || n > most) {
         free(ids);
-        return cli_error(S, "compare sweep %s: it has one run; compare takes two or more", idword);
+        return cli_error(S, "compare sweep %s: it has %d runs; compare takes 2 to %d (`sweep show %s METRIC...` "
+                         "tabulates any sweep)", idword, n, most, idword);
     }
     char (*words)[24] = malloc(sizeof *words * (size_t)n);
     char **argv = malloc(sizeof *argv * (size_t)(n + 2));

@@ -110,6 +110,8 @@ assert_match "sweeps counts failed points" "$OUT" "^  6	-	4	1	3	0	complete	"
 run_dmf -q --db "$DB" -c "compare sweep 1"
 assert_rc "compare sweep ID" 0
 assert_match "compare sweep: the swept parameter differs across its runs" "$OUT" "CDconst.*0.01.*0.02.*0.03.*0.04"
+run_dmf -q --db "$DB" -c "source drone.dmf; sweep CDconst 0.01:0.02:17 run 0.01; compare sweep $(( $(q "SELECT max(id) FROM sweeps") + 1 ))"
+assert_match "compare sweep of more runs than compare takes: one line" "$ERR" "it has 17 runs; compare takes 2 to 16"
 before=$(q "SELECT max(id) FROM runs")
 run_dmf -q --db "$DB" -c "rerun sweep 1"
 assert_rc "rerun sweep ID" 0
