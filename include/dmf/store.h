@@ -215,7 +215,8 @@ typedef struct {
     char started_at[32], finished_at[32];
     long complete, failed, missing; /* failed: diverged, error; missing: the points `sweep resume` runs */
     char slurm_dir[1024], slurm_jobs[64]; /* "" unless run on Slurm */
-} dmf_sweep_record;
+    dmf_run_writer writer;        /* the process that runs its workers; a 'running' sweep whose */
+} dmf_sweep_record;               /* writer is gone reads as 'interrupted' */
 
 /* A new sweep (rec: uuid ("" for a new one), name, command, vehicle and
  * case names, run_time, points) with its base and its points (points[k]

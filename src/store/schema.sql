@@ -134,7 +134,13 @@ CREATE TABLE sweeps (
     started_at    TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
     finished_at   TEXT,
     slurm_dir     TEXT,               -- `sweep ... slurm DIR`: its job scripts and part files
-    slurm_jobs    TEXT                -- the Slurm job ids of its array and merge jobs, when submitted
+    slurm_jobs    TEXT,               -- the Slurm job ids of its array and merge jobs, when submitted
+    -- The process that runs its workers (as in runs; NULL for a sweep on
+    -- Slurm): a 'running' sweep whose process is gone reads as interrupted.
+    writer_pid    INTEGER,
+    writer_host   TEXT,
+    writer_boot   TEXT,
+    writer_start  INTEGER
 );
 
 -- The parameters (vehicle, case, session) every point starts from, as in run_params.

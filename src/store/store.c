@@ -1175,49 +1175,71 @@ int dmf_store_sweep_create(dmf_store *st, const dmf_sweep_record *rec, const dmf
 }
 
 typedef struct {
-    const char *sql;
     int64_t id, run, pid;
     long point;
     const char *status, *message;
 } sweep_update;
 
-static int sweep_update_body(dmf_store *st, void *ctx, char *err, size_t n)
+static int sweep_point_body(dmf_store *st, void *ctx, char *err, size_t n)
 {
     const sweep_update *u = ctx;
     sqlite3_stmt *s;
-    if (store_prepare(st, u->sql, &s, err, n) != 0) return -1;
+    if (store_prepare(st, "UPDATE sweep_points SET status = ?2, message = ?5, run = coalesce(?4, "
+                      "(SELECT max(id) FROM runs WHERE ?6 > 0 AND writer_pid = ?6 AND writer_host = ?7), run) "
+                      "WHERE sweep = ?1 AND point = ?3", &s, err, n) != 0)
+        return -1;
     int b = sqlite3_bind_int64(s, 1, u->id);
     b |= sqlite3_bind_text(s, 2, u->status, -1, SQLITE_TRANSIENT);
-    if (sqlite3_bind_parameter_count(s) >= 3) {
-        b |= sqlite3_bind_int64(s, 3, u->point);
-        b |= u->run > 0 ? sqlite3_bind_int64(s, 4, u->run) : sqlite3_bind_null(s, 4);
-        b |= u->message ? sqlite3_bind_text(s, 5, u->message, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(s, 5);
-        b |= sqlite3_bind_int64(s, 6, u->pid);
-        b |= sqlite3_bind_text(s, 7, st->me.host, -1, SQLITE_STATIC);
-    }
+    b |= sqlite3_bind_int64(s, 3, u->point);
+    b |= u->run > 0 ? sqlite3_bind_int64(s, 4, u->run) : sqlite3_bind_null(s, 4);
+    b |= u->message ? sqlite3_bind_text(s, 5, u->message, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(s, 5);
+    b |= sqlite3_bind_int64(s, 6, u->pid);
+    b |= sqlite3_bind_text(s, 7, st->me.host, -1, SQLITE_STATIC);
     if (step_done(st, s, b, err, n, "cannot update the sweep") != 0) return -1;
-    if (sqlite3_changes(st->db) == 0) {
-        snprintf(err, n, "database %s has no sweep %lld%s", st->path, (long long)u->id,
-                 u->point ? " with that point" : " (`sweeps` lists them)");
+    if (sqlite3_changes(st->db) == 0)
+        return snprintf(err, n, "database %s has no sweep %lld with a point %ld", st->path, (long long)u->id,
+                        u->point), -1;
+    return 0;
+}
+
+typedef struct {
+    int64_t id;
+    const char *status;
+} sweep_state;
+
+/* The status, and the process that sets it running as the sweep's writer. */
+static int sweep_status_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const sweep_state *u = ctx;
+    const dmf_run_writer *me = &st->me;
+    sqlite3_stmt *s;
+    if (store_prepare(st, "UPDATE sweeps SET status = ?2, finished_at = CASE WHEN ?2 = 'running' THEN NULL "
+                      "ELSE strftime('%Y-%m-%dT%H:%M:%SZ', 'now') END, writer_pid = ?3, writer_host = ?4, "
+                      "writer_boot = ?5, writer_start = ?6 WHERE id = ?1", &s, err, n) != 0)
         return -1;
-    }
+    int b = sqlite3_bind_int64(s, 1, u->id);
+    b |= sqlite3_bind_text(s, 2, u->status, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_int64(s, 3, me->pid);
+    b |= sqlite3_bind_text(s, 4, me->host, -1, SQLITE_STATIC);
+    b |= me->boot[0] ? sqlite3_bind_text(s, 5, me->boot, -1, SQLITE_STATIC) : sqlite3_bind_null(s, 5);
+    b |= me->start >= 0 ? sqlite3_bind_int64(s, 6, me->start) : sqlite3_bind_null(s, 6);
+    if (step_done(st, s, b, err, n, "cannot update the sweep") != 0) return -1;
+    if (sqlite3_changes(st->db) == 0)
+        return snprintf(err, n, "database %s has no sweep %lld (`sweeps` lists them)", st->path, (long long)u->id), -1;
     return 0;
 }
 
 int dmf_store_sweep_status(dmf_store *st, int64_t id, const char *status, char *err, size_t n)
 {
-    sweep_update u = {"UPDATE sweeps SET status = ?2, finished_at = CASE WHEN ?2 = 'running' THEN NULL "
-                      "ELSE strftime('%Y-%m-%dT%H:%M:%SZ', 'now') END WHERE id = ?1", id, 0, 0, 0, status, NULL};
-    return write_tx(st, sweep_update_body, &u, err, n);
+    sweep_state u = {id, status};
+    return write_tx(st, sweep_status_body, &u, err, n);
 }
 
 int dmf_store_sweep_point_set(dmf_store *st, int64_t sweep, long point, int64_t run, long writer_pid,
                               const char *status, const char *message, char *err, size_t n)
 {
-    sweep_update u = {"UPDATE sweep_points SET status = ?2, message = ?5, run = coalesce(?4, "
-                      "(SELECT max(id) FROM runs WHERE ?6 > 0 AND writer_pid = ?6 AND writer_host = ?7), run) "
-                      "WHERE sweep = ?1 AND point = ?3", sweep, run, writer_pid, point, status, message};
-    return write_tx(st, sweep_update_body, &u, err, n);
+    sweep_update u = {sweep, run, writer_pid, point, status, message};
+    return write_tx(st, sweep_point_body, &u, err, n);
 }
 
 typedef struct {

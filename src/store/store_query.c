@@ -488,7 +488,8 @@ int dmf_sweep_point_missing(const char *status)
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status = 'complete'), " \
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status IN ('diverged', 'error')), " \
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND " \
-    "p.status IN ('pending', 'running', 'interrupted', 'killed')), slurm_dir, slurm_jobs"
+    "p.status IN ('pending', 'running', 'interrupted', 'killed')), slurm_dir, slurm_jobs, " \
+    "writer_pid, writer_start, writer_host, writer_boot"
 
 static void sweep_row(sqlite3_stmt *s, void *out)
 {
@@ -509,13 +510,30 @@ static void sweep_row(sqlite3_stmt *s, void *out)
     r->missing = (long)col_int(s, 13);
     col_text(s, 14, r->slurm_dir, sizeof r->slurm_dir);
     col_text(s, 15, r->slurm_jobs, sizeof r->slurm_jobs);
+    dmf_run_writer w;
+    w.pid = col_int(s, 16);
+    w.start = col_int(s, 17);
+    col_text(s, 18, w.host, sizeof w.host);
+    col_text(s, 19, w.boot, sizeof w.boot);
+    r->writer = w;
+}
+
+/* A 'running' sweep whose process is gone (killed, a reboot) reads as interrupted. */
+static void present_sweeps(const dmf_store *st, dmf_sweep_record *r, size_t nr)
+{
+    char why[512];
+    for (size_t i = 0; i < nr; i++)
+        if (!strcmp(r[i].status, "running") && store_writer_gone(st, &r[i].writer, why, sizeof why))
+            snprintf(r[i].status, sizeof r[i].status, "interrupted");
 }
 
 int dmf_store_list_sweeps(dmf_store *st, dmf_sweep_record **rows, size_t *nrows, char *err, size_t n)
 {
     sqlite3_stmt *s;
     if (store_prepare(st, "SELECT " SWEEP_COLUMNS " FROM sweeps w ORDER BY id", &s, err, n) != 0) return -1;
-    return collect(st, s, sizeof **rows, sweep_row, (void **)rows, nrows, err, n);
+    if (collect(st, s, sizeof **rows, sweep_row, (void **)rows, nrows, err, n) != 0) return -1;
+    present_sweeps(st, *rows, *nrows);
+    return 0;
 }
 
 int dmf_store_get_sweep(dmf_store *st, int64_t id, dmf_sweep_record *out, char *err, size_t n)
@@ -525,7 +543,10 @@ int dmf_store_get_sweep(dmf_store *st, int64_t id, dmf_sweep_record *out, char *
     if (rows_with_int(st, "SELECT " SWEEP_COLUMNS " FROM sweeps w WHERE id = ?1", id, sizeof *r, sweep_row,
                       (void **)&r, &nr, err, n) != 0)
         return -1;
-    if (nr == 1) *out = *r;
+    if (nr == 1) {
+        present_sweeps(st, r, nr);
+        *out = *r;
+    }
     free(r);
     if (nr == 1) return 0;
     snprintf(err, n, "database %s has no sweep %lld (`sweeps` lists them)", st->path, (long long)id);

@@ -170,6 +170,23 @@ assert_match "the killed worker is reported on stderr as it happens" "$(cat "$TM
     "^warning: sweep $sid: point [12]: its worker \(pid $worker\) was killed by signal 9"
 assert_eq "a sweep with a killed point is not complete (resume runs it)" "$(q "SELECT status FROM sweeps WHERE id = $sid")" interrupted
 
+# The sweep's own process killed: its worker finishes its point, the sweep reads as interrupted.
+last=$(q "SELECT max(id) FROM runs")
+"$DMF" -q --db "$DB" -c "source drone.dmf; sweep CDconst 0.01,0.02 run 2500 jobs 1 name orphan" \
+    >/dev/null 2>&1 &
+pid=$!
+wait_for "SELECT count(*) = 1 FROM runs WHERE id > $last AND status = 'running'"
+kill -KILL $pid
+wait $pid
+wait_for "SELECT count(*) = 0 FROM runs WHERE id > $last AND status = 'running'"
+sid=$(q "SELECT id FROM sweeps WHERE name = 'orphan'")
+run_dmf -q --db "$DB" -c "sweeps"
+assert_match "a sweep whose process was killed reads as interrupted" "$OUT" "^  $sid	orphan	2	1	0	1	interrupted	"
+assert_eq "its worker, in a process group of its own, finished and stored its point" \
+    "$(q "SELECT status FROM sweep_points WHERE sweep = $sid AND point = 1")" complete
+run_dmf -q --db "$DB" -c "sweep resume $sid jobs 2"
+assert_eq "and resume completes it" "$(q "SELECT status FROM sweeps WHERE id = $sid")" complete
+
 # ---- the progress line (a terminal) ------------------------------------------------
 script -qec "$DMF --db $DB -c 'source drone.dmf; sweep CDconst 0.01,0.02 run 400 jobs 1'" /dev/null >"$TMPD/tty.out" 2>&1
 assert_match "on a terminal: a progress line with done, failed and eta" "$(tr '\r' '\n' <"$TMPD/tty.out")" \
