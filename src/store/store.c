@@ -510,13 +510,15 @@ int dmf_store_open(dmf_store **out, const char *path, char *err, size_t n)
     }
     /* Sample rows are ~170 bytes: larger pages mean fewer of them (takes
      * effect only while the file is still empty). */
-    if (version == 0 && exec(st, "PRAGMA page_size = 16384", err, n) != 0) goto bad;
+    /* Each PRAGMA tried again while busy: when several processes open a new
+     * file at once, one may be creating the schema or recovering the WAL. */
+    if (version == 0 && exec_retry(st, "PRAGMA page_size = 16384", err, n) != 0) goto bad;
     /* A deleted run's pages go back to the file at once (dmf_store_delete_run). */
-    if (version == 0 && exec(st, "PRAGMA auto_vacuum = INCREMENTAL", err, n) != 0) goto bad;
+    if (version == 0 && exec_retry(st, "PRAGMA auto_vacuum = INCREMENTAL", err, n) != 0) goto bad;
     if (strcmp(path, ":memory:") != 0 && exec_retry(st, "PRAGMA journal_mode = WAL", err, n) != 0) goto bad;
     /* In WAL mode NORMAL keeps the database consistent after a crash or a
      * kill (a power cut may lose the last transactions, never corrupt). */
-    if (exec(st, "PRAGMA synchronous = NORMAL; PRAGMA cache_size = -32768", err, n) != 0) goto bad;
+    if (exec_retry(st, "PRAGMA synchronous = NORMAL; PRAGMA cache_size = -32768", err, n) != 0) goto bad;
     /* Foreign keys off while a migration rebuilds a table (runs, 2 -> 3;
      * samples, 3 -> 4): dropping the old table must not delete its rows'
      * children. */
