@@ -159,6 +159,20 @@ void session_show_setup(dmf_session *S);
  * the error line names where) and leaves the prompt going. */
 int session_stopped_by(dmf_session *S, int sig);
 
+/* Sweeps (cmd_sweep.c; on a cluster, cmd_slurm.c). */
+int cmd_sweep(dmf_session *S, int argc, char **argv);
+int cmd_sweeps(dmf_session *S, int argc, char **argv);
+/* The runs of sweep IDWORD, in point order (malloc'ed); -1 with S->err. */
+int sweep_run_ids(dmf_session *S, const char *idword, int64_t **ids, int *n);
+int sweep_compare(dmf_session *S, const char *idword);   /* compare sweep ID */
+int sweep_rerun(dmf_session *S, const char *idword);     /* rerun sweep ID */
+int cmd_rerun_runs(dmf_session *S, int argc, char **argv); /* rerun ID | rerun sweep ID */
+/* sweep ... slurm DIR [submit]: task_words, the sweep's words for its tasks; set, the settings
+ * with the command's slurm.* options. */
+int sweep_slurm(dmf_session *S, const dmf_sweep_spec *spec, const dmf_sweep_record *rec, const char *task_words,
+                const dmf_settings *set, const char *dir, int submit);
+int sweep_status(dmf_session *S, int argc, char **argv); /* sweep status ID */
+
 /* Plots (cmd_plot.c). */
 int cmd_plot(dmf_session *S, int argc, char **argv);
 int cmd_replot(dmf_session *S, int argc, char **argv);

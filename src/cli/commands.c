@@ -28,7 +28,7 @@ static const char *const object_subs[] = {"new", "copy", "use", "list", "show", 
 static const char *const save_subs[] = {"vehicle", "case", NULL};
 static const char *const load_subs[] = {"vehicle", "case", "run", NULL};
 static const char *const db_subs[] = {"open", "close", "info", "schema", "delete", "export",
-                                      "vacuum", NULL};
+                                      "vacuum", "merge", NULL};
 
 /* A command's completion rules (dmf_comp_rule in cli.h), with the row that ends them. */
 #define COMPLETE(...) ((const dmf_comp_rule[]){__VA_ARGS__, {NULL, COMP_NONE, NULL}})
@@ -151,7 +151,7 @@ const dmf_command dmf_commands[] = {
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
      "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes`.",
      COMPLETE({"^", COMP_MODE, NULL})},
-    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all]",
+    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all] | compare sweep ID",
      "the run against the linear solution, or stored runs side by side",
      "`compare linear` propagates the linear model from the run's initial perturbation and "
      "prints, per variable, the largest |nonlinear - linear| over the recorded run, "
@@ -162,9 +162,9 @@ const dmf_command dmf_commands[] = {
      "has none), one column per run and a difference column in the row's unit: for two "
      "runs the second minus the first, for more the largest minus the smallest (- when a "
      "value is text or NULL); a last line counts the rows equal in every run that were "
-     "left out, which `all` after the ids lists too.",
+     "left out, which `all` after the ids lists too; `compare sweep ID` those of a sweep's runs.",
      COMPLETE({"to", COMP_FILE, NULL}, {"^", COMP_RUN_ID, "linear"}, {"^linear", COMP_NONE, "long lat to"},
-              {"^linear *", COMP_NONE, "to"}, {"", COMP_RUN_ID, "all"})},
+              {"^linear *", COMP_NONE, "to"}, {"^sweep", COMP_NONE, NULL}, {"", COMP_RUN_ID, "all"})},
     {"runs", NULL, 0, 4, cmd_runs, "runs [case NAME] [last N]", "list the stored runs",
      "A table of the runs in the database, oldest first: id, case, vehicle, stepper, aero "
      "model, time step, end time, steps, status, wall time, start time.",
@@ -187,12 +187,40 @@ const dmf_command dmf_commands[] = {
      "In the database they are the rows of the table metrics named KIND_VAR (period_uB), "
      "which `compare` and `plot runs` use.",
      COMPLETE({"^", COMP_RUN_ID, NULL}, {"", COMP_VAR, NULL})},
-    {"rerun", NULL, 1, 1, cmd_rerun, "rerun ID", "run a stored run again from its snapshot",
+    {"rerun", NULL, 1, 2, cmd_rerun_runs, "rerun ID | rerun sweep ID", "run a stored run again from its snapshot",
      "Rebuilds the vehicle, case and settings the run started from and runs as many steps "
      "again; with store.runs on the result is stored as a new run, bit-identical to the "
      "old one. The session's own vehicles and cases are not touched. A run stored without "
-     "a single step (its process was killed before) cannot be run again: an error says so.",
-     COMPLETE({"^", COMP_RUN_ID, NULL})},
+     "a single step (its process was killed before) cannot be run again: an error says so. "
+     "`rerun sweep ID` runs every run of a sweep again, in point order.",
+     COMPLETE({"^sweep", COMP_NONE, NULL}, {"^", COMP_RUN_ID, "sweep"})},
+    {"sweep", NULL, 1, -1, cmd_sweep,
+     "sweep PARAM LIST [PARAM LIST ...] [jobs N] [run TIME] [name NAME] [slurm DIR [submit]] | "
+     "sweep resume ID [jobs N] | sweep show ID [METRIC...] | sweep status ID",
+     "run the current vehicle and case for every combination of parameter values",
+     "Every combination of the lists (a cartesian product, the first parameter varying slowest) "
+     "is one point: the current vehicle and case with those values set, run from the case's "
+     "initial state for TIME (default tend) and stored as a run of the current database, with "
+     "the sweep and the point's values (tables sweeps, sweep_points, sweep_values). LIST is "
+     "v1,v2,... (a unit after the list applies to each value: `sweep init.uI 30,40 kt`), A:B:N "
+     "(N values from A to B inclusive) or A:B:N log; choices too (`sweep stepper ab2,rk4`). "
+     "Any vehicle, case or session parameter but threads can be swept. "
+     "The points run in N worker processes (default: one per core), each with cores / N "
+     "vortex-lattice threads; a progress line on a terminal says how far it is. A point that "
+     "fails (its values are refused, it diverges) is stored with its error and the others go "
+     "on; a worker that dies is reported and its point marked killed. Ctrl-C stops the "
+     "workers, keeps the finished points and marks the sweep interrupted; `sweep resume ID` "
+     "runs the points that are missing (not run, interrupted, killed). `sweep show ID "
+     "[METRIC...]` prints one line per point: its values, status, run and the metrics named "
+     "(final_gamma, final_vT, ...). `plot runs M vs PARAM sweep ID` plots a sweep, `compare "
+     "sweep ID` and `rerun sweep ID` take its runs. `slurm DIR` writes a Slurm job array for the "
+     "sweep into DIR instead (see SWEEPS AND CLUSTERS in dymoflaps(1)); `submit` also calls "
+     "sbatch, and `sweep status ID` asks Slurm how far it is. `trim` is not available yet.",
+     COMPLETE({"^", COMP_PARAM, "resume show status"})},
+    {"sweeps", NULL, 0, 0, cmd_sweeps, "sweeps", "list the stored sweeps",
+     "A table of the sweeps in the database, oldest first: id, name, points, how many are "
+     "complete, failed and missing, status, vehicle, case, start time and the command.",
+     COMPLETE({"^", COMP_NONE, NULL})},
     {"save", save_subs, 1, 2, cmd_save, "save vehicle|case [NAME]",
      "save the current vehicle or case in the database",
      "Saves under its own name or NAME, replacing a saved one of that name.",
@@ -206,8 +234,8 @@ const dmf_command dmf_commands[] = {
      "continuing it is not stored, since it does not start from a case's initial state.",
      COMPLETE({"^", COMP_SUB, NULL}, {"^vehicle", COMP_SAVED_VEHICLE, NULL},
               {"^case", COMP_SAVED_CASE, NULL}, {"^run", COMP_RUN_ID, NULL})},
-    {"db", db_subs, 1, 3, cmd_db,
-     "db open FILE | close | info | schema | delete run ID | export ID FILE.csv | vacuum",
+    {"db", db_subs, 1, -1, cmd_db,
+     "db open FILE | close | info | schema | delete run ID | export ID FILE.csv | vacuum | merge FILE...",
      "the SQLite database",
      "The database is ./dymoflaps.db unless --db FILE or DYMOFLAPS_DB says otherwise "
      "(:memory: for a throw-away one); it is opened when first needed. `db info` prints "
@@ -215,12 +243,19 @@ const dmf_command dmf_commands[] = {
      "the embedded schema; `db export` writes a run's samples as CSV with a header row of "
      "names and units; `db delete run ID` deletes a run and gives its pages back to the "
      "file at once (a file made before version 3 after one `db vacuum`). Both say on "
-     "stderr what they did.",
+     "stderr what they did. `db merge FILE...` copies the runs (with their samples, state, "
+     "parameters and metrics), saved vehicles and cases, and sweeps of other database files "
+     "into this one in one transaction (all or nothing): ids are renumbered, a run or sweep "
+     "already here (the same uuid) is not copied again but a sweep's missing points are "
+     "filled in from the files, a saved vehicle or case of a name already here is kept; an "
+     "older file is migrated first, a newer, corrupt or missing one refuses the merge. "
+     "Merging the same files again changes nothing.",
      COMPLETE({"^", COMP_SUB, NULL}, {"^open", COMP_FILE, NULL}, {"^delete", COMP_NONE, "run"},
-              {"^delete run", COMP_RUN_ID, NULL}, {"^export", COMP_RUN_ID, NULL}, {"^export *", COMP_FILE, NULL})},
+              {"^delete run", COMP_RUN_ID, NULL}, {"^export", COMP_RUN_ID, NULL}, {"^export *", COMP_FILE, NULL},
+              {"^merge", COMP_FILE, NULL})},
     {"plot", NULL, 1, -1, cmd_plot,
      "plot Y[,Y...] [vs X] [run ID...|last N] [to FILE] [script FILE.gp] | plot traj ... | "
-     "plot runs M[,M...] vs PARAM run ID...|last N [to FILE] | plot live Y[,Y...] [every N] | "
+     "plot runs M[,M...] vs PARAM run ID...|last N|sweep ID [to FILE] | plot live Y[,Y...] [every N] | "
      "plot live off",
      "plot variables with gnuplot: in a window, in the terminal, or to a file",
      "Y and X are names of the variable list (X defaults to t); a Y may also be an "
@@ -228,7 +263,8 @@ const dmf_command dmf_commands[] = {
      "Without `run` the current run's recorded samples are plotted; with `run ID` "
      "(repeatable) or `last N` stored runs overlay, each named in the legend. `plot runs` "
      "plots metrics (KIND_VAR of `help metrics`: final_z, period_uB, ..., or expressions of them) of stored runs against one of "
-     "their parameters, one point per run: convergence studies on log axes. `to FILE` picks the terminal from the extension (.png, "
+     "their parameters, one point per run: convergence studies on log axes; with `sweep ID` the "
+     "complete runs of a sweep, one curve per value of the other swept parameters. `to FILE` picks the terminal from the extension (.png, "
      ".svg, .pdf, .txt); otherwise plot.term decides (auto: a window when there is a "
      "display and gnuplot has a window terminal, else text sized to the terminal). "
      "gnuplot has DYMOFLAPS_PLOT_TIMEOUT seconds (60) to read and draw a plot. `script FILE.gp` writes a standalone "
