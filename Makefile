@@ -7,7 +7,7 @@ CFLAGS  ?= -O2 -g
 DMF_CFLAGS := -std=c11 -fopenmp -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Wmissing-prototypes -Werror \
            -Iinclude -DDMF_VERSION='"$(VERSION)"' -DDMF_DATADIR='"$(PREFIX)/share/dymoflaps"' \
            -DDMF_BUILD_DATADIR='"$(CURDIR)/data"'
-LDLIBS  := -fopenmp -lsqlite3 -ludunits2 -llapacke -llapack -lblas -lm
+LDLIBS  := -fopenmp -lsqlite3 -lgsl -ludunits2 -llapacke -llapack -lblas -lm
 BUILD   ?= build
 # Each object's header dependencies, written by the compiler next to it
 # (-MMD: the headers it includes; -MP: a phony rule each, so that a removed

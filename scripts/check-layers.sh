@@ -34,10 +34,12 @@ aero_linear.h aero
 wing.h aero
 uvlm.h aero
 model.h model
+inputs.h model
 param.h model
 units.h model
 sim.h sim
 vars.h sim
+wind.h sim
 analysis.h analysis
 store.h store
 plot.h plot

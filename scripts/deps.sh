@@ -3,7 +3,7 @@
 # Idempotent and quiet when everything is there already.
 set -e
 PACKAGES="make gcc libc6-dev libreadline-dev liblapack-dev liblapacke-dev libblas-dev \
-libcmocka-dev libsqlite3-dev sqlite3 libudunits2-dev gnuplot-nox groff-base tmux"
+libcmocka-dev libgsl-dev libsqlite3-dev sqlite3 libudunits2-dev gnuplot-nox groff-base tmux"
 missing=""
 for p in $PACKAGES; do
     dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q '^install ok installed$' ||

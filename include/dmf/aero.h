@@ -67,12 +67,20 @@ typedef struct {
 } dmf_airframe;
 
 /* The time-varying inputs of a flight, handed to loads and advance:
- * control settings and the wind.  All zero for now (the control-input and
- * gust work fills them); a model ignores what it has no use for. */
+ * control settings and the wind (the sim layer evaluates the case's
+ * schedules and gust field into them).  A model ignores what it has no use
+ * for; the controls it honours are in dmf_aero_type.controls, and a flight
+ * that sets another one is refused before it starts. */
 typedef struct {
     double de, da, dr;         /* elevator, aileron, rudder deflections, rad */
     double thrust;             /* N, along the body's forward axis (-X body) through the CG */
+    /* The flapping kinematics as inputs (when flap_given): frequency Hz,
+     * heave amplitude m, pitch amplitude, mean pitch and phase rad. */
+    int flap_given;
+    double flap_f, flap_h0, flap_theta0, flap_thetaM, flap_phase;
 } dmf_controls;
+
+enum { DMF_CTRL_DE = 1, DMF_CTRL_DA = 2, DMF_CTRL_DR = 4 };
 
 /* Velocity of the air (inertial axes, m/s) at time t and inertial point r;
  * at == NULL: still air. */
@@ -108,6 +116,8 @@ typedef struct dmf_aero_type {
     const char *help;
     int trial_ok;   /* loads may be evaluated at trial states (allows rk4) */
     int memoryless; /* loads depend on the state only (no wake): a Jacobian means something */
+    unsigned controls; /* DMF_CTRL_* it honours; why it refuses the others (NULL: none) */
+    const char *controls_why;
     /* Its parameters (offsets into its vehicle or case configuration, by
      * scope) and its output variables. */
     const dmf_param *params;

@@ -17,7 +17,13 @@
  *   QUARTER_UC2S = rho u0 c^2 S / 4  QUARTER_C2S = rho c^2 S / 4
  *   QUARTER_UBS = rho u0 b S / 4   HALF_UBS  = rho u0 b S / 2
  *   QUARTER_UB2S = rho u0 b^2 S / 4
- * Xu and Zu also get the weight terms +-rho u0 S C_W0 (sin|cos) theta0. */
+ *   HALF_U2S = rho u0^2 S / 2        HALF_U2CS = rho u0^2 c S / 2
+ *   HALF_U2BS = rho u0^2 b S / 2
+ * Xu and Zu also get the weight terms +-rho u0 S C_W0 (sin|cos) theta0.
+ * The control derivatives (the last nine) are per radian of de (trailing
+ * edge down positive, so Czde < 0 and, for a tail aft, Cmde < 0), da and
+ * dr (Etkin & Reid's signs: a positive da rolls left, Clda < 0; a positive
+ * dr yaws left, Cndr < 0); zero by default. */
 #define DMF_DERIVATIVES(X)                                    \
     X(Xu, Cxu, HALF_US, "kg/s")                               \
     X(Xw, Cxw, HALF_US, "kg/s")                               \
@@ -39,7 +45,16 @@
     X(Lr, Clr, QUARTER_UB2S, "kg m^2/s")                      \
     X(Nv, Cnv, HALF_UBS, "kg m/s")                            \
     X(Np, Cnp, QUARTER_UB2S, "kg m^2/s")                      \
-    X(Nr, Cnr, QUARTER_UB2S, "kg m^2/s")
+    X(Nr, Cnr, QUARTER_UB2S, "kg m^2/s")                      \
+    X(Xde, Cxde, HALF_U2S, "N/rad")                           \
+    X(Zde, Czde, HALF_U2S, "N/rad")                           \
+    X(Mde, Cmde, HALF_U2CS, "N m/rad")                        \
+    X(Yda, Cyda, HALF_U2S, "N/rad")                           \
+    X(Lda, Clda, HALF_U2BS, "N m/rad")                        \
+    X(Nda, Cnda, HALF_U2BS, "N m/rad")                        \
+    X(Ydr, Cydr, HALF_U2S, "N/rad")                           \
+    X(Ldr, Cldr, HALF_U2BS, "N m/rad")                        \
+    X(Ndr, Cndr, HALF_U2BS, "N m/rad")
 
 enum dmf_deriv_id {
 #define DMF_D_ENUM(dim, nd, scale, unit) DMF_D_##dim,
@@ -69,7 +84,8 @@ void dmf_linear_derivatives(const dmf_airframe *a, const dmf_linear_config *L, d
 
 /* The model's frame-independent core, shared with the analysis layer:
  * aerodynamic force and moment in flight-mechanics axes for body velocity
- * v_fm (m/s), rates w_fm (rad/s) and gravity g_fm (m/s^2, FM axes). */
+ * v_fm (m/s) relative to the air, rates w_fm (rad/s), gravity g_fm (m/s^2,
+ * FM axes) and control deflections de, da, dr (rad; ctrl may be NULL: none). */
 typedef struct {
     double D[DMF_NDERIV];
     double m, u0, X0, Z0;      /* kg, m/s, N, N */
@@ -79,6 +95,6 @@ typedef struct {
 void dmf_linear_aero_init(dmf_linear_aero *a, const dmf_airframe *air,
                           const dmf_linear_config *L, double g);
 void dmf_linear_aero_fm(const dmf_linear_aero *a, vec3 v_fm, vec3 w_fm, vec3 g_fm,
-                        vec3 *force_fm, vec3 *moment_fm);
+                        const dmf_controls *ctrl, vec3 *force_fm, vec3 *moment_fm);
 
 #endif

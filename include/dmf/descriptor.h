@@ -8,7 +8,7 @@
 #include <stddef.h>
 
 #define DMF_NAME_MAX 64
-#define DMF_TEXT_MAX 256
+#define DMF_TEXT_MAX 2048 /* a text parameter: a path, a schedule or a table (inputs.h) */
 
 /* The object a parameter lives in. */
 typedef enum { DMF_SCOPE_VEHICLE, DMF_SCOPE_CASE, DMF_SCOPE_SETTINGS } dmf_scope;
@@ -38,24 +38,30 @@ typedef struct dmf_param {
     const char *const *choices;   /* DMF_P_CHOICE: names by enum value, NULL-terminated */
     const char *def_text;         /* DMF_P_CHOICE: the default's name; DMF_P_TEXT: the default */
     const char *help;
+    /* DMF_P_TEXT (may be NULL): refuses a text that is not allowed (0, or
+     * -1 with one line in err) */
+    int (*check)(const char *text, char *err, size_t errlen);
 } dmf_param;
 
 /* Rows of a descriptor table, by type (offsets into struct T). */
 #define DMF_PARAM_REAL(name, scope, T, field, unit, def, lo, hi, lo_open, help) \
-    {name, scope, offsetof(T, field), DMF_P_REAL, unit, def, lo, hi, lo_open, NULL, NULL, help}
+    {name, scope, offsetof(T, field), DMF_P_REAL, unit, def, lo, hi, lo_open, NULL, NULL, help, NULL}
 #define DMF_PARAM_ANGLE(name, scope, T, field, def, lo, hi, help) \
-    {name, scope, offsetof(T, field), DMF_P_ANGLE, "deg", def, lo, hi, 0, NULL, NULL, help}
+    {name, scope, offsetof(T, field), DMF_P_ANGLE, "deg", def, lo, hi, 0, NULL, NULL, help, NULL}
 #define DMF_PARAM_RATE(name, scope, T, field, def, lo, hi, help) \
-    {name, scope, offsetof(T, field), DMF_P_RATE, "deg/s", def, lo, hi, 0, NULL, NULL, help}
+    {name, scope, offsetof(T, field), DMF_P_RATE, "deg/s", def, lo, hi, 0, NULL, NULL, help, NULL}
 /* A double that may be "auto" (NaN), the default. */
 #define DMF_PARAM_AUTO(name, scope, T, field, unit, lo, hi, lo_open, help) \
-    {name, scope, offsetof(T, field), DMF_P_AUTO, unit, NAN, lo, hi, lo_open, NULL, NULL, help}
+    {name, scope, offsetof(T, field), DMF_P_AUTO, unit, NAN, lo, hi, lo_open, NULL, NULL, help, NULL}
 #define DMF_PARAM_INT(name, scope, T, field, unit, def, lo, hi, help) \
-    {name, scope, offsetof(T, field), DMF_P_INT, unit, def, lo, hi, 0, NULL, NULL, help}
+    {name, scope, offsetof(T, field), DMF_P_INT, unit, def, lo, hi, 0, NULL, NULL, help, NULL}
 #define DMF_PARAM_CHOICE(name, scope, T, field, names, def_name, help) \
-    {name, scope, offsetof(T, field), DMF_P_CHOICE, "", 0, 0, 0, 0, names, def_name, help}
+    {name, scope, offsetof(T, field), DMF_P_CHOICE, "", 0, 0, 0, 0, names, def_name, help, NULL}
 #define DMF_PARAM_TEXT(name, scope, T, field, def_text, help) \
-    {name, scope, offsetof(T, field), DMF_P_TEXT, "", 0, 0, 0, 0, NULL, def_text, help}
+    {name, scope, offsetof(T, field), DMF_P_TEXT, "", 0, 0, 0, 0, NULL, def_text, help, NULL}
+/* A text whose value `check` accepts or refuses. */
+#define DMF_PARAM_TEXT_CHECKED(name, scope, T, field, def_text, check, help) \
+    {name, scope, offsetof(T, field), DMF_P_TEXT, "", 0, 0, 0, 0, NULL, def_text, help, check}
 
 #define DMF_COUNT(array) ((int)(sizeof(array) / sizeof((array)[0])))
 

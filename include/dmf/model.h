@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include "dmf/aero.h"
 #include "dmf/aero_linear.h"
+#include "dmf/inputs.h"
 #include "dmf/stepper.h"
 
 typedef struct {
@@ -30,6 +31,9 @@ typedef struct {
     double uI, vI, wI;         /* initial CG velocity, inertial, m/s */
     double p, q, r;            /* initial body rates, rad/s */
     double phi, theta, psi;    /* initial 3-2-1 Euler angles, rad */
+    double de, da, dr, thrust; /* set values of the controls: rad, rad, rad, N (inputs.h) */
+    char input[DMF_NINPUTS][DMF_TEXT_MAX]; /* the inputs' schedules, input.NAME */
+    dmf_gust_config gust;      /* the wind field */
     dmf_model_cfg aero_cfg[DMF_NAERO];       /* each aero model's case parameters */
     dmf_model_cfg stepper_cfg[DMF_NSTEPPERS]; /* each stepper's parameters */
 } dmf_case;

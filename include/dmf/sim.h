@@ -10,12 +10,15 @@
 #include "dmf/aero.h"
 #include "dmf/model.h"
 #include "dmf/stepper.h"
+#include "dmf/wind.h"
 
 /* One recorded instant: everything the variable list derives from. */
 typedef struct {
     double t;
     double U[DMF_NSTATE];
     dmf_loads loads;
+    dmf_controls controls;  /* the inputs applied (set values + schedules) */
+    vec3 wind;              /* the wind at the CG, inertial, m/s */
 } dmf_sample;
 
 typedef struct {
@@ -23,7 +26,7 @@ typedef struct {
     size_t n, cap;
 } dmf_trace;
 
-/* Most samples one run keeps in memory (160 bytes each: 1.6 GB). */
+/* Most samples one run keeps in memory (about 300 bytes each: 3 GB). */
 #define DMF_TRACE_MAX ((size_t)10000000)
 
 typedef enum {
@@ -66,7 +69,10 @@ struct dmf_sim {
     void *aero;
     const dmf_stepper_type *stepper;
     dmf_stepper_state st;
-    dmf_inputs inputs;              /* controls and wind handed to the aero model (zero) */
+    dmf_inputs inputs;              /* controls and wind handed to the aero model */
+    dmf_schedule schedule[DMF_NINPUTS]; /* the case's input.NAME, parsed */
+    double flap_set[DMF_NFLAP];     /* the case's flap.* values (SI) the flap schedules add to */
+    dmf_wind_field wind;            /* the case's gust field */
     long step;                      /* steps taken */
     dmf_sample now;                 /* current state; loads valid if now_loads_ok */
     int now_loads_ok;
@@ -99,6 +105,15 @@ int dmf_sim_reserve(dmf_sim *sim, long nsteps);
 
 /* Make sim->now.loads valid (evaluates the model once if needed). */
 int dmf_sim_current_loads(dmf_sim *sim);
+
+/* The run's inputs (sim_inputs.c): the case's schedules parsed and
+ * checked against the aero model, the gust field built (-1 with err);
+ * their values at t into sim->inputs; the Dryden record made long enough
+ * for nsteps more (-1 with sim->err); freed. */
+int dmf_sim_inputs_init(dmf_sim *sim, char *err, size_t errlen);
+void dmf_sim_inputs_at(dmf_sim *sim, double t);
+int dmf_sim_inputs_reserve(dmf_sim *sim, long nsteps);
+void dmf_sim_inputs_free(dmf_sim *sim);
 
 /* Put a run at a given instant (a stored run's final state).  The stepper
  * starts afresh from there; the trace is emptied. */

@@ -32,9 +32,9 @@
     X(phi, "deg", "body", "bank angle (3-2-1 Euler, about X body)")                     \
     X(theta, "deg", "body", "pitch angle (3-2-1 Euler), nose up positive")              \
     X(psi, "deg", "body", "heading angle (3-2-1 Euler, about Z inertial)")              \
-    X(alpha, "deg", "body", "angle of attack, atan2(-wB, -uB)")                         \
-    X(gamma, "deg", "inertial", "flight-path angle, climb positive: asin(wI / vT)")     \
-    X(vT, "m/s", "-", "airspeed |v|")                                                   \
+    X(alpha, "deg", "body", "angle of attack of the air-relative velocity, atan2(-wA, -uA) in body axes") \
+    X(gamma, "deg", "inertial", "air-relative flight-path angle, climb positive: asin((wI - wzI) / vT)") \
+    X(vT, "m/s", "-", "airspeed |v - wind|")                                            \
     X(FxI, "N", "inertial", "aerodynamic force along X")                                \
     X(FyI, "N", "inertial", "aerodynamic force along Y")                                \
     X(FzI, "N", "inertial", "aerodynamic force along Z")                                \
@@ -51,7 +51,21 @@
     X(CZI, "", "inertial", "FzI / (q S)")                                               \
     X(CXB, "", "body", "FxB / (q S): positive aft (drag in forward flight)")            \
     X(CZB, "", "body", "FzB / (q S): positive up")                                      \
-    X(LD, "", "wind", "aerodynamic efficiency L/D = CL / CD (0 when CD = 0)")
+    X(LD, "", "wind", "aerodynamic efficiency L/D = CL / CD (0 when CD = 0)")          \
+    X(de, "deg", "body", "elevator deflection applied (set value + schedule)")         \
+    X(da, "deg", "body", "aileron deflection applied")                                  \
+    X(dr, "deg", "body", "rudder deflection applied")                                   \
+    X(thrust, "N", "body", "thrust applied, along the forward body axis")              \
+    X(flap_f, "Hz", "wing", "flapping frequency applied (flap.f + schedule)")           \
+    X(flap_h0, "m", "wing", "heave amplitude applied")                                  \
+    X(flap_theta0, "deg", "wing", "pitch amplitude applied")                            \
+    X(flap_thetaM, "deg", "wing", "mean pitch applied")                                 \
+    X(flap_phase, "deg", "wing", "pitch phase applied")                                 \
+    X(wxI, "m/s", "inertial", "wind at the CG along X")                                 \
+    X(wyI, "m/s", "inertial", "wind at the CG along Y")                                 \
+    X(wzI, "m/s", "inertial", "wind at the CG along Z (up)")                            \
+    X(vG, "m/s", "-", "ground speed |v|")                                               \
+    X(gammaG, "deg", "inertial", "ground-relative flight-path angle: asin(wI / vG)")
 
 enum dmf_core_var {
 #define DMF_VAR_ENUM(name, unit, frame, help) DMF_VAR_##name,

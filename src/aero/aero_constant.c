@@ -53,6 +53,7 @@ const dmf_aero_type dmf_aero_constant = {
     .name = "constant",
     .help = "a constant force along X and Z body through the CG (constant.Fx, constant.Fz)",
     .trial_ok = 1, .memoryless = 1,
+    .controls_why = "its loads are constant",
     .params = constant_params, .nparams = DMF_COUNT(constant_params),
     .outputs = constant_outputs, .noutputs = DMF_COUNT(constant_outputs),
     .create = constant_create, .loads = constant_loads, .advance = dmf_aero_advance_nothing,

@@ -17,7 +17,7 @@
 
 enum dmf_scale {
     HALF_US, QUARTER_UCS, QUARTER_CS, HALF_UCS, QUARTER_UC2S, QUARTER_C2S,
-    QUARTER_UBS, HALF_UBS, QUARTER_UB2S
+    QUARTER_UBS, HALF_UBS, QUARTER_UB2S, HALF_U2S, HALF_U2CS, HALF_U2BS
 };
 
 static const struct {
@@ -46,6 +46,9 @@ static double scale_value(enum dmf_scale s, const dmf_airframe *a, double u)
     case QUARTER_UBS: return 0.25 * r * u * b * S;
     case HALF_UBS: return 0.5 * r * u * b * S;
     case QUARTER_UB2S: return 0.25 * r * u * b * b * S;
+    case HALF_U2S: return 0.5 * r * u * u * S;
+    case HALF_U2CS: return 0.5 * r * u * u * c * S;
+    case HALF_U2BS: return 0.5 * r * u * u * b * S;
     }
     return 0;
 }
@@ -76,25 +79,31 @@ void dmf_linear_aero_init(dmf_linear_aero *a, const dmf_airframe *air,
 }
 
 void dmf_linear_aero_fm(const dmf_linear_aero *a, vec3 v_fm, vec3 w_fm, vec3 g_fm,
-                        vec3 *force_fm, vec3 *moment_fm)
+                        const dmf_controls *ctrl, vec3 *force_fm, vec3 *moment_fm)
 {
     const double *D = a->D;
     double du = v_fm.x - a->u0, v = v_fm.y, w = v_fm.z;
     double p = w_fm.x, q = w_fm.y, r = w_fm.z;
+    double de = ctrl ? ctrl->de : 0, da = ctrl ? ctrl->da : 0, dr = ctrl ? ctrl->dr : 0;
 
     /* Constant-CD drag, opposite the airspeed; it depends on the velocity
      * only, so it enters Z before w-dot is solved for. */
     vec3 drag = v3_scale(v_fm, -a->half_rho_S_CD * v3_norm(v_fm));
-    double Z1 = a->Z0 + D[DMF_D_Zu] * du + D[DMF_D_Zw] * w + D[DMF_D_Zq] * q + drag.z;
+    double Z1 = a->Z0 + D[DMF_D_Zu] * du + D[DMF_D_Zw] * w + D[DMF_D_Zq] * q + drag.z +
+                D[DMF_D_Zde] * de;
     double wdot = (Z1 + a->m * g_fm.z - a->m * (p * v - q * v_fm.x)) / (a->m - D[DMF_D_Zwdot]);
 
     *force_fm = v3(a->X0 + D[DMF_D_Xu] * du + D[DMF_D_Xw] * w + D[DMF_D_Xwdot] * wdot +
-                       D[DMF_D_Xq] * q + drag.x,
-                   D[DMF_D_Yv] * v + D[DMF_D_Yp] * p + D[DMF_D_Yr] * r + drag.y,
+                       D[DMF_D_Xq] * q + drag.x + D[DMF_D_Xde] * de,
+                   D[DMF_D_Yv] * v + D[DMF_D_Yp] * p + D[DMF_D_Yr] * r + drag.y +
+                       D[DMF_D_Yda] * da + D[DMF_D_Ydr] * dr,
                    Z1 + D[DMF_D_Zwdot] * wdot);
-    *moment_fm = v3(D[DMF_D_Lv] * v + D[DMF_D_Lp] * p + D[DMF_D_Lr] * r,
-                    D[DMF_D_Mu] * du + D[DMF_D_Mw] * w + D[DMF_D_Mwdot] * wdot + D[DMF_D_Mq] * q,
-                    D[DMF_D_Nv] * v + D[DMF_D_Np] * p + D[DMF_D_Nr] * r);
+    *moment_fm = v3(D[DMF_D_Lv] * v + D[DMF_D_Lp] * p + D[DMF_D_Lr] * r + D[DMF_D_Lda] * da +
+                        D[DMF_D_Ldr] * dr,
+                    D[DMF_D_Mu] * du + D[DMF_D_Mw] * w + D[DMF_D_Mwdot] * wdot + D[DMF_D_Mq] * q +
+                        D[DMF_D_Mde] * de,
+                    D[DMF_D_Nv] * v + D[DMF_D_Np] * p + D[DMF_D_Nr] * r + D[DMF_D_Nda] * da +
+                        D[DMF_D_Ndr] * dr);
 }
 
 #define BIG 1e12
@@ -108,7 +117,9 @@ static const dmf_param linear_params[] = {
     LIN("CDconst", CDconst, "", 0, 0, 10, 0,
         "option 1: extra constant drag coefficient opposite the airspeed (seed section 4.4)"),
 #define LIN_ND(d_, n_, s_, u_) \
-    LIN(#n_, nd[DMF_D_##d_], "", 0, -BIG, BIG, 0, "option 1: non-dimensional derivative (FM axes)"),
+    LIN(#n_, nd[DMF_D_##d_], "", 0, -BIG, BIG, 0, DMF_D_##d_ >= DMF_D_Xde ? \
+        "option 1: non-dimensional control derivative, per rad (FM axes, Etkin's signs)" : \
+        "option 1: non-dimensional derivative (FM axes)"),
     DMF_DERIVATIVES(LIN_ND)
 #undef LIN_ND
 #define LIN_DIM(d_, n_, s_, u_)                                                           \
@@ -136,7 +147,8 @@ static void *linear_create(const dmf_aero_setup *su, char *err, size_t n)
     return m;
 }
 
-/* The wind at the CG shifts the airspeed the derivatives see. */
+/* The wind at the CG shifts the airspeed the derivatives see; the
+ * controls add their derivatives' loads. */
 static int linear_loads(void *self, double t, const double *U, const dmf_inputs *in, dmf_loads *out)
 {
     const linear_model *m = self;
@@ -146,7 +158,7 @@ static int linear_loads(void *self, double t, const double *U, const dmf_inputs 
     vec3 g_B = m3_mul_v(&R, v3(0, 0, -m->g));
     vec3 F_fm, M_fm;
     dmf_linear_aero_fm(&m->lin, dmf_body_to_fm(v_B), dmf_body_to_fm(dmf_state_omega(U)),
-                       dmf_body_to_fm(g_B), &F_fm, &M_fm);
+                       dmf_body_to_fm(g_B), in ? &in->controls : NULL, &F_fm, &M_fm);
     out->force_I = m3_tmul_v(&R, dmf_fm_to_body(F_fm));
     out->moment_B = dmf_fm_to_body(M_fm);
     return 0;
@@ -158,6 +170,7 @@ const dmf_aero_type dmf_aero_linear = {
     .name = "linear",
     .help = "option 1: linear stability derivatives about (u0, theta0)",
     .trial_ok = 1, .memoryless = 1,
+    .controls = DMF_CTRL_DE | DMF_CTRL_DA | DMF_CTRL_DR,
     .params = linear_params, .nparams = DMF_COUNT(linear_params),
     .create = linear_create, .loads = linear_loads, .advance = dmf_aero_advance_nothing,
     .destroy = linear_destroy,

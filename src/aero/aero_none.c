@@ -24,6 +24,7 @@ const dmf_aero_type dmf_aero_none = {
     .name = "none",
     .help = "no aerodynamic loads (ballistic body)",
     .trial_ok = 1, .memoryless = 1,
+    .controls_why = "it has no aerodynamics",
     .create = none_create, .loads = none_loads, .advance = dmf_aero_advance_nothing,
     .destroy = none_destroy,
 };

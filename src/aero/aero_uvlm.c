@@ -324,7 +324,8 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
                           wind_if(&mo, in, t, U, &R, m->r_tail));
         double st = v3_norm(v_t);
         if (st > 0) {
-            double alpha = atan2(-v_t.z, -v_t.x) + m->tail_incidence;
+            /* The elevator is the tail itself: de adds to its incidence. */
+            double alpha = atan2(-v_t.z, -v_t.x) + m->tail_incidence + (in ? in->controls.de : 0);
             vec3 Lt = v3_scale(lift_direction(v_t), 0.5 * m->rho * st * st * m->tail_S * m->tail_CLa * alpha);
             F = v3_add(F, Lt);
             M = v3_add(M, v3_cross(m->r_tail, Lt));
@@ -399,6 +400,8 @@ const dmf_aero_type dmf_aero_uvlm = {
     .name = "uvlm",
     .help = "option 2: unsteady vortex-lattice wing (heave, pitch) with a linear tail and drag",
     .trial_ok = 1, .memoryless = 0,
+    .controls = DMF_CTRL_DE,
+    .controls_why = "its elevator is the tail (de adds to tail.incidence); it has no aileron or rudder yet",
     .params = uvlm_params, .nparams = DMF_COUNT(uvlm_params),
     .outputs = uvlm_outputs, .noutputs = DMF_COUNT(uvlm_outputs),
     .create = uvlm_create, .loads = uvlm_loads, .advance = uvlm_advance,

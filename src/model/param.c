@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "dmf/aero.h"
+#include "dmf/inputs.h"
 #include "dmf/param.h"
 #include "dmf/units.h"
 
@@ -101,13 +102,14 @@ static void add_rows(int *n, const dmf_param *rows, int nrows, size_t vehicle_ba
 
 static void build_table(void)
 {
-    int n = DMF_COUNT(core_params);
+    int n = DMF_COUNT(core_params) + dmf_input_nparams;
     for (int k = 0; dmf_aero_models[k]; k++) n += dmf_aero_models[k]->nparams;
     for (int k = 0; dmf_steppers[k]; k++) n += dmf_steppers[k]->nparams;
     table = malloc(sizeof *table * (size_t)n);
     if (!table) abort(); /* a few kB at start-up */
     n = 0;
     add_rows(&n, core_params, DMF_COUNT(core_params), 0, 0);
+    add_rows(&n, dmf_input_params, dmf_input_nparams, 0, 0);
     for (int k = 0; dmf_aero_models[k]; k++)
         add_rows(&n, dmf_aero_models[k]->params, dmf_aero_models[k]->nparams,
                  offsetof(dmf_vehicle, aero) + (size_t)k * sizeof(dmf_model_cfg),
@@ -294,6 +296,11 @@ static int set_text(const dmf_param *p, dmf_param_target t, const char *text, ch
     if (p->type == DMF_P_TEXT) {
         if (strlen(text) >= DMF_TEXT_MAX || !*text) {
             snprintf(err, errlen, "%s: %s; allowed: %s", p->name, *text ? "too long" : "empty value", range);
+            return -1;
+        }
+        char why[300];
+        if (p->check && p->check(text, why, sizeof why) != 0) {
+            snprintf(err, errlen, "%s: %s", p->name, why);
             return -1;
         }
         snprintf(obj + p->offset, DMF_TEXT_MAX, "%s", text);

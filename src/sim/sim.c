@@ -16,8 +16,12 @@ static int sim_rhs_loads(dmf_sim *sim, double t, const double *U, double *dU, dm
 {
     memset(L, 0, sizeof *L); /* models fill only what they have */
     L->model = sim->cas.aero;
+    dmf_sim_inputs_at(sim, t);
     if (sim->aero_type->loads(sim->aero, t, U, &sim->inputs, L) != 0) return -1;
-    dmf_body_rhs(&sim->body, U, L->force_I, L->moment_B, dU);
+    /* The thrust is no aerodynamic load: it goes to the body only. */
+    mat3 R = dmf_quat_to_dcm(dmf_state_quat(U));
+    vec3 thrust_I = m3_tmul_v(&R, v3(-sim->inputs.controls.thrust, 0, 0));
+    dmf_body_rhs(&sim->body, U, v3_add(L->force_I, thrust_I), L->moment_B, dU);
     if (sim->cas.captive) /* a wind-tunnel run: the body moves on at its initial velocity */
         for (int i = DMF_U; i < DMF_NSTATE; i++) dU[i] = 0;
     return 0;
@@ -70,6 +74,10 @@ dmf_sim *dmf_sim_create(const dmf_vehicle *v, const dmf_case *c, dmf_recording r
         free(sim);
         return NULL;
     }
+    if (dmf_sim_inputs_init(sim, err, errlen) != 0) {
+        dmf_sim_free(sim);
+        return NULL;
+    }
     sim->stepper = stepper;
     dmf_stepper_reset(&sim->st, aero->trial_ok);
     sim->st.cfg = dmf_case_stepper_cfg(&sim->cas, c->stepper);
@@ -83,6 +91,7 @@ void dmf_sim_free(dmf_sim *sim)
 {
     if (!sim) return;
     sim->aero_type->destroy(sim->aero);
+    dmf_sim_inputs_free(sim);
     free(sim->trace.s);
     free(sim);
 }
@@ -110,6 +119,8 @@ int dmf_sim_current_loads(dmf_sim *sim)
                  sim->aero_type->name, sim->now.t, why ? ": " : "", why ? why : "");
         return -1;
     }
+    sim->now.controls = sim->inputs.controls;
+    sim->now.wind = dmf_wind_at(&sim->inputs, sim->now.t, dmf_state_pos(sim->now.U));
     sim->now_loads_ok = 1;
     return 0;
 }
@@ -143,6 +154,7 @@ static void record(dmf_sim *sim)
 
 int dmf_sim_reserve(dmf_sim *sim, long nsteps)
 {
+    if (dmf_sim_inputs_reserve(sim, nsteps) != 0) return -1;
     const dmf_recording *r = &sim->recording;
     if (!recording_on(r)) return 0;
     double per_step = r->every > 0 ? 1.0 / (double)r->every
@@ -233,6 +245,7 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
             break;
         }
         double t_next = dt * (double)(sim->step + 1); /* no drift from repeated sums */
+        dmf_sim_inputs_at(sim, t_next);
         if (sim->aero_type->advance(sim->aero, t_next, next, &sim->inputs) != 0) {
             const char *why = sim->aero_type->error ? sim->aero_type->error(sim->aero) : NULL;
             snprintf(sim->err, sizeof sim->err, "aero model %s failed to advance at t = %.6g s%s%.180s",

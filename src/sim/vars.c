@@ -57,8 +57,9 @@ void dmf_vars_eval(const dmf_sample *s, const dmf_vehicle *veh, double o[DMF_NVA
     quat Q = dmf_state_quat(U);
     mat3 R = dmf_quat_to_dcm(Q);
     vec3 vI = dmf_state_vel(U), vB = m3_mul_v(&R, vI);
+    vec3 vA = v3_sub(vI, s->wind), vA_B = m3_mul_v(&R, vA); /* relative to the air */
     vec3 F_B = m3_mul_v(&R, s->loads.force_I);
-    double phi, theta, psi, vT = v3_norm(vI);
+    double phi, theta, psi, vT = v3_norm(vA), vG = v3_norm(vI);
     dmf_quat_to_euler(Q, &phi, &theta, &psi);
 
     VAR(t) = s->t;
@@ -68,21 +69,30 @@ void dmf_vars_eval(const dmf_sample *s, const dmf_vehicle *veh, double o[DMF_NVA
     VAR(p) = U[DMF_P] * DEG; VAR(q) = U[DMF_Q] * DEG; VAR(r) = U[DMF_R] * DEG;
     VAR(q1) = Q.q1; VAR(q2) = Q.q2; VAR(q3) = Q.q3; VAR(q4) = Q.q4;
     VAR(phi) = phi * DEG; VAR(theta) = theta * DEG; VAR(psi) = psi * DEG;
-    VAR(alpha) = vT > 0 ? atan2(-vB.z, -vB.x) * DEG : 0;
-    VAR(gamma) = vT > 0 ? asin(vI.z / vT) * DEG : 0;
+    VAR(alpha) = vT > 0 ? atan2(-vA_B.z, -vA_B.x) * DEG : 0;
+    VAR(gamma) = vT > 0 ? asin(vA.z / vT) * DEG : 0;
     VAR(vT) = vT;
+    VAR(vG) = vG;
+    VAR(gammaG) = vG > 0 ? asin(vI.z / vG) * DEG : 0;
+    VAR(wxI) = s->wind.x; VAR(wyI) = s->wind.y; VAR(wzI) = s->wind.z;
+    const dmf_controls *c = &s->controls;
+    VAR(de) = c->de * DEG; VAR(da) = c->da * DEG; VAR(dr) = c->dr * DEG;
+    VAR(thrust) = c->thrust;
+    VAR(flap_f) = c->flap_f; VAR(flap_h0) = c->flap_h0;
+    VAR(flap_theta0) = c->flap_theta0 * DEG; VAR(flap_thetaM) = c->flap_thetaM * DEG;
+    VAR(flap_phase) = c->flap_phase * DEG;
     VAR(FxI) = s->loads.force_I.x; VAR(FyI) = s->loads.force_I.y;
     VAR(FzI) = s->loads.force_I.z;
     VAR(FxB) = F_B.x; VAR(FyB) = F_B.y; VAR(FzB) = F_B.z;
     VAR(L) = s->loads.moment_B.x; VAR(M) = s->loads.moment_B.y;
     VAR(N) = s->loads.moment_B.z;
 
-    /* Lift and drag: drag opposes the body velocity; lift is normal to it
-     * in the XZ body plane, positive towards +Z body (up). */
+    /* Lift and drag: drag opposes the velocity relative to the air; lift is
+     * normal to it in the XZ body plane, positive towards +Z body (up). */
     double qS = 0.5 * veh->rho * vT * vT * veh->S;
     double CL = 0, CD = 0;
     if (qS > 0) {
-        vec3 e_v = v3_scale(vB, 1 / vT);
+        vec3 e_v = v3_scale(vA_B, 1 / vT);
         vec3 e_lift = v3(-e_v.z, 0, e_v.x); /* e_v rotated in the XZ plane */
         double n = v3_norm(e_lift);
         if (n > 0) e_lift = v3_scale(e_lift, 1 / n);

@@ -35,11 +35,12 @@ FROM (SELECT *,
                           ELSE atan2(r10_ * (CASE WHEN r02_ < 0 THEN 1 ELSE -1 END), r11_) END) AS phi,
              degrees(atan2(-r02_, hyp_)) AS theta,
              CASE WHEN hyp_ > 1e-9 THEN degrees(atan2(r01_, r00_)) ELSE 0 END AS psi,
-             CASE WHEN vT > 0 THEN degrees(atan2(-wB, -uB)) ELSE 0 END AS alpha,
-             CASE WHEN vT > 0 THEN degrees(asin(wI / vT)) ELSE 0 END AS gamma,
-             uB * (1 / vT) AS evx_, vB * (1 / vT) AS evy_, wB * (1 / vT) AS evz_
--- Velocity and force in body axes: v_B = R v_I; the dynamic pressure
--- times S.
+             CASE WHEN vT > 0 THEN degrees(atan2(-waB_, -uaB_)) ELSE 0 END AS alpha,
+             CASE WHEN vT > 0 THEN degrees(asin(waI_ / vT)) ELSE 0 END AS gamma,
+             CASE WHEN vG > 0 THEN degrees(asin(wI / vG)) ELSE 0 END AS gammaG,
+             uaB_ * (1 / vT) AS evx_, vaB_ * (1 / vT) AS evy_, waB_ * (1 / vT) AS evz_
+-- Velocity and force in body axes: v_B = R v_I, and the velocity relative
+-- to the air (v_I - wind); the dynamic pressure times S.
 FROM (SELECT *,
              r00_ * uI + r01_ * vI + r02_ * wI AS uB,
              r10_ * uI + r11_ * vI + r12_ * wI AS vB,
@@ -47,11 +48,15 @@ FROM (SELECT *,
              r00_ * FxI + r01_ * FyI + r02_ * FzI AS FxB,
              r10_ * FxI + r11_ * FyI + r12_ * FzI AS FyB,
              r20_ * FxI + r21_ * FyI + r22_ * FzI AS FzB,
+             r00_ * uaI_ + r01_ * vaI_ + r02_ * waI_ AS uaB_,
+             r10_ * uaI_ + r11_ * vaI_ + r12_ * waI_ AS vaB_,
+             r20_ * uaI_ + r21_ * vaI_ + r22_ * waI_ AS waB_,
              sqrt(r00_ * r00_ + r01_ * r01_) AS hyp_,
              row_number() OVER (PARTITION BY run ORDER BY step) AS k_,
              0.5 * rho_ * vT * vT * S_ AS qS_
--- R of the attitude quaternion (inertial -> body), the airspeed, the
--- vehicle's rho, S and c.
+-- R of the attitude quaternion (inertial -> body), the velocity relative
+-- to the air (the wind wxI, wyI, wzI at the CG is stored) and the airspeed,
+-- the vehicle's rho, S and c.
 FROM (SELECT s.*,
              q1 * q1 - q2 * q2 - q3 * q3 + q4 * q4 AS r00_,
              2 * (q1 * q2 + q4 * q3) AS r01_,
@@ -62,7 +67,9 @@ FROM (SELECT s.*,
              2 * (q1 * q3 + q4 * q2) AS r20_,
              2 * (q2 * q3 - q4 * q1) AS r21_,
              -q1 * q1 - q2 * q2 + q3 * q3 + q4 * q4 AS r22_,
-             sqrt(uI * uI + vI * vI + wI * wI) AS vT,
+             uI - wxI AS uaI_, vI - wyI AS vaI_, wI - wzI AS waI_,
+             sqrt((uI - wxI) * (uI - wxI) + (vI - wyI) * (vI - wyI) + (wI - wzI) * (wI - wzI)) AS vT,
+             sqrt(uI * uI + vI * vI + wI * wI) AS vG,
              p_rho.si AS rho_, p_S.si AS S_, p_c.si AS c_
 FROM sample_state s
 LEFT JOIN run_params p_rho ON p_rho.run = s.run AND p_rho.scope = 'vehicle' AND p_rho.name = 'rho'

@@ -98,6 +98,7 @@ CREATE TABLE sample_state (
     step INTEGER NOT NULL,
     t REAL, x REAL, y REAL, z REAL, uI REAL, vI REAL, wI REAL, p REAL, q REAL, r REAL,
     q1 REAL, q2 REAL, q3 REAL, q4 REAL, FxI REAL, FyI REAL, FzI REAL, L REAL, M REAL, N REAL,
+    wxI REAL DEFAULT 0, wyI REAL DEFAULT 0, wzI REAL DEFAULT 0, -- the wind at the CG, m/s
     PRIMARY KEY (run, step)
 ) WITHOUT ROWID;
 

@@ -365,6 +365,31 @@ static int add_column(dmf_store *st, const char *name, char *err, size_t n)
     return rc;
 }
 
+/* Stored columns the view's formulas read that a file made before them
+ * lacks: the wind at the CG (still air in its rows: DEFAULT 0). */
+static const char *const view_reads[] = {"wxI", "wyI", "wzI"};
+
+static int view_reads_present(const column_list *state)
+{
+    for (int i = 0; i < DMF_COUNT(view_reads); i++)
+        if (!has_column(state, view_reads[i])) return 0;
+    return 1;
+}
+
+static int add_view_reads(dmf_store *st, char *err, size_t n)
+{
+    column_list *state = malloc(sizeof *state);
+    int rc = state ? columns_of(st, "SELECT * FROM sample_state", state, err, n) : (snprintf(err, n, "out of memory"), -1);
+    for (int i = 0; rc == 0 && i < DMF_COUNT(view_reads); i++)
+        if (!has_column(state, view_reads[i])) {
+            char *sql = sqlite3_mprintf("ALTER TABLE sample_state ADD COLUMN \"%w\" REAL DEFAULT 0", view_reads[i]);
+            rc = sql ? exec(st, sql, err, n) : (snprintf(err, n, "out of memory"), -1);
+            sqlite3_free(sql);
+        }
+    free(state);
+    return rc;
+}
+
 /* The view samples: run, step and every variable in the list's order, + 0.0
  * as in dmf_vars_eval (-0 reads as 0), then any other column of
  * sample_state (a model this program lacks).  NULL: out of memory. */
@@ -387,6 +412,9 @@ static char *samples_view_sql(dmf_store *st, const column_list *state)
  * it should have (sqlite3_free). */
 static int samples_stale(dmf_store *st, column_list *state, char **view, char *err, size_t n)
 {
+    *view = NULL;
+    if (columns_of(st, "SELECT * FROM sample_state", state, err, n) != 0) return -1;
+    if (!view_reads_present(state)) return 1; /* the view cannot be read as it is */
     column_list *values = malloc(sizeof *values);
     if (!values) return snprintf(err, n, "out of memory"), -1;
     int stale = sample_columns(st, state, values, err, n);
@@ -409,7 +437,8 @@ static int samples_body(dmf_store *st, void *ctx, char *err, size_t n)
     (void)ctx;
     column_list *state = malloc(sizeof *state), *values = malloc(sizeof *values);
     char *view = NULL;
-    int rc = state && values ? sample_columns(st, state, values, err, n) : (snprintf(err, n, "out of memory"), -1);
+    int rc = state && values ? add_view_reads(st, err, n) : (snprintf(err, n, "out of memory"), -1);
+    if (rc == 0) rc = sample_columns(st, state, values, err, n);
     for (int k = 0; rc == 0 && k < DMF_NVARS; k++)
         if (!has_column(values, dmf_var_at(k)->name)) rc = add_column(st, dmf_var_at(k)->name, err, n);
     if (rc == 0) rc = columns_of(st, "SELECT * FROM sample_state", state, err, n);
@@ -448,6 +477,7 @@ static int move_v3_samples(dmf_store *st, char *err, size_t n)
     sqlite3_str *cols = sqlite3_str_new(st->db);
     int rc = old && state && values ? columns_of(st, "SELECT * FROM samples_v3", old, err, n)
                                     : (snprintf(err, n, "out of memory"), -1);
+    if (rc == 0) rc = add_view_reads(st, err, n);
     if (rc == 0) rc = sample_columns(st, state, values, err, n);
     for (int i = 0; rc == 0 && i < old->n; i++) {
         if (!has_column(state, old->name[i]) && has_column(values, old->name[i])) continue; /* derived */

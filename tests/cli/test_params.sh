@@ -112,7 +112,7 @@ assert_eq "show derivatives: title" "$(printf '%s\n' "$OUT" | head -1)" \
     "# option-1 derivatives of vehicle jetstar, FM axes, about u0 = 136.33 m/s, theta0 = 0 deg"
 assert_match "show derivatives: second line is a header" "$(printf '%s\n' "$OUT" | sed -n 2p)" \
     "^# nondim +value +dim +value +unit +source$"
-assert_lines "show derivatives: 21 derivatives and 2 header lines" "$OUT" 23
+assert_lines "show derivatives: 30 derivatives (9 of controls) and 2 header lines" "$OUT" 32
 D=$OUT
 dim() { printf '%s\n' "$D" | awk -v n="$1" '$3 == n { print $4 }'; }
 # Formulas (model.h), with the Jetstar's rho = 1.225, u0 = 136.33, S = 50.4,

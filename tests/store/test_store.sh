@@ -87,7 +87,7 @@ assert_match "load of an unknown vehicle: one line naming it" "$ERR" "^-c:1: dat
 run_dmf --db "$DB" -c "db export 2 $TMPD/sp.csv"
 assert_rc "db export" 0
 head=$(head -n 1 "$TMPD/sp.csv")
-assert_match "CSV header: names with units" "$head" "^step,t\[s\],x\[m\],y\[m\],z\[m\],uI\[m/s\],.*,theta\[deg\],.*,CZI\[-\],CXB\[-\],CZB\[-\],LD\[-\],CLw\[-\],.*,GammaTE\[m\^2/s\],Fconst\[N\]$"
+assert_match "CSV header: names with units" "$head" "^step,t\[s\],x\[m\],y\[m\],z\[m\],uI\[m/s\],.*,theta\[deg\],.*,CZI\[-\],CXB\[-\],CZB\[-\],LD\[-\],de\[deg\],.*,gammaG\[deg\],CLw\[-\],.*,GammaTE\[m\^2/s\],Fconst\[N\]$"
 clw=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "CLw[-]") k = i } NR == 2 { print "[" $k "]" }' "$TMPD/sp.csv")
 assert_eq "CSV: an output of a model that did not fly is empty (NULL), not 0" "$clw" "[]"
 rows=$(($(wc -l < "$TMPD/sp.csv") - 1))

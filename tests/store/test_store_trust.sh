@@ -21,7 +21,10 @@ run_dmf --db "$src" -c 'vehicle new box; case new fall; set aero constant; set c
 assert_eq "three source runs" "$(sqlite3 "$src" 'SELECT count(*) FROM runs')" 3
 v3=$TMPD/v3.db
 sqlite3 "$v3" < tests/store/schema_v3.sql
-cols=$(sqlite3 "$src" "SELECT group_concat(name, ', ') FROM pragma_table_info('samples')")
+# The columns version 3 had (the inputs and the wind came later: a file of
+# version 3 has none of them, its runs flew in still air with no inputs).
+v3cols="SELECT name FROM pragma_table_info('samples') WHERE name IN (SELECT name FROM pragma_table_info('samples', 'v3')) OR name IN ('Fconst', 'Xother')"
+cols=$(sqlite3 "$src" "ATTACH '$v3' AS v3; SELECT group_concat(name, ', ') FROM ($v3cols)")
 sqlite3 "$v3" "PRAGMA user_version = 3; ALTER TABLE samples ADD COLUMN Fconst REAL; ALTER TABLE samples ADD COLUMN Xother REAL;
     ATTACH '$src' AS src;
     INSERT INTO runs (id, uuid, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, message, wall_time, version, build, started_at, finished_at)
@@ -41,7 +44,7 @@ assert_eq "migration 3 -> 4: samples is a view, sample_state and no samples_v3 t
     "table:sample_state view:samples"
 # Every value of every column: the same to 1e-12 relative (theta, phi and
 # psi to an ulp or so, test_store_view.c), NULL where it was NULL.
-cmp=$(sqlite3 "$v3" "ATTACH '$TMPD/v3-before.db' AS old; SELECT count(*), sum($(sqlite3 "$src" "SELECT group_concat(printf('(a.\"%s\" IS b.\"%s\" OR abs(a.\"%s\" - b.\"%s\") <= 1e-12 * abs(b.\"%s\"))', name, name, name, name, name), ' AND ') FROM pragma_table_info('samples') WHERE name NOT IN ('run', 'step')"))
+cmp=$(sqlite3 "$v3" "ATTACH '$TMPD/v3-before.db' AS old; SELECT count(*), sum($(sqlite3 "$src" "ATTACH '$TMPD/v3-before.db' AS v3; SELECT group_concat(printf('(a.\"%s\" IS b.\"%s\" OR abs(a.\"%s\" - b.\"%s\") <= 1e-12 * abs(b.\"%s\"))', name, name, name, name, name), ' AND ') FROM ($v3cols) WHERE name NOT IN ('run', 'step')"))
     FROM samples a JOIN old.samples b USING (run, step)")
 n=$(sqlite3 "$v3" 'SELECT count(*) FROM samples')
 assert_eq "migration 3 -> 4: every value of every variable equal (NULL where NULL)" "$cmp" "$n|$n"
