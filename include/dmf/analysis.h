@@ -15,11 +15,19 @@
 
 typedef enum { DMF_LONG, DMF_LAT, DMF_FULL } dmf_linsys;
 
+#define DMF_LIN_NIN 4    /* inputs of a linear system: long de thrust ug wg, lat da dr vg */
+
 typedef struct {
     dmf_linsys sys;
     int n;
     double u0;                          /* reference speed, m/s (scales eigenvectors) */
     double A[DMF_FULL_N * DMF_FULL_N];  /* row-major n x n */
+    /* x' = A x + B u (long and lat; full: nin = 0).  Inputs (SI): long
+     * [de, thrust, ug, wg], lat [da, dr, vg], the wind's components in
+     * the FM axes of the reference attitude (ug forward, wg down, vg to
+     * starboard): the derivatives see the velocity relative to the air. */
+    int nin;
+    double B[DMF_LIN_N * DMF_LIN_NIN];  /* row-major n x nin */
 } dmf_linmodel;
 
 typedef struct {
@@ -31,8 +39,9 @@ typedef struct {
     double complex vec[DMF_FULL_N]; /* eigenvector (the state order of the system) */
 } dmf_mode;
 
-/* Variable names of each system's state, for messages. */
+/* Variable names of each system's state, for messages; of its inputs. */
 const char *const *dmf_linsys_vars(dmf_linsys sys);
+const char *const *dmf_linsys_inputs(dmf_linsys sys);
 
 /* Linear state matrix of the option-1 model about the reference condition
  * (from E xdot = K x, solved with LAPACK so that all w-dot terms count). */

@@ -112,6 +112,10 @@ int dmf_sim_current_loads(dmf_sim *sim);
  * for nsteps more (-1 with sim->err); freed. */
 int dmf_sim_inputs_init(dmf_sim *sim, char *err, size_t errlen);
 void dmf_sim_inputs_at(dmf_sim *sim, double t);
+/* The controls at t (set values + schedules), and whether the run has any
+ * input at all (a control set or scheduled, a gust). */
+void dmf_sim_controls_at(const dmf_sim *sim, double t, dmf_controls *c);
+int dmf_sim_has_inputs(const dmf_sim *sim);
 int dmf_sim_inputs_reserve(dmf_sim *sim, long nsteps);
 void dmf_sim_inputs_free(dmf_sim *sim);
 

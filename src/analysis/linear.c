@@ -12,20 +12,32 @@ static const char *const lat_vars[] = {"v", "p", "r", "phi"};
 static const char *const full_vars[] = {"x", "y", "z", "uB", "vB", "wB",
                                         "p", "q", "r", "phi", "theta", "psi"};
 
+static const char *const long_inputs[] = {"de", "thrust", "ug", "wg"};
+static const char *const lat_inputs[] = {"da", "dr", "vg"};
+
 const char *const *dmf_linsys_vars(dmf_linsys sys)
 {
     return sys == DMF_LONG ? long_vars : sys == DMF_LAT ? lat_vars : full_vars;
 }
 
-/* A = E^-1 K with LAPACK's LU solve (dgesv). */
-static int solve_EK(int n, double *E, double *K, char *err, size_t errlen)
+const char *const *dmf_linsys_inputs(dmf_linsys sys) { return sys == DMF_LONG ? long_inputs : lat_inputs; }
+
+/* A = E^-1 K and B = E^-1 Ku with LAPACK's LU solve (dgesv) of E [A B] =
+ * [K Ku], K and Ku side by side in the rows of KK (4 + nin columns). */
+static int solve_EK(int n, int nin, double *E, double *KK, dmf_linmodel *out, char *err, size_t errlen)
 {
     lapack_int ipiv[DMF_LIN_N];
-    lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, n, n, E, n, ipiv, K, n);
+    int w = n + nin;
+    lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, n, w, E, n, ipiv, KK, w);
     if (info != 0) {
         snprintf(err, errlen, "the mass matrix of the linear model is singular "
                  "(check m - Zwdot and Ix Iz - Ixz^2)");
         return -1;
+    }
+    out->nin = nin;
+    for (int i = 0; i < n; i++) {
+        memcpy(out->A + i * n, KK + i * w, sizeof(double) * (size_t)n);
+        memcpy(out->B + i * nin, KK + i * w + n, sizeof(double) * (size_t)nin);
     }
     return 0;
 }
@@ -48,13 +60,16 @@ int dmf_linear_matrix(const dmf_vehicle *v, double g, dmf_linsys sys, dmf_linmod
          * dtheta'          = q */
         double E[16] = {m, -D[DMF_D_Xwdot], 0, 0, 0, m - D[DMF_D_Zwdot], 0, 0,
                         0, -D[DMF_D_Mwdot], v->Iy, 0, 0, 0, 0, 1};
-        double K[16] = {D[DMF_D_Xu], D[DMF_D_Xw], D[DMF_D_Xq], -m * g * ct,
+        /* Inputs: + Xde de + thrust, and the wind, whose velocity the
+         * derivatives' du and w are taken relative to. */
+        double K[32] = {D[DMF_D_Xu], D[DMF_D_Xw], D[DMF_D_Xq], -m * g * ct,
+                        D[DMF_D_Xde], 1, -D[DMF_D_Xu], -D[DMF_D_Xw],
                         D[DMF_D_Zu], D[DMF_D_Zw], D[DMF_D_Zq] + m * u0, -m * g * st,
+                        D[DMF_D_Zde], 0, -D[DMF_D_Zu], -D[DMF_D_Zw],
                         D[DMF_D_Mu], D[DMF_D_Mw], D[DMF_D_Mq], 0,
-                        0, 0, 1, 0};
-        if (solve_EK(4, E, K, err, errlen) != 0) return -1;
-        memcpy(out->A, K, sizeof K);
-        return 0;
+                        D[DMF_D_Mde], 0, -D[DMF_D_Mu], -D[DMF_D_Mw],
+                        0, 0, 1, 0, 0, 0, 0, 0};
+        return solve_EK(4, 4, E, K, out, err, errlen);
     }
     if (sys == DMF_LAT) {
         /* m v'                 = Yv v + Yp p + (Yr - m u0) r + m g cos(theta0) phi
@@ -62,13 +77,14 @@ int dmf_linear_matrix(const dmf_vehicle *v, double g, dmf_linsys sys, dmf_linmod
          * -Ixz p' + Iz r'      = Nv v + Np p + Nr r
          * phi'                 = p + tan(theta0) r */
         double E[16] = {m, 0, 0, 0, 0, v->Ix, -v->Ixz, 0, 0, -v->Ixz, v->Iz, 0, 0, 0, 0, 1};
-        double K[16] = {D[DMF_D_Yv], D[DMF_D_Yp], D[DMF_D_Yr] - m * u0, m * g * ct,
+        double K[28] = {D[DMF_D_Yv], D[DMF_D_Yp], D[DMF_D_Yr] - m * u0, m * g * ct,
+                        D[DMF_D_Yda], D[DMF_D_Ydr], -D[DMF_D_Yv],
                         D[DMF_D_Lv], D[DMF_D_Lp], D[DMF_D_Lr], 0,
+                        D[DMF_D_Lda], D[DMF_D_Ldr], -D[DMF_D_Lv],
                         D[DMF_D_Nv], D[DMF_D_Np], D[DMF_D_Nr], 0,
-                        0, 1, st / ct, 0};
-        if (solve_EK(4, E, K, err, errlen) != 0) return -1;
-        memcpy(out->A, K, sizeof K);
-        return 0;
+                        D[DMF_D_Nda], D[DMF_D_Ndr], -D[DMF_D_Nv],
+                        0, 1, st / ct, 0, 0, 0, 0};
+        return solve_EK(4, 3, E, K, out, err, errlen);
     }
     snprintf(err, errlen, "internal: dmf_linear_matrix takes long or lat");
     return -1;

@@ -164,6 +164,65 @@ int dmf_excite(const dmf_vehicle *v, const dmf_mode *mode, dmf_linsys sys, doubl
     return 0;
 }
 
+/* The linear system's inputs at t: the run's controls, and the wind on
+ * the reference path (the initial position moving on at the initial
+ * velocity: the linear model's own position differs to second order) in
+ * the FM axes of the reference attitude. */
+static void linear_inputs(const dmf_sim *sim, dmf_linsys sys, double t, double *u)
+{
+    dmf_controls c;
+    dmf_sim_controls_at(sim, t, &c);
+    const double *U0 = sim->trace.s[0].U;
+    vec3 r = v3_add(dmf_state_pos(U0), v3_scale(dmf_state_vel(U0), t));
+    vec3 w_I = dmf_wind_at(&sim->inputs, t, r);
+    const dmf_linear_config *L = dmf_vehicle_linear(&sim->vehicle);
+    mat3 R = dmf_quat_to_dcm(dmf_quat_from_euler(0, L->theta0, 0));
+    vec3 w = dmf_body_to_fm(m3_mul_v(&R, w_I));
+    if (sys == DMF_LONG) { u[0] = c.de; u[1] = c.thrust; u[2] = w.x; u[3] = w.z; }
+    else { u[0] = c.da; u[1] = c.dr; u[2] = w.y; u[3] = 0; }
+}
+
+static void linear_rate(const dmf_linmodel *lm, const double *x, const double *u, double *dx)
+{
+    for (int i = 0; i < DMF_LIN_N; i++) {
+        dx[i] = 0;
+        for (int k = 0; k < DMF_LIN_N; k++) dx[i] += lm->A[i * DMF_LIN_N + k] * x[k];
+        for (int k = 0; k < lm->nin; k++) dx[i] += lm->B[i * lm->nin + k] * u[k];
+    }
+}
+
+/* x' = A x + B u(t) by rk4 at the case's dt from x0, at each recorded
+ * time (out: trace.n rows of n values). */
+static void linear_forced(const dmf_sim *sim, const dmf_linmodel *lm, const double *x0, double *out)
+{
+    enum { n = DMF_LIN_N };
+    const dmf_trace *tr = &sim->trace;
+    double x[n], t = 0;
+    memcpy(x, x0, sizeof x);
+    for (size_t s = 0; s < tr->n; s++) {
+        double target = tr->s[s].t;
+        long steps = (long)ceil((target - t) / sim->cas.dt - 1e-9);
+        double h = steps > 0 ? (target - t) / (double)steps : 0;
+        for (long k = 0; k < steps; k++) {
+            double u0[DMF_LIN_NIN], um[DMF_LIN_NIN], u1[DMF_LIN_NIN], k1[n], k2[n], k3[n], k4[n], y[n];
+            linear_inputs(sim, lm->sys, t, u0);
+            linear_inputs(sim, lm->sys, t + h / 2, um);
+            linear_inputs(sim, lm->sys, t + h, u1);
+            linear_rate(lm, x, u0, k1);
+            for (int i = 0; i < n; i++) y[i] = x[i] + h / 2 * k1[i];
+            linear_rate(lm, y, um, k2);
+            for (int i = 0; i < n; i++) y[i] = x[i] + h / 2 * k2[i];
+            linear_rate(lm, y, um, k3);
+            for (int i = 0; i < n; i++) y[i] = x[i] + h * k3[i];
+            linear_rate(lm, y, u1, k4);
+            for (int i = 0; i < n; i++) x[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+            t += h;
+        }
+        t = target;
+        memcpy(out + s * n, x, sizeof x);
+    }
+}
+
 int dmf_compare_linear(const dmf_sim *sim, double g, dmf_linsys sys, double *max_err,
                        double *t_at, double *series, char *err, size_t errlen)
 {
@@ -192,6 +251,17 @@ int dmf_compare_linear(const dmf_sim *sim, double g, dmf_linsys sys, double *max
         snprintf(err, errlen, "the eigenvectors are degenerate: no modal solution");
         return -1;
     }
+    /* With inputs, x' = A x + B u(t) is integrated instead (rk4 at the
+     * case's dt), from the same x0. */
+    double *forced = NULL;
+    if (dmf_sim_has_inputs(sim)) {
+        forced = malloc(sizeof(double) * n * tr->n);
+        if (!forced) {
+            snprintf(err, errlen, "out of memory");
+            return -1;
+        }
+        linear_forced(sim, &lm, x0, forced);
+    }
     double lin_max[n] = {0};
     for (int pass = 0; pass < 2; pass++) {
         for (int i = 0; i < n; i++) if (pass) { max_err[i] = 0; t_at[i] = 0; }
@@ -201,7 +271,7 @@ int dmf_compare_linear(const dmf_sim *sim, double g, dmf_linsys sys, double *max
             for (int i = 0; i < n; i++) {
                 double complex acc = 0;
                 for (int k = 0; k < n; k++) acc += cvec[k] * vec[k * DMF_FULL_N + i] * cexp(lambda[k] * t);
-                xl[i] = creal(acc);
+                xl[i] = forced ? forced[s * n + i] : creal(acc);
                 if (!pass) { lin_max[i] = fmax(lin_max[i], fabs(xl[i])); continue; }
                 int speed = i == 0 || (sys == DMF_LONG && i == 1);
                 double norm = speed ? dmf_vehicle_linear(&sim->vehicle)->u0 : lin_max[i];
@@ -216,5 +286,6 @@ int dmf_compare_linear(const dmf_sim *sim, double g, dmf_linsys sys, double *max
             }
         }
     }
+    free(forced);
     return 0;
 }

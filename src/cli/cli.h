@@ -118,6 +118,7 @@ int cmd_modes(dmf_session *S, int argc, char **argv);
 int cmd_excite(dmf_session *S, int argc, char **argv);
 int cmd_compare(dmf_session *S, int argc, char **argv);
 int cmd_help(dmf_session *S, int argc, char **argv);
+int cmd_input(dmf_session *S, int argc, char **argv);
 
 /* Store (cmd_store.c) and the advance that stores. */
 int cmd_runs(dmf_session *S, int argc, char **argv);

@@ -94,6 +94,26 @@ const dmf_command dmf_commands[] = {
      "Rebuilds the run from the current vehicle and case at t = 0, applying any edits; "
      "the next `run` or `step` stores a new run.",
      {COMP_NONE, COMP_NONE, COMP_NONE}},
+    {"input", NULL, 1, -1, cmd_input,
+     "input NAME step T VALUE | ramp T0 T1 VALUE | doublet T0 WIDTH AMPLITUDE | 3211 T0 WIDTH "
+     "AMPLITUDE | sine AMPLITUDE FREQUENCY [T0] | table FILE | off | input gust table FILE | input list",
+     "schedule a control input or a flapping parameter in time",
+     "NAME is de, da, dr (deg), thrust (N), flap.f (Hz), flap.h0 (m), flap.theta0, flap.thetaM, "
+     "flap.phase (deg). The schedule's value is added to the set value (`set de 2`, `set thrust 10`, "
+     "`set flap.f 5`): `step` from T on; `ramp` from 0 at T0 to VALUE at T1, then held; `doublet` "
+     "+AMPLITUDE for WIDTH s from T0, then -AMPLITUDE for WIDTH s; `3211` the flight-test input, "
+     "+ - + - for 3, 2, 1 and 1 WIDTHs; `sine` AMPLITUDE sin(2 pi FREQUENCY (t - T0)) from T0 "
+     "(FREQUENCY in Hz); `table` two columns of FILE (t in s, value; blanks or commas; # "
+     "comments), linear between its points, its end values held, at most 128 points: the numbers are "
+     "kept, not the file's name. A number may carry a unit (`0.5s`, `0.01rad`). The schedule is the "
+     "case parameter input.NAME (its text, `show input.*`), so it is saved with the case and stored "
+     "with every run, and `rerun` flies it again bit for bit. `input gust table FILE` reads the wind "
+     "against distance flown (m, m/s) into gust.table and sets gust.model table. `input list` shows "
+     "the set values and the schedules. A control the aero model lacks is refused when the run is "
+     "built: option 2 has the elevator (the tail) only; flapping parameters need aero uvlm. The "
+     "applied values are the variables de, da, dr, thrust, flap_f, flap_h0, flap_theta0, "
+     "flap_thetaM, flap_phase.",
+     {COMP_NONE, COMP_NONE, COMP_NONE}},
     {"print", NULL, 1, -1, cmd_print, "print VAR...",
      "print current values of variables, tab-separated, full precision",
      "One line of values (17 significant digits) in the order given, for scripts and awk. "

@@ -62,9 +62,18 @@ static double applied(const dmf_sim *sim, int i, double t)
     return set + dmf_schedule_value(&sim->schedule[i], t) * dmf_input_to_si(i);
 }
 
-void dmf_sim_inputs_at(dmf_sim *sim, double t)
+void dmf_sim_inputs_at(dmf_sim *sim, double t) { dmf_sim_controls_at(sim, t, &sim->inputs.controls); }
+
+int dmf_sim_has_inputs(const dmf_sim *sim)
 {
-    dmf_controls *c = &sim->inputs.controls;
+    int any = sim->cas.de != 0 || sim->cas.da != 0 || sim->cas.dr != 0 || sim->cas.thrust != 0 ||
+              sim->wind.model != DMF_GUST_NONE;
+    for (int i = 0; i < DMF_NINPUTS; i++) any |= sim->schedule[i].kind != DMF_SCHED_OFF;
+    return any;
+}
+
+void dmf_sim_controls_at(const dmf_sim *sim, double t, dmf_controls *c)
+{
     c->de = applied(sim, DMF_IN_de, t);
     c->da = applied(sim, DMF_IN_da, t);
     c->dr = applied(sim, DMF_IN_dr, t);
