@@ -187,6 +187,19 @@ int dmf_uvlm_advance(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, dmf_uvlm_f
 
 const char *dmf_uvlm_error(const dmf_uvlm *s);
 
+/* The flapping kinematics as inputs, for the loads and advance calls that
+ * follow (until set again): heave h0 sin(psi), pitch ThetaM + Theta0
+ * sin(psi + Phi), with the phase psi (rad) and the rates of all of them,
+ * which the wing's velocity takes (the caller integrates the phase, so
+ * that a change of frequency does not jump the wing).  NULL: the
+ * configuration's kinematics at psi = w t. */
+typedef struct {
+    double psi, psi_rate;        /* rad, rad/s */
+    double h0, theta_m, theta0, phi;
+    double h0_rate, theta_m_rate, theta0_rate, phi_rate;
+} dmf_uvlm_flap;
+void dmf_uvlm_set_flap(dmf_uvlm *s, const dmf_uvlm_flap *f);
+
 /* Committed state. */
 double dmf_uvlm_time(const dmf_uvlm *s);
 int dmf_uvlm_rows(const dmf_uvlm *s);              /* N, the rows kept */

@@ -56,6 +56,7 @@ typedef struct {
     int farwake;               /* 1: the dropped wake continues to infinity */
     double massratio;          /* largest wing added mass / vehicle mass allowed (explicit) */
     int coupling;              /* coupling_scheme */
+    double settle;             /* s: a flapping input's change reaches the wing in this time */
 } uvlm_case_config;
 DMF_MODEL_CFG_FITS(uvlm_case_config);
 
@@ -99,6 +100,10 @@ static const dmf_param uvlm_params[] = {
     CREAL("uvlm.massratio", massratio, "", 0.2, 0, 100, 1,
           "option 2: largest added mass of the wing (rho pi c^2 b / 4) over the vehicle's mass "
           "that aero uvlm accepts; its explicit coupling diverges above about 0.28"),
+    CREAL("flap.settle", settle, "s", 0.1, 0, 100, 0,
+          "option 2: the time a change of a flapping input (input flap.*) takes to reach the wing: "
+          "a critically damped response, 99 % after it, so that a step of flap.f or flap.h0 "
+          "moves the wing smoothly (0: at once; a step then jumps the wing's velocity)"),
     CCHOICE("uvlm.coupling", coupling, coupling_names, "explicit",
             "option 2: explicit (loads handed over once per step, the seed) or partitioned (the "
             "wing's heave added mass moved to the body's side: stable for light vehicles)"),
@@ -134,6 +139,10 @@ typedef struct {
      * the air's velocity there, 3 n values each (n = nx ny). */
     int npoints;
     double *points, *wind;
+    /* The flapping parameters as inputs: their committed values and rates
+     * (f Hz, h0 m, Theta0, ThetaM, Phi rad) and phase psi at t_now, the
+     * critically damped response's rate (1/s, 0: at once), the incidence. */
+    double flap_y[5], flap_yd[5], flap_psi, flap_a, incidence;
     char err[256];
 } uvlm_model;
 
@@ -204,6 +213,11 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     m->tail_CLa = vc->tail_CLa;
     m->tail_incidence = vc->tail_incidence;
     m->drag_model = vc->drag;
+    /* 1 - (1 + a t) e^(-a t) = 0.99 at t = settle */
+    m->flap_a = cc->settle > 0 ? 6.6383520679 / cc->settle : 0;
+    m->incidence = vc->wing.incidence;
+    const double flap0[5] = {cc->flap.f, cc->flap.h0, cc->flap.theta0, cc->flap.thetaM, cc->flap.phase};
+    memcpy(m->flap_y, flap0, sizeof flap0);
     m->CD0 = vc->CD0;
     m->CDi = vc->CDi;
     vec3 vB, wB;
@@ -289,6 +303,41 @@ static const double *wing_wind(uvlm_model *m, const dmf_inputs *in, double t, co
     return m->wind;
 }
 
+/* The flapping parameters at t: from the committed ones towards the
+ * commanded ones (held over the step) by the exact critically damped
+ * response y'' + 2 a y' + a^2 y = a^2 u; the phase by the trapezoid rule
+ * of 2 pi f.  With no flapping input, the configuration's kinematics. */
+static void flap_inputs(uvlm_model *m, double t, const dmf_inputs *in, double y[5], double yd[5],
+                        double *psi)
+{
+    const dmf_controls *c = &in->controls;
+    const double u[5] = {c->flap_f, c->flap_h0, c->flap_theta0, c->flap_thetaM, c->flap_phase};
+    double tau = t - m->t_now, a = m->flap_a, decay = exp(-a * tau);
+    for (int k = 0; k < 5; k++) {
+        if (tau == 0) { y[k] = m->flap_y[k]; yd[k] = m->flap_yd[k]; continue; }
+        if (a == 0) { y[k] = u[k]; yd[k] = 0; continue; }
+        double e0 = m->flap_y[k] - u[k], b = m->flap_yd[k] + a * e0;
+        y[k] = u[k] + (e0 + b * tau) * decay;
+        yd[k] = (m->flap_yd[k] - a * b * tau) * decay;
+    }
+    *psi = m->flap_psi + M_PI * (m->flap_y[0] + y[0]) * tau;
+    dmf_uvlm_flap f = {*psi, 2 * M_PI * y[0], y[1], y[3] + m->incidence, y[2], y[4],
+                       yd[1], yd[3], yd[2], yd[4]};
+    dmf_uvlm_set_flap(m->wing, &f);
+}
+
+/* Hand the wing its kinematics at t; 1 when they are inputs (y, yd, psi
+ * filled), 0 when the configuration's. */
+static int flap_for(uvlm_model *m, double t, const dmf_inputs *in, double y[5], double yd[5], double *psi)
+{
+    if (!(in && in->controls.flap_given)) {
+        dmf_uvlm_set_flap(m->wing, NULL);
+        return 0;
+    }
+    flap_inputs(m, t, in, y, yd, psi);
+    return 1;
+}
+
 static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *in, dmf_loads *out)
 {
     uvlm_model *m = self;
@@ -296,6 +345,8 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
     mat3 R = dmf_quat_to_dcm(dmf_state_quat(U));
     dmf_uvlm_motion mo = wing_motion(m, U, &v_B, &w_B);
     mo.wind = wing_wind(m, in, t, U, &R);
+    double y[5], yd[5], psi;
+    flap_for(m, t, in, y, yd, &psi);
     /* Drag and tail see the velocity relative to the air. */
     vec3 v_air = v3_sub(v_B, wind_if(&mo, in, t, U, &R, v3(0, 0, 0)));
     dmf_uvlm_forces f;
@@ -354,9 +405,16 @@ static int uvlm_advance(void *self, double t, const double *U, const dmf_inputs 
     dmf_uvlm_motion mo = wing_motion(m, U, &v_B, &w_B);
     mat3 R = dmf_quat_to_dcm(dmf_state_quat(U));
     mo.wind = wing_wind(m, in, t, U, &R);
+    double y[5], yd[5], psi = 0;
+    int flapping = flap_for(m, t, in, y, yd, &psi);
     if (dmf_uvlm_advance(m->wing, t, &mo, NULL) != 0) {
         snprintf(m->err, sizeof m->err, "%s", dmf_uvlm_error(m->wing));
         return -1;
+    }
+    if (flapping) {
+        memcpy(m->flap_y, y, sizeof y);
+        memcpy(m->flap_yd, yd, sizeof yd);
+        m->flap_psi = psi;
     }
     m->wn_prev2 = m->wn_prev;
     m->wn_prev = m->wn_now;

@@ -78,6 +78,8 @@ typedef struct {
 
 struct dmf_uvlm {
     dmf_uvlm_config cfg;
+    int flap_on;          /* the kinematics are inputs (dmf_uvlm_set_flap) */
+    dmf_uvlm_flap flap;
     int nx, ny, n, N, np1; /* np1 = ny + 1 */
     double dx, dy, S, dshed, w, xp; /* panel chord, panel span, area, shed offset, omega, pivot x */
     double *xi_row;   /* nx + 1 lattice row positions (plate x) */
@@ -153,6 +155,12 @@ int dmf_uvlm_rows_for(double nc, double c, double U, double dt)
     return (int)r;
 }
 
+void dmf_uvlm_set_flap(dmf_uvlm *s, const dmf_uvlm_flap *f)
+{
+    s->flap_on = f != NULL;
+    if (f) s->flap = *f;
+}
+
 double dmf_uvlm_k_chord(double f, double c, double U) { return 2 * M_PI * f * c / U; }
 double dmf_uvlm_k_semichord(double f, double c, double U) { return M_PI * f * c / U; }
 double dmf_uvlm_f_from_k_chord(double k, double c, double U) { return k * U / (2 * M_PI * c); }
@@ -164,6 +172,17 @@ static void relative(const dmf_uvlm *s, double t, pose *P)
     const dmf_uvlm_kinematics *k = &s->cfg.kin;
     double wt = s->w * t;
     P->t = t;
+    if (s->flap_on) { /* the kinematics as inputs */
+        const dmf_uvlm_flap *f = &s->flap;
+        double a = f->psi + f->phi;
+        P->h = f->h0 * sin(f->psi);
+        P->hd = f->h0_rate * sin(f->psi) + f->h0 * f->psi_rate * cos(f->psi);
+        P->th = f->theta_m + f->theta0 * sin(a);
+        P->thd = f->theta_m_rate + f->theta0_rate * sin(a) + f->theta0 * (f->psi_rate + f->phi_rate) * cos(a);
+        P->ct = cos(P->th);
+        P->st = sin(P->th);
+        return;
+    }
     P->h = k->h0 * sin(wt);
     P->hd = k->h0 * s->w * cos(wt);
     P->th = k->theta_m + k->theta0 * sin(wt + k->phi);

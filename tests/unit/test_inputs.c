@@ -259,6 +259,73 @@ static void test_thrust(void **state)
     dmf_sim_free(sim);
 }
 
+/* The largest second difference of the wing's heave (m) and pitch (rad)
+ * over steps of a captive flapping drone (a coarse lattice: the motion is
+ * what is checked) whose flap.f steps from 5 to 13 Hz at 0.025 s, an
+ * eighth of a period (heave and pitch both move there): a jump of the
+ * velocity v shows as v dt there. */
+static void flap_step_run(const char *settle, double *d2h, double *d2th, dmf_sim **keep)
+{
+    dmf_vehicle v;
+    dmf_case c;
+    test_load_script("data/drone.dmf", &v, &c);
+    set(&v, &c, "aero", "uvlm");
+    set(&v, &c, "motion", "captive");
+    set(&v, &c, "flap.f", "5");
+    set(&v, &c, "flap.h0", "0.02");
+    set(&v, &c, "flap.theta0", "5");
+    set(&v, &c, "flap.phase", "90");
+    set(&v, &c, "flap.settle", settle);
+    set(&v, &c, "wing.nx", "2");
+    set(&v, &c, "wing.ny", "6");
+    set(&v, &c, "uvlm.nc", "1");
+    set(&v, &c, "dt", "0.0001");
+    set(&v, &c, "input.flap.f", "step 0.025 8");
+    dmf_sim *sim = test_sim(&v, &c, 1);
+    test_advance(sim, 500); /* 0.05 s */
+    int ih = dmf_var_find("heave"), ith = dmf_var_find("wpitch");
+    double var[DMF_NVARS], h[3] = {0}, th[3] = {0};
+    *d2h = *d2th = 0;
+    for (size_t k = 0; k < sim->trace.n; k++) {
+        dmf_vars_eval(&sim->trace.s[k], &sim->vehicle, var);
+        h[0] = h[1]; h[1] = h[2]; h[2] = var[ih];
+        th[0] = th[1]; th[1] = th[2]; th[2] = var[ith] * DEG;
+        if (k >= 2) {
+            *d2h = fmax(*d2h, fabs(h[2] - 2 * h[1] + h[0]));
+            *d2th = fmax(*d2th, fabs(th[2] - 2 * th[1] + th[0]));
+        }
+    }
+    if (keep) *keep = sim;
+    else dmf_sim_free(sim);
+}
+
+static void test_flap_frequency_step(void **state)
+{
+    (void)state;
+    double d2h, d2th, jump_h, jump_th;
+    dmf_sim *a, *b;
+    flap_step_run("0.02", &d2h, &d2th, &a);
+    flap_step_run("0", &jump_h, &jump_th, NULL);
+    /* At once, the velocity jumps by h0 (2 pi 8 Hz) cos(pi/4) = 0.7 m/s
+     * over one step (the phase is integrated by the trapezoid rule): 3.5e-5
+     * m in a second difference at dt = 1e-4 s (the pitch rate by 3.1 rad/s,
+     * 1.5e-4 rad).  Settled over 0.02 s the wing moves smoothly: the second
+     * differences stay those of the flapping itself at 13 Hz, h0 w^2 dt^2 =
+     * 1.3e-6 m, and of the settling's acceleration, about 9e-7 m. */
+    assert_true(jump_h > 2e-5 && jump_th > 1e-4);
+    assert_true(d2h < 0.1 * jump_h && d2th < 0.1 * jump_th);
+    /* The frequency did change: 13 Hz applied at the end. */
+    double var[DMF_NVARS];
+    dmf_vars_eval(&a->trace.s[a->trace.n - 1], &a->vehicle, var);
+    assert_close(var[dmf_var_find("flap_f")], 13, 0);
+    /* A run through the change is the same bit for bit. */
+    flap_step_run("0.02", &d2h, &d2th, &b);
+    assert_int_equal(a->trace.n, b->trace.n);
+    assert_memory_equal(a->trace.s, b->trace.s, sizeof *a->trace.s * a->trace.n);
+    dmf_sim_free(a);
+    dmf_sim_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -267,6 +334,7 @@ int main(void)
         cmocka_unit_test(test_gust_linear_vs_nonlinear),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_thrust),
+        cmocka_unit_test(test_flap_frequency_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
