@@ -36,10 +36,39 @@ static void print_mode(const dmf_mode *m)
     else printf("%12s %12s\n", "-", "-");
 }
 
+/* `modes long|lat matrices`: A and B of x' = A x + B u, a row per state. */
+static int print_matrices(dmf_session *S, dmf_linsys sys)
+{
+    if (sys == DMF_FULL) return cli_error(S, "modes full matrices: the full Jacobian has no inputs; "
+                                             "use long or lat");
+    dmf_linmodel lm;
+    if (dmf_linear_matrix(cur_vehicle(S), cur_case(S)->g, sys, &lm, S->err, sizeof S->err) != 0)
+        return CMD_ERROR;
+    const char *const *x = dmf_linsys_vars(sys), *const *u = dmf_linsys_inputs(sys);
+    printf("# %-7s", "x'");
+    for (int j = 0; j < lm.n; j++) printf(" %14s", x[j]);
+    for (int j = 0; j < lm.nin; j++) printf(" %14s", u[j]);
+    printf("\n");
+    for (int i = 0; i < lm.n; i++) {
+        printf("  %-7s", x[i]);
+        for (int j = 0; j < lm.n; j++) printf(" %14.7g", lm.A[i * lm.n + j]);
+        for (int j = 0; j < lm.nin; j++) printf(" %14.7g", lm.B[i * lm.nin + j]);
+        printf("\n");
+    }
+    return CMD_OK;
+}
+
 int cmd_modes(dmf_session *S, int argc, char **argv)
 {
     dmf_linsys systems[2] = {DMF_LONG, DMF_LAT};
     int nsys = 2;
+    if (argc == 3) {
+        if (strcmp(argv[2], "matrices") != 0)
+            return cli_error(S, "modes %s: '%.40s' is not known; `modes %s matrices` prints A and B",
+                             argv[1], argv[2], argv[1]);
+        if (parse_system(S, argv[1], &systems[0]) != 0) return CMD_ERROR;
+        return print_matrices(S, systems[0]);
+    }
     if (argc == 2) {
         if (parse_system(S, argv[1], &systems[0]) != 0) return CMD_ERROR;
         nsys = 1;

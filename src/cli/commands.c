@@ -124,12 +124,14 @@ const dmf_command dmf_commands[] = {
      "A header line starting with # names the variables and units; then one tab-separated "
      "line every N steps (default 1) and after the last step.",
      {COMP_VAR, COMP_VAR, COMP_VAR}},
-    {"modes", NULL, 0, 1, cmd_modes, "modes [long|lat|full]",
+    {"modes", NULL, 0, 2, cmd_modes, "modes [long|lat|full] | modes long|lat matrices",
      "eigenvalues of the linear model and the named modes",
      "Longitudinal (eq. 3.5) and lateral (eq. 3.6) state matrices about the reference "
      "condition, or `full`: the numerical Jacobian of the nonlinear model of the case's "
      "aero model (none or linear: a model with a wake has no state-only Jacobian). One line per mode: name, real and imaginary part, damping ratio, natural "
-     "frequency, period, time to half (or double) amplitude.",
+     "frequency, period, time to half (or double) amplitude. `modes long matrices` and `modes lat "
+     "matrices` print A and B of x' = A x + B u, a row per state: the inputs de, thrust and the "
+     "wind ug, wg (long), da, dr, vg (lat), SI units and rad, FM axes.",
      {COMP_SYSTEM, COMP_NONE, COMP_NONE}},
     {"excite", NULL, 1, 2, cmd_excite, "excite MODE [AMPLITUDE]",
      "start from the reference condition perturbed along a mode",

@@ -166,11 +166,12 @@ assert_match "help frames: R takes inertial to body" "$OUT" "v_B = R v_I"
 
 run_dmf -c 'help variables'
 assert_rc "help variables: exit status 0" 0
-# The 37 variables of the core issue, then the outputs of the aero models:
-# the wing variables of option 2, the constant model's force.
+# The 37 variables of the core issue and those of the inputs and the wind,
+# then the outputs of the aero models: the wing variables of option 2, the
+# constant model's force.
 assert_eq "help variables: the core list, then the models' outputs" \
     "$(printf '%s\n' "$OUT" | awk '{ printf "%s ", $1 }')" \
-    "t x y z uI vI wI uB vB wB p q r q1 q2 q3 q4 phi theta psi alpha gamma vT FxI FyI FzI FxB FyB FzB L M N CL CD CM CXI CZI CXB CZB LD CLw CDw CMw wake heave wpitch GammaTE Fconst "
+    "t x y z uI vI wI uB vB wB p q r q1 q2 q3 q4 phi theta psi alpha gamma vT FxI FyI FzI FxB FyB FzB L M N CL CD CM CXI CZI CXB CZB LD de da dr thrust flap_f flap_h0 flap_theta0 flap_thetaM flap_phase wxI wyI wzI vG gammaG CLw CDw CMw wake heave wpitch GammaTE Fconst "
 NVARS=$(printf '%s\n' "$OUT" | grep -c '')
 assert_match "help variables: z is up, in m, inertial" "$OUT" "^  z +m +inertial +CG position along Z \(up\)$"
 assert_match "help variables: q in deg/s, body" "$OUT" "^  q +deg/s +body "

@@ -16,6 +16,13 @@ assert_lines "input list: a header, nine inputs and the gust" "$OUT" 11
 run_dmf -q --db "$DB" "$J" -c 'show derivatives'
 assert_match "show derivatives: the control derivatives" "$OUT" "^  Cmde +0 +Mde +0 +N m/rad +computed$"
 
+run_dmf -q --db "$DB" "$J" -c 'set Cmde -1.1; modes long matrices'
+assert_match "modes long matrices: the header names the states and the inputs" "$OUT" "^# x' +du +w +q +dtheta +de +thrust +ug +wg$"
+assert_match "modes long matrices: q' from de is Mde / Iy (no Mwdot)" "$OUT" "^  q .* -11.51711 +0 +"
+assert_match "modes long matrices: thrust gives du' = 1 / m" "$OUT" "^  du .* 5.770673e-05 "
+run_dmf -q --db "$DB" "$J" -c 'modes full matrices'
+assert_match "modes full matrices: refused with the reason" "$ERR" "the full Jacobian has no inputs"
+
 # The applied values are variables; the schedule is in the run's snapshot.
 run_dmf -q --db "$DB" "$J" -c 'set Cmde -1.1; input de doublet 1 0.5 2; set thrust 100; run 1.2; print de thrust; run 0.4; print de; run 1; print de t q theta'
 assert_rc "a doublet flown" 0

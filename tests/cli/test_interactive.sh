@@ -139,7 +139,7 @@ completed a 'help wat' 'help watch '
 completed a 'case u' 'case use '
 completed a 'modes f' 'modes full '
 completed a 'compare li' 'compare linear '
-completed a 'print vB gam' 'print vB gamma '
+completed a 'print vB alp' 'print vB alpha '
 completed a 'set aero l' 'set aero linear '
 # A model's own parameters, choice and output complete like the core's
 # (the constant-force model: one file and one registry row).
