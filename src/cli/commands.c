@@ -104,7 +104,7 @@ const dmf_command dmf_commands[] = {
      "+AMPLITUDE for WIDTH s from T0, then -AMPLITUDE for WIDTH s; `3211` the flight-test input, "
      "+ - + - for 3, 2, 1 and 1 WIDTHs; `sine` AMPLITUDE sin(2 pi FREQUENCY (t - T0)) from T0 "
      "(FREQUENCY in Hz); `table` two columns of FILE (t in s, value; blanks or commas; # "
-     "comments), linear between its points, its end values held, at most 128 points: the numbers are "
+     "comments), linear between its points, its end values held, at most 128 points in 2047 bytes of text: the numbers are "
      "kept, not the file's name. A number may carry a unit (`0.5s`, `0.01rad`). The schedule is the "
      "case parameter input.NAME (its text, `show input.*`), so it is saved with the case and stored "
      "with every run, and `rerun` flies it again bit for bit. `input gust table FILE` reads the wind "

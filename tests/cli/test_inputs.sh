@@ -65,4 +65,15 @@ assert_eq "the wind at the CG after 272 m: -3 m/s (down)" "$(field 1 "$OUT")" "-
 assert_match "vT (air) and vG (ground) differ in the wind" "$(field 2 "$OUT") $(field 3 "$OUT")" "^13[0-9.]+ 13[0-9.]+$"
 run_dmf -q --db "$DB" "$J" -c "input gust table $TMPD/wind.txt; show gust.model gust.table"
 assert_match "input gust table sets gust.model table" "$OUT" "^gust.model = table"
+
+# A file of before the wind (sample_state without wxI wyI wzI): opening it
+# adds them, 0 in its rows, and its samples read as before (vT = vG).
+old=$TMPD/old.db
+run_dmf -q --db "$old" "$J" -c 'set store.every 100; run 1'
+VT_BEFORE=$(sqlite3 "$old" 'SELECT vT FROM samples WHERE run = 1 ORDER BY step DESC LIMIT 1')
+sqlite3 "$old" 'DROP VIEW samples; ALTER TABLE sample_state DROP COLUMN wxI; ALTER TABLE sample_state DROP COLUMN wyI; ALTER TABLE sample_state DROP COLUMN wzI'
+run_dmf -q --db "$old" -c 'runs'
+assert_rc "a file without the wind columns opens" 0
+assert_eq "its samples read as before: the wind 0, vT = vG" \
+    "$(sqlite3 "$old" 'SELECT wxI, wzI, vT, vT = vG FROM samples WHERE run = 1 ORDER BY step DESC LIMIT 1')" "0.0|0.0|$VT_BEFORE|1"
 done_testing
