@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include "cli.h"
 #include "dmf/clock.h"
+#include "table.h"
 
 /* Progress bar on stderr, drawn only once a run has taken a second. */
 typedef struct {
@@ -29,15 +30,45 @@ static int progress_sink(void *ctx, dmf_sim *sim)
     return 0;
 }
 
+/* On a terminal the watched columns are all one width, enough for a value
+ * of %.10g (16 characters: -1.234567891e-05) and for the longest
+ * name[unit]; elsewhere they are tab-separated (table.h). */
+static int watch_width(void)
+{
+    static int width; /* the same for every watch: found once */
+    if (width) return width;
+    width = 16;
+    for (int k = 0; k < DMF_NVARS; k++) {
+        const dmf_var *v = dmf_var_at(k);
+        int w = (int)(strlen(v->name) + (v->unit[0] ? strlen(v->unit) + 2 : 0));
+        if (w > width) width = w;
+    }
+    return width;
+}
+
 static void print_watch_header(dmf_session *S)
 {
-    printf("#");
+    char names[DMF_ARGS_MAX][64];
+    const char *cells[DMF_ARGS_MAX];
     for (int i = 0; i < S->nwatch; i++) {
         const dmf_var *v = dmf_var_at(S->watch[i]);
-        printf("%s%s%s%s%s", i ? "\t" : " ", v->name, v->unit[0] ? "[" : "", v->unit,
-               v->unit[0] ? "]" : "");
+        snprintf(names[i], sizeof names[i], "%s%s%s%s", v->name, v->unit[0] ? "[" : "", v->unit,
+                 v->unit[0] ? "]" : "");
+        cells[i] = names[i];
     }
-    printf("\n");
+    table_line(1, cells, S->nwatch, watch_width());
+}
+
+/* One watched line of the variables var, in the columns of the header. */
+static void print_watch_row(dmf_session *S, const double *var)
+{
+    char text[DMF_ARGS_MAX][32];
+    const char *cells[DMF_ARGS_MAX];
+    for (int i = 0; i < S->nwatch; i++) {
+        snprintf(text[i], sizeof text[i], "%.10g", var[S->watch[i]]);
+        cells[i] = text[i];
+    }
+    table_line(0, cells, S->nwatch, watch_width());
 }
 
 static int watch_sink(void *ctx, dmf_sim *sim)
@@ -50,8 +81,7 @@ static int watch_sink(void *ctx, dmf_sim *sim)
         print_watch_header(S);
         S->watch_header_due = 0;
     }
-    for (int i = 0; i < S->nwatch; i++) printf("%s%.10g", i ? "\t" : "", var[S->watch[i]]);
-    printf("\n");
+    print_watch_row(S, var);
     return 0;
 }
 
@@ -223,7 +253,8 @@ int cmd_reset(dmf_session *S, int argc, char **argv)
     return dmf_ws_reset(&S->ws, S->err, sizeof S->err) ? CMD_OK : CMD_ERROR;
 }
 
-/* Parse variable names into indices; "every N" ends the list for watch. */
+/* Parse variable names (blanks or commas between) into indices; "every N"
+ * ends the list for watch. */
 static int parse_vars(dmf_session *S, int argc, char **argv, int *idx, long *every)
 {
     int n = 0;
@@ -236,9 +267,14 @@ static int parse_vars(dmf_session *S, int argc, char **argv, int *idx, long *eve
                 return cli_error(S, "watch: every '%.40s' is not a step count (1 to 1e9)", argv[i + 1]), -1;
             break;
         }
-        int k = dmf_var_find(argv[i]);
-        if (k < 0) return cli_error(S, "unknown variable '%.60s' (`help variables` lists them)", argv[i]), -1;
-        idx[n++] = k;
+        char list[DMF_LINE_MAX + 1], *save; /* commas separate names too, as in plot */
+        snprintf(list, sizeof list, "%s", argv[i]);
+        for (char *name = strtok_r(list, ",", &save); name; name = strtok_r(NULL, ",", &save)) {
+            int k = dmf_var_find(name);
+            if (k < 0) return cli_error(S, "unknown variable '%.60s' (`help variables` lists them)", name), -1;
+            if (n == DMF_ARGS_MAX) return cli_error(S, "%s: at most %d variables", argv[0], DMF_ARGS_MAX), -1;
+            idx[n++] = k;
+        }
     }
     if (n == 0) return cli_error(S, "%s: no variables named (`help variables` lists them)", argv[0]), -1;
     return n;

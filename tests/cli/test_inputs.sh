@@ -14,7 +14,7 @@ assert_match "input list: the others off" "$OUT" "^  flap.f +0 Hz +off$"
 assert_lines "input list: a header, nine inputs and the gust" "$OUT" 11
 
 run_dmf -q --db "$DB" "$J" -c 'show derivatives'
-assert_match "show derivatives: the control derivatives" "$OUT" "^  Cmde +0 +Mde +0 +N m/rad +computed$"
+assert_match "show derivatives: the control derivatives" "$OUT" "^  Cmde[[:space:]]+0[[:space:]]+Mde[[:space:]]+0[[:space:]]+N m/rad[[:space:]]+computed$"
 
 run_dmf -q --db "$DB" "$J" -c 'set Cmde -1.1; modes long matrices'
 assert_match "modes long matrices: the header names the states and the inputs" "$OUT" "^# x' +du +w +q +dtheta +de +thrust +ug +wg$"
