@@ -259,6 +259,36 @@ static void test_thrust(void **state)
     dmf_sim_free(sim);
 }
 
+/* Option 2's elevator is its tail: de adds to tail.incidence, so the
+ * loads of a captive drone in level flight change by the tail's lift
+ * q S_t CLa_t de (up, +Z body) and its moment about the CG, -tail.dist
+ * times that (nose down for de > 0). */
+static void test_uvlm_elevator(void **state)
+{
+    (void)state;
+    dmf_vehicle v;
+    dmf_case c;
+    test_load_script("data/drone.dmf", &v, &c);
+    set(&v, &c, "aero", "uvlm");
+    set(&v, &c, "motion", "captive");
+    double F[2], M[2];
+    for (int k = 0; k < 2; k++) {
+        set(&v, &c, "de", k ? "2" : "0");
+        dmf_sim *sim = test_sim(&v, &c, 1);
+        assert_int_equal(dmf_sim_current_loads(sim), 0);
+        F[k] = sim->now.loads.force_I.z;
+        M[k] = sim->now.loads.moment_B.y;
+        dmf_sim_free(sim);
+    }
+    dmf_param_target t = {&v, &c, NULL};
+    double St = dmf_param_get_si(dmf_param_find("tail.S"), t), CLa = dmf_param_get_si(dmf_param_find("tail.CLa"), t);
+    double dist = dmf_param_get_si(dmf_param_find("tail.dist"), t), U = fabs(c.uI);
+    double dL = 0.5 * v.rho * U * U * St * CLa * 2 * DEG;
+    assert_true(dL > 0.1);
+    assert_close(F[1] - F[0], dL, 1e-9 * dL);
+    assert_close(M[1] - M[0], -dist * dL, 1e-9 * dist * dL);
+}
+
 /* The largest second difference of the wing's heave (m) and pitch (rad)
  * over steps of a captive flapping drone (a coarse lattice: the motion is
  * what is checked) whose flap.f steps from 5 to 13 Hz at 0.025 s, an
@@ -335,6 +365,7 @@ int main(void)
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_thrust),
         cmocka_unit_test(test_flap_frequency_step),
+        cmocka_unit_test(test_uvlm_elevator),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
