@@ -29,6 +29,7 @@ state.h core
 stepper.h core
 descriptor.h core
 clock.h core
+progress.h core
 aero.h aero
 aero_linear.h aero
 wing.h aero
@@ -41,6 +42,8 @@ sim.h sim
 vars.h sim
 wind.h sim
 analysis.h analysis
+trim.h analysis
+trim_modes.h analysis
 store.h store
 plot.h plot
 run.h run

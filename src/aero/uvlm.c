@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <cblas.h>
 #include <lapacke.h>
 #include <omp.h>
 #include "dmf/uvlm.h"
@@ -29,6 +30,11 @@
 
 #define MAX_PANELS 4096
 #define MAX_ROWS 100000
+/* The seed's restriction on dt: the shedding line moves at most a quarter
+ * chord per step.  A step of exactly a quarter chord (U dt = c / 4) is
+ * within it whatever the round-off of the positions, hence the margin
+ * (relative 1e-6: far above round-off, far below what matters). */
+#define LONG_STEP_CHORDS (0.25 * (1 + 1e-6))
 
 static inline vec3 v3p(const double *a) { return v3(a[0], a[1], a[2]); }
 
@@ -83,7 +89,12 @@ struct dmf_uvlm {
     int nx, ny, n, N, np1; /* np1 = ny + 1 */
     double dx, dy, S, dshed, w, xp; /* panel chord, panel span, area, shed offset, omega, pivot x */
     double *xi_row;   /* nx + 1 lattice row positions (plate x) */
-    double *eta;      /* ny + 1 */
+    double *eta;      /* ny + 1 spanwise panel edges */
+    double *eta_c;    /* ny: collocation points' spanwise position */
+    double *eta_m;    /* ny: panel mid-spans, where a panel's load acts */
+    double *deta;     /* ny: panel spans */
+    double *dgy_w;    /* ny: weight of Gamma_{j+1} - Gamma_{j-1} in a panel's spanwise
+                         vortex term, deta_j / (eta_m_{j+1} - eta_m_{j-1}) (1/2 uniform) */
     double *A_lu;     /* n x n LU (column-major, LAPACK) */
     int *ipiv;
     double *T;        /* n x n row-major: normal velocity of the chordwise segments */
@@ -122,6 +133,16 @@ static int fail(dmf_uvlm *s, int code, const char *fmt, const char *what)
 {
     snprintf(s->err, sizeof s->err, fmt, what);
     return code;
+}
+
+const char *const dmf_uvlm_spacing_names[] = {[DMF_UVLM_SPACING_UNIFORM] = "uniform",
+                                              [DMF_UVLM_SPACING_COSINE] = "cosine", NULL};
+
+/* The set-up's progress to the caller; ECANCELLED when it asks to stop. */
+static int report(dmf_uvlm *s, const char *stage, double done)
+{
+    if (dmf_progress_report(s->cfg.progress, stage, done) == 0) return 0;
+    return fail(s, DMF_UVLM_ECANCELLED, "uvlm: set-up cancelled%s", "");
 }
 
 void dmf_uvlm_defaults(dmf_uvlm_config *cfg)
@@ -202,7 +223,7 @@ static mat3 ry(double ct, double st)
  * mid-span. */
 static inline vec3 colloc(const dmf_uvlm *s, int i, int j)
 {
-    return v3(-0.25 * s->cfg.c + (i + 0.75) * s->dx, -0.5 * s->cfg.b + (j + 0.5) * s->dy, 0);
+    return v3(-0.25 * s->cfg.c + (i + 0.75) * s->dx, s->eta_c[j], 0);
 }
 
 /* Plate point (xi, eta, 0) in wing axes. */
@@ -538,7 +559,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
 static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres *E)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
-    const double rho = s->cfg.rho, dx = s->dx, dy = s->dy;
+    const double rho = s->cfg.rho, dx = s->dx;
     /* trailing-segment downwash */
     const int par = n >= 256;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads) if (par)
@@ -565,10 +586,10 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
         double xcen = -0.25 * s->cfg.c + (i + 0.5) * dx;
         for (int j = 0; j < ny; j++) {
             int k = i * ny + j;
-            double et = colloc(s, i, j).y; /* mid-span */
+            double et = s->eta_m[j], dy = s->deta[j];
             double g = s->gam_t[k];
             double dgx = g - (i > 0 ? s->gam_t[k - ny] : 0);
-            double dgy = 0.5 * ((j < ny - 1 ? s->gam_t[k + 1] : 0) - (j > 0 ? s->gam_t[k - 1] : 0));
+            double dgy = s->dgy_w[j] * ((j < ny - 1 ? s->gam_t[k + 1] : 0) - (j > 0 ? s->gam_t[k - 1] : 0));
             double vrx = -s->vkx[k] + s->vpx[k], vry = -s->vky[k] + s->vpy[k];
             double Nqs = rho * (vrx * dgx * dy + vry * dgy * dx);
             double Nus = rho * s->dphi_t[k] * dx * dy;
@@ -605,12 +626,13 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
     f->CD = qS > 0 ? f->D / qS : 0;
     f->CDi = qS > 0 ? f->Di / qS : 0;
     f->CM = qS > 0 ? f->M[1] / (qS * s->cfg.c) : 0;
-    for (int j = 0; j < ny; j++) s->strip_t[j] = f->q > 0 ? s->strip_t[j] / (f->q * s->cfg.c * dy) : 0;
+    for (int j = 0; j < ny; j++)
+        s->strip_t[j] = f->q > 0 ? s->strip_t[j] / (f->q * s->cfg.c * s->deta[j]) : 0;
     f->h = P->h;
     f->theta = P->th;
     double gte = 0;
-    for (int j = 0; j < ny; j++) gte += s->gam_t[(nx - 1) * ny + j];
-    f->gamma_te = gte / ny;
+    for (int j = 0; j < ny; j++) gte += s->gam_t[(nx - 1) * ny + j] * s->deta[j];
+    f->gamma_te = gte / s->cfg.b;
     f->travel = E->travel;
 }
 
@@ -675,7 +697,7 @@ static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int 
         memcpy(s->wz, s->Sz, np1 * sizeof(double));
         memcpy(s->wg, s->gam + (size_t)(s->nx - 1) * ny, ny * sizeof(double));
         s->nr = keep + 1;
-        if (E->travel > 0.25) {
+        if (E->travel > LONG_STEP_CHORDS) {
             s->nlong++;
             if (E->travel > s->maxtravel) s->maxtravel = E->travel;
         }
@@ -709,6 +731,8 @@ static int check_config(const dmf_uvlm_config *c, const dmf_uvlm_motion *m0, cha
 #define REFUSE(...) do { snprintf(err, n, __VA_ARGS__); return -1; } while (0)
     if (c->nx < 1 || c->ny < 1)
         REFUSE("uvlm: the wing needs at least one panel each way (nx = %d, ny = %d)", c->nx, c->ny);
+    if (c->spacing != DMF_UVLM_SPACING_UNIFORM && c->spacing != DMF_UVLM_SPACING_COSINE)
+        REFUSE("uvlm: spacing %d is neither uniform nor cosine", (int)c->spacing);
     if ((long)c->nx * c->ny > MAX_PANELS)
         REFUSE("uvlm: %d x %d panels is more than %d", c->nx, c->ny, MAX_PANELS);
     if (!(c->c > 0) || !isfinite(c->c)) REFUSE("uvlm: the chord must be positive and finite (c = %g)", c->c);
@@ -752,7 +776,7 @@ static double *dalloc(size_t n)
 void dmf_uvlm_destroy(dmf_uvlm *s)
 {
     if (!s) return;
-    double **arr[] = {&s->xi_row, &s->eta, &s->A_lu, &s->T, &s->gam, &s->phi, &s->phi_prev,
+    double **arr[] = {&s->xi_row, &s->eta, &s->eta_c, &s->eta_m, &s->deta, &s->dgy_w, &s->A_lu, &s->T, &s->gam, &s->phi, &s->phi_prev,
                       &s->dphi, &s->wx, &s->wy, &s->wz, &s->wg, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
                       &s->vwz, &s->windc, &s->strip_c, &s->lx, &s->ly, &s->lz, &s->lgs, &s->lgc,
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
@@ -765,27 +789,73 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
     free(s);
 }
 
-/* Influence matrices of the wing on itself, plate frame. */
-static void build_matrices(dmf_uvlm *s, double *A)
+/* Influence matrices of the wing on itself, plate frame: in blocks of
+ * collocation points, with a report between them (each element is
+ * computed alone: the blocks change no bit).  0 or ECANCELLED. */
+#define REPORTS_PER_STAGE 50
+#define MIN_BLOCK 64 /* collocation points: a small lattice is one block */
+static int build_matrices(dmf_uvlm *s, double *A, const char *stage)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
+    const int block = n / REPORTS_PER_STAGE > MIN_BLOCK ? n / REPORTS_PER_STAGE : MIN_BLOCK;
+    for (int k0 = 0; k0 < n; k0 += block) {
+        int rc = report(s, stage, (double)k0 / n);
+        if (rc != 0) return rc;
+        const int k1 = k0 + block < n ? k0 + block : n;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads)
-    for (int k = 0; k < n; k++) {
-        int ik = k / ny, jk = k % ny;
-        vec3 P = colloc(s, ik, jk);
-        for (int l = 0; l < n; l++) {
-            int i = l / ny, j = l % ny;
-            vec3 a = v3(s->xi_row[i], s->eta[j], 0), b = v3(s->xi_row[i], s->eta[j + 1], 0);
-            vec3 c = v3(s->xi_row[i + 1], s->eta[j + 1], 0), d = v3(s->xi_row[i + 1], s->eta[j], 0);
-            double tr = seg_vel(P, b, c).z + seg_vel(P, d, a).z;
-            double te = seg_vel(P, c, d).z;
-            A[(size_t)l * n + k] = seg_vel(P, a, b).z + te + tr; /* column-major */
-            /* induced-drag downwash: the chordwise segments, and the last
-             * ring's trailing segment, which with the first wake segment
-             * (in the wake velocity) carries the net shed circulation */
-            s->T[(size_t)k * n + l] = tr + (i == nx - 1 ? te : 0);
+        for (int k = k0; k < k1; k++) {
+            int ik = k / ny, jk = k % ny;
+            vec3 P = colloc(s, ik, jk);
+            for (int l = 0; l < n; l++) {
+                int i = l / ny, j = l % ny;
+                vec3 a = v3(s->xi_row[i], s->eta[j], 0), b = v3(s->xi_row[i], s->eta[j + 1], 0);
+                vec3 c = v3(s->xi_row[i + 1], s->eta[j + 1], 0), d = v3(s->xi_row[i + 1], s->eta[j], 0);
+                double tr = seg_vel(P, b, c).z + seg_vel(P, d, a).z;
+                double te = seg_vel(P, c, d).z;
+                A[(size_t)l * n + k] = seg_vel(P, a, b).z + te + tr; /* column-major */
+                /* induced-drag downwash: the chordwise segments, and the last
+                 * ring's trailing segment, which with the first wake segment
+                 * (in the wake velocity) carries the net shed circulation */
+                s->T[(size_t)k * n + l] = tr + (i == nx - 1 ? te : 0);
+            }
         }
     }
+    return 0;
+}
+
+/* The LU factors of the n x n column-major A, as LAPACK's dgetrf gives
+ * them, with a report between column panels: dgetrf's blocked algorithm
+ * (the reference LAPACK's, with its panel width) spelled out, each panel
+ * factored by dgetrf itself, the interchanges, the triangular solve and
+ * the update of the rest by the same calls in the same order, so the same
+ * bits with the reference LAPACK.  0, ECANCELLED or ESINGULAR. */
+#define LU_PANEL 64
+static int lu_factor(dmf_uvlm *s, double *A, lapack_int *ipiv, const char *stage)
+{
+    const lapack_int n = s->n;
+    for (lapack_int j = 0; j < n; j += LU_PANEL) {
+        double left = (double)(n - j) / n; /* the work left goes as its cube */
+        int rc = report(s, stage, 1 - left * left * left);
+        if (rc != 0) return rc;
+        lapack_int jb = n - j < LU_PANEL ? n - j : LU_PANEL, rest = n - j - jb;
+        double *Ajj = A + j + (size_t)j * n;
+        lapack_int info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n - j, jb, Ajj, n, ipiv + j);
+        if (info != 0) {
+            snprintf(s->err, sizeof s->err, "uvlm: the influence matrix is singular (dgetrf info %d)",
+                     (int)(info > 0 ? info + j : info));
+            return DMF_UVLM_ESINGULAR;
+        }
+        for (lapack_int i = j; i < j + jb; i++) ipiv[i] += j;
+        LAPACKE_dlaswp_work(LAPACK_COL_MAJOR, j, A, n, j + 1, j + jb, ipiv, 1);
+        if (rest == 0) continue;
+        double *Aright = A + (size_t)(j + jb) * n;
+        LAPACKE_dlaswp_work(LAPACK_COL_MAJOR, rest, Aright, n, j + 1, j + jb, ipiv, 1);
+        cblas_dtrsm(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, jb, rest, 1.0,
+                    Ajj, n, Aright + j, n);
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, rest, rest, jb, -1.0, Ajj + jb, n,
+                    Aright + j, n, 1.0, Aright + j + jb, n);
+    }
+    return 0;
 }
 
 /* Wake rows kept: cfg->wake_rows, or eq. 2.31 at the t0 speed U; 0 with a
@@ -818,7 +888,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     size_t neval = (size_t)n > wpts ? (size_t)n : wpts;
     int ok = 1;
 #define AL(p, cnt) do { (p) = dalloc(cnt); ok &= (p) != NULL; } while (0)
-    AL(s->xi_row, s->nx + 1); AL(s->eta, np1); AL(s->A_lu, (size_t)n * n); AL(s->T, (size_t)n * n);
+    AL(s->xi_row, s->nx + 1); AL(s->eta, np1); AL(s->eta_c, ny); AL(s->eta_m, ny); AL(s->deta, ny); AL(s->dgy_w, ny); AL(s->A_lu, (size_t)n * n); AL(s->T, (size_t)n * n);
     AL(s->gam, n); AL(s->phi, n); AL(s->phi_prev, n); AL(s->dphi, n);
     AL(s->wx, wpts); AL(s->wy, wpts); AL(s->wz, wpts); AL(s->wg, (size_t)N * ny); AL(s->gfar, ny);
     AL(s->fex, np1); AL(s->fey, np1); AL(s->fez, np1);
@@ -843,6 +913,41 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     return s;
 }
 
+/* Spanwise panel edges, collocation stations and spans.  Cosine spacing
+ * puts the edges at theta_j = pi j / ny and the collocation points midway
+ * in theta, at pi (j + 1/2) / ny (the "semicircle" rule of lifting-line
+ * and vortex-lattice practice): with them the lift converges about as
+ * h^3 against h^0.7 for uniform panels (man page, Option 2).  Uniform keeps
+ * the arithmetic of a constant dy.  Both are mirror-symmetric to the last
+ * bit, so a symmetric flight stays symmetric. */
+static double cosine_station(double b, double theta_steps, int ny)
+{
+    /* -b/2 cos(pi k / ny) for k = theta_steps, computed on the nearer
+     * half and mirrored */
+    int mirror = 2 * theta_steps > ny;
+    double e = 0.5 * b * cos(M_PI * (mirror ? ny - theta_steps : theta_steps) / ny);
+    return 2 * theta_steps == ny ? 0 : mirror ? e : -e;
+}
+
+static void span_stations(dmf_uvlm *s)
+{
+    const int ny = s->ny, uniform = s->cfg.spacing == DMF_UVLM_SPACING_UNIFORM;
+    const double b = s->cfg.b;
+    for (int j = 0; j <= ny; j++)
+        s->eta[j] = uniform ? -0.5 * b + j * s->dy : cosine_station(b, j, ny);
+    for (int j = 0; j < ny; j++) {
+        s->eta_m[j] = uniform ? -0.5 * b + (j + 0.5) * s->dy : 0.5 * (s->eta[j] + s->eta[j + 1]);
+        s->eta_c[j] = uniform ? s->eta_m[j] : cosine_station(b, j + 0.5, ny);
+        s->deta[j] = uniform ? s->dy : s->eta[j + 1] - s->eta[j];
+    }
+    for (int j = 0; j < ny; j++) {
+        /* beyond a tip, a phantom station one panel span out where Gamma = 0 */
+        double lo = j > 0 ? s->eta_m[j - 1] : s->eta_m[j] - s->deta[j];
+        double hi = j < ny - 1 ? s->eta_m[j + 1] : s->eta_m[j] + s->deta[j];
+        s->dgy_w[j] = uniform ? 0.5 : s->deta[j] / (hi - lo);
+    }
+}
+
 /* Panel sizes, the lattice rows (the last one on the shedding line, at U
  * of t0) and the LU factors of the wing's influence matrix. */
 static int build_geometry(dmf_uvlm *s, double U)
@@ -855,15 +960,9 @@ static int build_geometry(dmf_uvlm *s, double U)
     if (s->cfg.core == 0) s->cfg.core = 0.1 * s->dx;
     for (int i = 0; i < s->nx; i++) s->xi_row[i] = -0.25 * cfg->c + (i + 0.25) * s->dx;
     s->xi_row[s->nx] = 0.75 * cfg->c + s->dshed;
-    for (int j = 0; j <= s->ny; j++) s->eta[j] = -0.5 * cfg->b + j * s->dy;
-    build_matrices(s, s->A_lu);
-    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, s->n, s->n, s->A_lu, s->n, s->ipiv);
-    if (info != 0) {
-        snprintf(s->err, sizeof s->err, "uvlm: the influence matrix is singular (dgetrf info %d)",
-                 (int)info);
-        return DMF_UVLM_ESINGULAR;
-    }
-    return 0;
+    span_stations(s);
+    int rc = build_matrices(s, s->A_lu, "the influence matrix");
+    return rc != 0 ? rc : lu_factor(s, s->A_lu, s->ipiv, "its LU factors");
 }
 
 /* The pose at t0 (air frame = wing axes at t0), Wp[0] on its shedding
@@ -891,7 +990,7 @@ static void start_pose(dmf_uvlm *s, const dmf_uvlm_motion *m0, pose *P0)
         double d = v3_norm(v) * cfg->dt / cfg->c;
         if (d > tr) tr = d;
     }
-    if (tr > 0.25) { s->nlong = 1; s->maxtravel = tr; }
+    if (tr > LONG_STEP_CHORDS) { s->nlong = 1; s->maxtravel = tr; }
 }
 
 /* The prerolled wake: that of a long flight at the t0 velocities,
@@ -942,7 +1041,9 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
             vec3 a = w_to_air(P0, colloc_w(s, P0, i, j));
             s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
         }
-    for (int jj = 0; jj < ny; jj++) {
+    int rc = 0;
+    for (int jj = 0; jj < ny && rc == 0; jj++) {
+        if ((rc = report(s, "the prerolled wake's influence", (double)jj / ny)) != 0) break;
         for (int k = 0; k < N; k++)
             for (int j = 0; j < ny; j++) s->wg[(size_t)k * ny + j] = j == jj;
         for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
@@ -953,17 +1054,18 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
         for (int k = 0; k < n; k++)
             Wv[(size_t)jj * n + k] = m3_tmul_v(&P0->Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;
     }
-    build_matrices(s, Af);
-    for (int jj = 0; jj < ny; jj++) {
+    if (rc == 0) rc = build_matrices(s, Af, "the steady system with that wake");
+    for (int jj = 0; jj < ny && rc == 0; jj++) {
         int l = (s->nx - 1) * ny + jj;
         for (int k = 0; k < n; k++) Af[(size_t)l * n + k] += Wv[(size_t)jj * n + k];
     }
-    for (int k = 0; k < n; k++)
+    for (int k = 0; k < n && rc == 0; k++)
         s->gam_t[k] = w_to_plate(P0, rel_vel(s, P0, m0, colloc_w(s, P0, k / ny, k % ny), k)).z;
-    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, Af, n, ip);
-    if (info == 0) info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n);
+    if (rc == 0) rc = lu_factor(s, Af, ip, "its LU factors");
+    if (rc == 0 && LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n) != 0) rc = -1;
     free(Af); free(Wv); free(ip);
-    if (info != 0)
+    if (rc == DMF_UVLM_ECANCELLED) return rc;
+    if (rc != 0)
         return fail(s, DMF_UVLM_ESINGULAR, "uvlm: the steady system of the prerolled start is singular%s", "");
     const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
     for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
@@ -980,6 +1082,7 @@ static int preroll(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
     if (rc != 0) return rc;
     memset(s->dphi, 0, s->n * sizeof(double));
     evalres E;
+    if ((rc = report(s, "the first solution", 0)) != 0) return rc;
     if ((rc = evaluate(s, s->cfg.t0, m0, EVAL_SAME, &E)) != 0) return rc;
     commit(s, &E, m0, EVAL_SAME);
     memcpy(s->phi_prev, s->phi, s->n * sizeof(double));
@@ -993,7 +1096,8 @@ static int preroll(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
 static int impulsive(dmf_uvlm *s, const dmf_uvlm_motion *m0)
 {
     evalres E;
-    int rc = evaluate(s, s->cfg.t0, m0, EVAL_START, &E);
+    int rc = report(s, "the first solution", 0);
+    if (rc == 0) rc = evaluate(s, s->cfg.t0, m0, EVAL_START, &E);
     if (rc == 0) commit(s, &E, m0, EVAL_START);
     return rc;
 }
@@ -1021,6 +1125,7 @@ dmf_uvlm *dmf_uvlm_create(const dmf_uvlm_config *cfg, const dmf_uvlm_motion *m0,
         dmf_uvlm_destroy(s);
         return NULL;
     }
+    s->cfg.progress = NULL; /* the caller's, for this call only */
     dmf_uvlm_reset_stats(s);
     return s;
 }

@@ -79,9 +79,12 @@ const dmf_command dmf_commands[] = {
                        "derivatives"})},
     {"run", NULL, 0, 3, cmd_run, "run [continue] [TIME [s]] | run show ID",
      "advance the simulation by TIME, or up to the case's tend; or show a stored run",
-     "A run longer than about a second shows a progress bar on a terminal; Ctrl-C stops "
-     "it and keeps what was computed (SIGTERM and SIGHUP too, then the program exits with "
-     "128 + the signal). A diverging run stops with the time and step. "
+     "A run longer than about a second shows a progress bar on a terminal (watched lines "
+     "print above it), and so does a long set-up of the aero model (64 x 64 uvlm panels: "
+     "about 30 s); Ctrl-C stops the run and keeps what was computed, or cancels the set-up "
+     "(at the prompt the session goes on; a script stops there with exit status 130); "
+     "SIGTERM and SIGHUP too, then the program exits with 128 + the signal. A diverging "
+     "run stops with the time and step. "
      "With store.runs on, the run is stored while it goes on (one sample per store.dt of "
      "flight, or every store.every-th step, and the last), every half second of wall time "
      "and after each run or step, until `reset` starts a new one (so does making another "
@@ -137,7 +140,7 @@ const dmf_command dmf_commands[] = {
      "A header line starting with # names the variables and units; then one tab-separated "
      "line every N steps (default 1) and after the last step. Names as for `print`.",
      COMPLETE({"^", COMP_VAR, "off"}, {"every", COMP_NONE, NULL}, {"", COMP_VAR, "every"})},
-    {"modes", NULL, 0, 2, cmd_modes, "modes [long|lat|full] | modes long|lat matrices",
+    {"modes", NULL, 0, 2, cmd_modes, "modes [long|lat|full|trim] | modes long|lat matrices",
      "eigenvalues of the linear model and the named modes",
      "Longitudinal (eq. 3.5) and lateral (eq. 3.6) state matrices about the reference "
      "condition, or `full`: the numerical Jacobian of the nonlinear model of the case's "
@@ -145,10 +148,28 @@ const dmf_command dmf_commands[] = {
      "frequency, period, time to half (or double) amplitude. Modes are named by the states "
      "that dominate their eigenvectors (phugoid, short-period, dutch-roll, roll-subsidence, "
      "spiral; else unnamed(STATES)). long and lat always use the option-1 derivatives (a note "
-     "says so under another aero model) and ignore CDconst. `modes long matrices` and `modes lat "
-     "matrices` print A and B of x' = A x + B u, a row per state: the inputs de, thrust and the "
-     "wind ug, wg (long), da, dr, vg (lat), SI units and rad, FM axes.",
-     COMPLETE({"^", COMP_NONE, "long lat full"}, {"^long", COMP_NONE, "matrices"}, {"^lat", COMP_NONE, "matrices"})},
+     "says so under another aero model) and ignore CDconst. `trim`: the modes of the trimmed "
+     "flight of the case's own model (the Jacobian about the trim for aero linear; for aero "
+     "uvlm identified from 2-s perturbation runs, with the fit residual). `modes long matrices` and "
+     "`modes lat matrices` print A and B of x' = A x + B u, a row per state: the inputs de, thrust "
+     "and the wind ug, wg (long), da, dr, vg (lat), SI units and rad, FM axes.",
+     COMPLETE({"^", COMP_NONE, "long lat full trim"}, {"^long", COMP_NONE, "matrices"},
+              {"^lat", COMP_NONE, "matrices"})},
+    {"trim", NULL, 0, 3, cmd_trim, "trim [vT SPEED [UNIT]]",
+     "find the steady (or periodic) flight of the current vehicle and case and start from it",
+     "`trim` finds the steady, wings-level, unaccelerated flight with the controls as set: "
+     "vT, alpha and gamma free (an unpowered vehicle glides); `trim vT SPEED` fixes the "
+     "airspeed and frees the elevator instead (tail.incidence, aero uvlm; option 1 has no "
+     "control derivatives yet and refuses). Any aero model but none; aero uvlm with the "
+     "prerolled wake of steady flight at the case's dt and wake settings. A flapping wing "
+     "(flap.h0 or flap.theta0 non-zero, flap.f > 0) gets its periodic flight: the body state "
+     "(uB, wB, q, theta) at the start of a cycle that one period gives back, by Newton "
+     "shooting on the one-period map (position free). Prints vT, alpha, gamma, theta, the "
+     "freed control (a periodic trim also q and the cycle means) and the residual of each "
+     "equation, writes the case's init.* (and the control), and resets: `run` starts from "
+     "the trim. When there is none it says which equation could not be satisfied, the "
+     "closest point and which unknown hit its bound, and changes nothing.",
+     COMPLETE({"^", COMP_NONE, "vT"})},
     {"excite", NULL, 1, 2, cmd_excite, "excite MODE [AMPLITUDE]",
      "start from the reference condition perturbed along a mode",
      "Sets the case's initial state to the reference condition plus the mode's eigenvector "
