@@ -4,7 +4,7 @@
 # tests/cli/test_slurm.sh starts a private Slurm cluster of them (as root).
 set -e
 PACKAGES="make gcc libc6-dev libreadline-dev liblapack-dev liblapacke-dev libblas-dev \
-libcmocka-dev libsqlite3-dev sqlite3 libudunits2-dev gnuplot-nox groff-base tmux \
+libcmocka-dev libgsl-dev libsqlite3-dev sqlite3 libudunits2-dev gnuplot-nox groff-base tmux \
 slurm-wlm munge"
 missing=""
 for p in $PACKAGES; do

@@ -107,6 +107,28 @@ const dmf_command dmf_commands[] = {
      "Rebuilds the run from the current vehicle and case at t = 0, applying any edits; "
      "the next `run` or `step` stores a new run.",
      NULL},
+    {"input", NULL, 1, -1, cmd_input,
+     "input NAME step T VALUE | ramp T0 T1 VALUE | doublet T0 WIDTH AMPLITUDE | 3211 T0 WIDTH "
+     "AMPLITUDE | sine AMPLITUDE FREQUENCY [T0] | table FILE | off | input gust table FILE | input list",
+     "schedule a control input or a flapping parameter in time",
+     "NAME is de, da, dr (deg), thrust (N), flap.f (Hz), flap.h0 (m), flap.theta0, flap.thetaM, "
+     "flap.phase (deg). The schedule's value is added to the set value (`set de 2`, `set thrust 10`, "
+     "`set flap.f 5`): `step` from T on; `ramp` from 0 at T0 to VALUE at T1, then held; `doublet` "
+     "+AMPLITUDE for WIDTH s from T0, then -AMPLITUDE for WIDTH s; `3211` the flight-test input, "
+     "+ - + - for 3, 2, 1 and 1 WIDTHs; `sine` AMPLITUDE sin(2 pi FREQUENCY (t - T0)) from T0 "
+     "(FREQUENCY in Hz); `table` two columns of FILE (t in s, value; blanks or commas; # "
+     "comments), linear between its points, its end values held, at most 128 points in 2047 bytes of text: the numbers are "
+     "kept, not the file's name. A number may carry a unit (`0.5s`, `0.01rad`). The schedule is the "
+     "case parameter input.NAME (its text, `show input.*`), so it is saved with the case and stored "
+     "with every run, and `rerun` flies it again bit for bit. `input gust table FILE` reads the wind "
+     "against distance flown (m, m/s) into gust.table and sets gust.model table. `input list` shows "
+     "the set values and the schedules. A control the aero model lacks is refused when the run is "
+     "built: option 2 has the elevator (the tail) only; flapping parameters need aero uvlm. The "
+     "applied values are the variables de, da, dr, thrust, flap_f, flap_h0, flap_theta0, "
+     "flap_thetaM, flap_phase.",
+     COMPLETE({"^", COMP_NONE, "de da dr thrust flap.f flap.h0 flap.theta0 flap.thetaM flap.phase gust list"},
+              {"^gust", COMP_NONE, "table"}, {"table", COMP_FILE, NULL},
+              {"^*", COMP_NONE, "step ramp doublet 3211 sine table off"})},
     {"print", NULL, 1, -1, cmd_print, "print VAR...",
      "print current values of variables, tab-separated, full precision",
      "One line of values (17 significant digits) in the order given, for scripts and awk; "
@@ -118,7 +140,7 @@ const dmf_command dmf_commands[] = {
      "A header line starting with # names the variables and units; then one tab-separated "
      "line every N steps (default 1) and after the last step. Names as for `print`.",
      COMPLETE({"^", COMP_VAR, "off"}, {"every", COMP_NONE, NULL}, {"", COMP_VAR, "every"})},
-    {"modes", NULL, 0, 1, cmd_modes, "modes [long|lat|full|trim]",
+    {"modes", NULL, 0, 2, cmd_modes, "modes [long|lat|full|trim] | modes long|lat matrices",
      "eigenvalues of the linear model and the named modes",
      "Longitudinal (eq. 3.5) and lateral (eq. 3.6) state matrices about the reference "
      "condition, or `full`: the numerical Jacobian of the nonlinear model of the case's "
@@ -128,8 +150,11 @@ const dmf_command dmf_commands[] = {
      "spiral; else unnamed(STATES)). long and lat always use the option-1 derivatives (a note "
      "says so under another aero model) and ignore CDconst. `trim`: the modes of the trimmed "
      "flight of the case's own model (the Jacobian about the trim for aero linear; for aero "
-     "uvlm identified from 2-s perturbation runs, with the fit residual).",
-     COMPLETE({"^", COMP_NONE, "long lat full trim"})},
+     "uvlm identified from 2-s perturbation runs, with the fit residual). `modes long matrices` and "
+     "`modes lat matrices` print A and B of x' = A x + B u, a row per state: the inputs de, thrust "
+     "and the wind ug, wg (long), da, dr, vg (lat), SI units and rad, FM axes.",
+     COMPLETE({"^", COMP_NONE, "long lat full trim"}, {"^long", COMP_NONE, "matrices"},
+              {"^lat", COMP_NONE, "matrices"})},
     {"trim", NULL, 0, 3, cmd_trim, "trim [vT SPEED [UNIT]]",
      "find the steady (or periodic) flight of the current vehicle and case and start from it",
      "`trim` finds the steady, wings-level, unaccelerated flight with the controls as set: "
