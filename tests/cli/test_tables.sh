@@ -79,7 +79,7 @@ assert_eq "compare, not a terminal: the parameters that differ, with B - A in th
     "# parameters that differ${NL}# parameter${TAB}unit${TAB}run 1${TAB}run 2${TAB}run 2 - run 1${NL}  session.plot.width${TAB}px${TAB}800${TAB}900${TAB}100${NL}  case.dt${TAB}s${TAB}0.0001${TAB}0.1${TAB}0.0999"
 assert_match "compare: a metric that differs, with its difference" "$OUT" "^  final_t${TAB}s${TAB}1${TAB}0.2${TAB}-0.8$"
 assert_eq "compare: only the metrics that differ (as sqlite3 counts them)" \
-    "$(printf '%s\n' "$OUT" | grep -c '^  final_')" "$ndiff_m"
+    "$(printf '%s\n' "$OUT" | awk '/^# metrics that differ/ { on = 1 } on && /^  / { n++ } END { print n + 0 }')" "$ndiff_m"
 assert_eq "compare: one last line counts the rows left out" "$(printf '%s\n' "$OUT" | tail -1)" \
     "# left out: $((nparams - 2)) parameters and $((nmetrics - ndiff_m)) metrics equal in every run (\`compare 1 2 all\` lists them)"
 run_dmf -q --db "$DB" -c 'compare 1 2 all'

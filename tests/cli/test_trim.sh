@@ -87,7 +87,7 @@ impossible "option 1 has no elevator" "set aero linear" "trim vT 15" \
     "trim vT: aero linear has no elevator to free \(option 1 has no control derivatives yet\)"
 impossible "drag beyond the weight" "set CDconst 10" "trim" \
     "trim: no steady flight: duB/dt = 0 could not be satisfied \(residual .* m/s\^2\); closest point: vT .* m/s, alpha .* deg, gamma -80 deg, theta .*; gamma hit its bound -80 deg \(a vertical dive\)"
-impossible "the tail cannot hold 5 m/s" "set aero uvlm; set dt 0.002" "trim vT 5" \
+impossible "the tail cannot hold 5 m/s" "set aero uvlm; set wing.spacing uniform; set dt 0.002" "trim vT 5" \
     "trim: no steady flight: dq/dt = 0 could not be satisfied .*; closest point: vT 5 m/s, alpha 15 deg, .*tail\.incidence .* deg; alpha hit its bound 15 deg \(beyond attached flow"
 impossible "a captive case" "set motion captive" "trim" "trim needs \`set motion free\`"
 run_dmf -q data/drone.dmf -c 'trim speed 3'

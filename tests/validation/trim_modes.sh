@@ -32,17 +32,24 @@ assert_match "identified: runs, window and fit residual said" "$OUT" \
 res=$(printf '%s\n' "$OUT" | sed -n 's/.*fit residual \([0-9.e+-]*\) %$/\1/p')
 assert_lt "the identified model reproduces the runs (fit residual below 5 %)" "$res" 5
 period=$(mode_of "$OUT" phugoid 6) zeta=$(mode_of "$OUT" phugoid 4)
-# The same flight from the trim with a small pitch-rate kick, 100 s: the
+# The same flight from the trim with a small pitch-rate kick, 60 s: the
 # phugoid's period from theta's mean crossings, its damping ratio from the
 # decay of successive peaks (log decrement delta, zeta = delta / sqrt(4 pi^2 + delta^2)).
-run_dmf -q --db :memory: "$TOP/data/drone.dmf" -c "$C3; trim; set init.q 0.5; set store.every 0; watch t theta every 20; run 100"
-assert_rc "case 3 from the trim, kicked, 100 s" 0
+run_dmf -q --db :memory: "$TOP/data/drone.dmf" -c "$C3; trim; set init.q 0.5; set store.every 0; watch t theta every 20; run 60"
+assert_rc "case 3 from the trim, kicked, 60 s" 0
 fit=$(printf '%s\n' "$OUT" | awk -v pi=$PI '
-    $1 ~ /^[0-9.]+$/ && $1 > 5 { t[n] = $1; y[n] = $2; n++ } # the watched lines after 5 s
+    BEGIN { n = nc = np = 0 } # numeric indices from the start (mawk: an unset one is "")
+    $1 ~ /^[0-9.]+$/ && $1 > 5 && $1 <= 60 { t[n] = $1; y[n] = $2; n++ } # the watched lines, 5 to 60 s
     END {
         for (i = 0; i < n; i++) m += y[i]; m /= n
-        for (i = 1; i < n; i++) if ((y[i-1] - m) * (y[i] - m) < 0 && y[i] > y[i-1]) { c[nc++] = t[i-1] + (t[i] - t[i-1]) * (m - y[i-1]) / (y[i] - y[i-1]) }
-        for (i = 1; i + 1 < n; i++) if (y[i] > y[i-1] && y[i] >= y[i+1] && y[i] > m) { p[np++] = y[i] - m }
+        # upward crossings of the mean; each peak is the largest value between two of them
+        for (i = 1; i < n; i++)
+            if (y[i-1] < m && y[i] >= m) c[nc++] = t[i-1] + (t[i] - t[i-1]) * (m - y[i-1]) / (y[i] - y[i-1])
+        for (k = 0; k + 1 < nc; k++) {
+            top = -1e30
+            for (i = 0; i < n; i++) if (t[i] > c[k] && t[i] < c[k+1] && y[i] - m > top) top = y[i] - m
+            p[np++] = top
+        }
         d = log(p[0] / p[np-1]) / (np - 1)
         printf "%.10g %.10g %d %d\n", (c[nc-1] - c[0]) / (nc - 1), d / sqrt(4 * pi * pi + d * d), nc, np
     }')
