@@ -11,7 +11,7 @@ F=$TMPD/files
 mkdir -p "$F" && : >"$F/out_plot.png"
 
 # --- did you mean, for a sub-command --------------------------------------------------
-for pair in "db opne|db: unknown sub-command 'opne'; did you mean open? (one of: open close info schema delete export vacuum)" \
+for pair in "db opne|db: unknown sub-command 'opne'; did you mean open? (one of: open close info schema delete export vacuum merge)" \
             "vehicle lsit|vehicle: unknown sub-command 'lsit'; did you mean list? (one of: new copy use list show delete)" \
             "load vehical x|load: unknown sub-command 'vehical'; did you mean vehicle? (one of: vehicle case run)" \
             "case frob x|case: unknown sub-command 'frob' (one of: new copy use list show delete)"; do
@@ -73,9 +73,10 @@ completed a 'plot runs final_x, final_alp' 'plot runs final_x, final_alpha '
 completed a 'plot runs final_x v' 'plot runs final_x vs '
 completed a 'plot runs final_x, final_alpha v' 'plot runs final_x, final_alpha vs '
 completed a 'plot runs final_x vs ten' 'plot runs final_x vs tend '
-for typed in 'run show ' 'load run ' 'rerun ' 'plot z run ' 'db export ' 'db delete run '; do
+for typed in 'run show ' 'load run ' 'plot z run ' 'db export ' 'db delete run '; do
     tabs_list a "$typed" '^1 +2 *$' "Tab Tab after '$typed' lists the stored run ids"
 done
+tabs_list a 'rerun ' '^1 +2 +sweep *$' "Tab Tab after 'rerun ' lists the stored run ids and sweep"
 tabs_list a 'compare 1 ' '^1 +2 +all *$' "Tab Tab after 'compare 1 ' lists the stored run ids and all"
 tabs_list a 'compare ' '^1 +2 +linear *$' "Tab Tab after compare lists the run ids and linear"
 assert_alive a "the session is still there"
