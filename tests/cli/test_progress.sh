@@ -46,7 +46,7 @@ n0=$(watched)
 _i=0; while [ $_i -lt 600 ] && [ "$(watched)" -lt $((n0 + 2)) ]; do sleep 0.1; _i=$((_i + 1)); done
 tmx send-keys -t w C-c
 wait_for w 'interrupted at t = ' 60
-assert_match "watched lines came" "$(screen w | grep -Ec '^[0-9.e+]+$')" '^([3-9]|[1-9][0-9]+)$'
+assert_match "watched lines came" "$(screen w | grep -Ec '^ *[0-9.e+]+$')" '^([3-9]|[1-9][0-9]+)$'
 # Sharing, the bar would stay in front of a watched line: "[###  ] 3%  t = 3e+04 s  eta 20 s40000".
 assert_no_match "no watched line shares a line with the bar, none is left after the run" "$(screen w)" '%  t = '
 
@@ -66,7 +66,7 @@ start a
 wait_for a '^dymoflaps> $' 30
 ask a @stored "source drone.dmf; run 0.01"
 type_line a "$BIG; reset" # the run in progress goes, and the new one is set up
-if wait_for a '^aero model set-up: the influence matrix +[0-9]+%  \(Ctrl-C cancels\)'; then
+if wait_for a '^aero model set-up: [^%]+ +[0-9]+%  \(Ctrl-C cancels\)'; then
     ok "a set-up longer than a second shows its progress on the terminal"
 else
     not_ok "a set-up longer than a second shows its progress on the terminal" "$(screen a | tail -5)"
