@@ -122,7 +122,7 @@ done
 printf 'source drone.dmf\nset store.dt 100\necho started\nrun 100000\necho not-reached\n' > "$TMPD/long.dmf"
 "$DMF" -q --db "$TMPD/long.db" "$TMPD/long.dmf" >"$TMPD/out" 2>"$TMPD/err" &
 pid=$!
-_i=0; while [ $_i -lt 600 ] && ! grep -q started "$TMPD/out"; do sleep 0.1; _i=$((_i + 1)); done
+# (stdout to a file is buffered: the run's row in the database says it began)
 _i=0; while [ $_i -lt 600 ] && [ "$(sqlite3 "$TMPD/long.db" "SELECT count(*) FROM runs WHERE status = 'running'" 2>/dev/null)" != 1 ]; do sleep 0.1; _i=$((_i + 1)); done
 kill -INT $pid
 wait $pid
