@@ -496,9 +496,9 @@ static int refuse(const dmf_vehicle *v, const dmf_case *c, const dmf_trim_reques
     for (size_t i = 0; i < sizeof elevators / sizeof elevators[0]; i++)
         if (elevators[i].aero == c->aero) *control = dmf_param_find(elevators[i].param);
     if (!*control) {
-        snprintf(err, errlen, "trim vT: aero %s has no elevator to free (option 1 has no control "
-                 "derivatives yet), so nothing can hold another speed; `trim` finds its flight at "
-                 "the controls as set", aero);
+        snprintf(err, errlen, "trim vT: aero %s has no elevator that trim frees (only aero uvlm's "
+                 "tail.incidence, so far), so nothing can hold another speed; `trim` finds its "
+                 "flight at the controls as set", aero);
         return -1;
     }
     if (T > 0) {

@@ -159,8 +159,8 @@ const dmf_command dmf_commands[] = {
      "find the steady (or periodic) flight of the current vehicle and case and start from it",
      "`trim` finds the steady, wings-level, unaccelerated flight with the controls as set: "
      "vT, alpha and gamma free (an unpowered vehicle glides); `trim vT SPEED` fixes the "
-     "airspeed and frees the elevator instead (tail.incidence, aero uvlm; option 1 has no "
-     "control derivatives yet and refuses). Any aero model but none; aero uvlm with the "
+     "airspeed and frees the elevator instead (tail.incidence, aero uvlm; option 1's de "
+     "is not freed yet: it refuses). Any aero model but none; aero uvlm with the "
      "prerolled wake of steady flight at the case's dt and wake settings. A flapping wing "
      "(flap.h0 or flap.theta0 non-zero, flap.f > 0) gets its periodic flight: the body state "
      "(uB, wB, q, theta) at the start of a cycle that one period gives back, by Newton "

@@ -84,7 +84,7 @@ impossible() { # NAME SETUP TRIM REGEX
 impossible "aero none" "set aero none" "trim" \
     "^-c:[0-9]+: trim: aero none makes no aerodynamic force, so nothing holds the weight"
 impossible "option 1 has no elevator" "set aero linear" "trim vT 15" \
-    "trim vT: aero linear has no elevator to free \(option 1 has no control derivatives yet\)"
+    "trim vT: aero linear has no elevator that trim frees \(only aero uvlm's tail.incidence, so far\)"
 impossible "drag beyond the weight" "set CDconst 10" "trim" \
     "trim: no steady flight: duB/dt = 0 could not be satisfied \(residual .* m/s\^2\); closest point: vT .* m/s, alpha .* deg, gamma -80 deg, theta .*; gamma hit its bound -80 deg \(a vertical dive\)"
 impossible "the tail cannot hold 5 m/s" "set aero uvlm; set wing.spacing uniform; set dt 0.002" "trim vT 5" \
