@@ -14,23 +14,14 @@
 #include "dmf/vars.h"
 #include "dmf/wind.h"
 
-static void set(dmf_vehicle *v, dmf_case *c, const char *name, const char *value)
-{
-    dmf_settings s;
-    dmf_settings_defaults(&s);
-    dmf_param_target t = {v, c, &s};
-    char err[256];
-    if (dmf_param_set(dmf_param_find(name), t, value, err, sizeof err) != 0) fail_msg("%s", err);
-}
-
 static void gust_case(dmf_case *c, const char *model, const char *dir)
 {
     dmf_vehicle v;
     dmf_vehicle_defaults(&v, "v");
     dmf_case_defaults(c, "gust");
-    set(&v, c, "init.uI", "-50"); /* flying along -X */
-    set(&v, c, "gust.model", model);
-    set(&v, c, "gust.dir", dir);
+    test_set(&v, c, "init.uI", "-50"); /* flying along -X */
+    test_set(&v, c, "gust.model", model);
+    test_set(&v, c, "gust.dir", dir);
 }
 
 static void test_field_shapes(void **state)
@@ -152,7 +143,7 @@ static void gust_wing(int aspect, dmf_vehicle *v, dmf_case *c)
                              {"S", b}, {"c", "1"}, {"wing.nx", "4"}, {"wing.ny", ny}, {"wing.dist", "0"},
                              {"tail.S", "0"}, {"aero", "uvlm"}, {"motion", "captive"}, {"init.uI", "-10"},
                              {"dt", "0.024"}, {"uvlm.nc", "10"}};
-    for (int i = 0; i < DMF_COUNT(rows); i++) set(v, c, rows[i][0], rows[i][1]);
+    for (int i = 0; i < DMF_COUNT(rows); i++) test_set(v, c, rows[i][0], rows[i][1]);
 }
 
 /* CLw of the wing's first (prerolled, steady) solution. */
@@ -175,7 +166,7 @@ static double steady_CLw(int aspect, const char *w0)
     gust_wing(aspect, &v, &c);
     char wI[32];
     snprintf(wI, sizeof wI, "-%s", w0);
-    set(&v, &c, "init.wI", wI);
+    test_set(&v, &c, "init.wI", wI);
     return first_CLw(&v, &c);
 }
 
@@ -192,9 +183,9 @@ static double kussner_distance(int aspect)
     dmf_vehicle v;
     dmf_case c;
     gust_wing(aspect, &v, &c);
-    set(&v, &c, "gust.model", "sharp");
-    set(&v, &c, "gust.w0", "0.1");
-    set(&v, &c, "gust.start", "0.2"); /* the CG at 0.2 s, the leading edge c / (4 U) before */
+    test_set(&v, &c, "gust.model", "sharp");
+    test_set(&v, &c, "gust.w0", "0.1");
+    test_set(&v, &c, "gust.start", "0.2"); /* the CG at 0.2 s, the leading edge c / (4 U) before */
     double Linf = steady_CLw(aspect, "0.1");
     dmf_sim *sim = test_sim(&v, &c, 1);
     test_advance(sim, 45);

@@ -16,15 +16,6 @@
 
 #define DEG (M_PI / 180)
 
-static void set(dmf_vehicle *v, dmf_case *c, const char *name, const char *value)
-{
-    dmf_settings s;
-    dmf_settings_defaults(&s);
-    dmf_param_target t = {v, c, &s};
-    char err[256];
-    if (dmf_param_set(dmf_param_find(name), t, value, err, sizeof err) != 0) fail_msg("%s", err);
-}
-
 static dmf_schedule parse(int input, const char *text)
 {
     dmf_schedule s;
@@ -89,12 +80,12 @@ static void damped_jetstar(dmf_vehicle *v, dmf_case *c)
     test_load_script("data/jetstar.dmf", v, c);
     char xu[64];
     snprintf(xu, sizeof xu, "%.17g", -0.16 * v->m);
-    set(v, c, "Xu", xu);
-    set(v, c, "Cxde", "0.02");
-    set(v, c, "Czde", "-0.4");
-    set(v, c, "Cmde", "-1.1");
-    set(v, c, "stepper", "rk4");
-    set(v, c, "dt", "0.01");
+    test_set(v, c, "Xu", xu);
+    test_set(v, c, "Cxde", "0.02");
+    test_set(v, c, "Czde", "-0.4");
+    test_set(v, c, "Cmde", "-1.1");
+    test_set(v, c, "stepper", "rk4");
+    test_set(v, c, "dt", "0.01");
 }
 
 /* Solve the 4 x 4 system M y = b (Gaussian elimination, partial pivoting). */
@@ -124,7 +115,7 @@ static void test_elevator_step_steady_state(void **state)
     dmf_case c;
     damped_jetstar(&v, &c);
     const double de = 0.005 * DEG; /* the response is 2 % off linear at 0.02 deg (du/u0 = 0.9 %) */
-    set(&v, &c, "input.de", "step 1 0.005");
+    test_set(&v, &c, "input.de", "step 1 0.005");
     /* B of de, from the derivatives: E b = [Xde, Zde, Mde, 0]. */
     double D[DMF_NDERIV];
     dmf_derivatives(&v, c.g, D, NULL);
@@ -175,10 +166,10 @@ static void gust_errors(double w0, double *err_out)
     damped_jetstar(&v, &c);
     char amp[32];
     snprintf(amp, sizeof amp, "%g", w0);
-    set(&v, &c, "gust.model", "1-cos");
-    set(&v, &c, "gust.w0", amp);
-    set(&v, &c, "gust.length", "300");
-    set(&v, &c, "gust.start", "1");
+    test_set(&v, &c, "gust.model", "1-cos");
+    test_set(&v, &c, "gust.w0", amp);
+    test_set(&v, &c, "gust.length", "300");
+    test_set(&v, &c, "gust.start", "1");
     dmf_sim *sim = test_sim(&v, &c, 1);
     test_advance(sim, 1000);
     double t_at[4];
@@ -217,19 +208,19 @@ static void test_refusals(void **state)
     dmf_case c;
     test_load_script("data/drone.dmf", &v, &c);
     char err[256];
-    set(&v, &c, "aero", "uvlm");
-    set(&v, &c, "input.da", "step 1 2");
+    test_set(&v, &c, "aero", "uvlm");
+    test_set(&v, &c, "input.da", "step 1 2");
     dmf_sim *sim = dmf_sim_create(&v, &c, (dmf_recording){1, 0}, err, sizeof err);
     assert_null(sim);
     assert_non_null(strstr(err, "no aileron or rudder"));
-    set(&v, &c, "input.da", "off");
-    set(&v, &c, "aero", "linear");
-    set(&v, &c, "input.flap.f", "step 1 2");
+    test_set(&v, &c, "input.da", "off");
+    test_set(&v, &c, "aero", "linear");
+    test_set(&v, &c, "input.flap.f", "step 1 2");
     assert_null(dmf_sim_create(&v, &c, (dmf_recording){1, 0}, err, sizeof err));
     assert_non_null(strstr(err, "no flapping wing"));
-    set(&v, &c, "input.flap.f", "off");
-    set(&v, &c, "gust.model", "sharp");
-    set(&v, &c, "init.uI", "0");
+    test_set(&v, &c, "input.flap.f", "off");
+    test_set(&v, &c, "gust.model", "sharp");
+    test_set(&v, &c, "init.uI", "0");
     assert_null(dmf_sim_create(&v, &c, (dmf_recording){1, 0}, err, sizeof err));
     assert_non_null(strstr(err, "initial velocity is zero"));
 }
@@ -243,10 +234,10 @@ static void test_thrust(void **state)
     dmf_case c;
     dmf_vehicle_defaults(&v, "box");
     dmf_case_defaults(&c, "push");
-    set(&v, &c, "m", "2");
-    set(&v, &c, "g", "0");
-    set(&v, &c, "init.theta", "30");
-    set(&v, &c, "thrust", "4");
+    test_set(&v, &c, "m", "2");
+    test_set(&v, &c, "g", "0");
+    test_set(&v, &c, "init.theta", "30");
+    test_set(&v, &c, "thrust", "4");
     dmf_sim *sim = test_sim(&v, &c, 0);
     test_advance(sim, 1000); /* 1 s */
     /* Forward is -X body: pitched up 30 deg, (-cos 30, 0, sin 30) inertial, 2 m/s^2. */
@@ -269,11 +260,11 @@ static void test_uvlm_elevator(void **state)
     dmf_vehicle v;
     dmf_case c;
     test_load_script("data/drone.dmf", &v, &c);
-    set(&v, &c, "aero", "uvlm");
-    set(&v, &c, "motion", "captive");
+    test_set(&v, &c, "aero", "uvlm");
+    test_set(&v, &c, "motion", "captive");
     double F[2], M[2];
     for (int k = 0; k < 2; k++) {
-        set(&v, &c, "de", k ? "2" : "0");
+        test_set(&v, &c, "de", k ? "2" : "0");
         dmf_sim *sim = test_sim(&v, &c, 1);
         assert_int_equal(dmf_sim_current_loads(sim), 0);
         F[k] = sim->now.loads.force_I.z;
@@ -299,18 +290,18 @@ static void flap_step_run(const char *settle, double *d2h, double *d2th, dmf_sim
     dmf_vehicle v;
     dmf_case c;
     test_load_script("data/drone.dmf", &v, &c);
-    set(&v, &c, "aero", "uvlm");
-    set(&v, &c, "motion", "captive");
-    set(&v, &c, "flap.f", "5");
-    set(&v, &c, "flap.h0", "0.02");
-    set(&v, &c, "flap.theta0", "5");
-    set(&v, &c, "flap.phase", "90");
-    set(&v, &c, "flap.settle", settle);
-    set(&v, &c, "wing.nx", "2");
-    set(&v, &c, "wing.ny", "6");
-    set(&v, &c, "uvlm.nc", "1");
-    set(&v, &c, "dt", "0.0001");
-    set(&v, &c, "input.flap.f", "step 0.025 8");
+    test_set(&v, &c, "aero", "uvlm");
+    test_set(&v, &c, "motion", "captive");
+    test_set(&v, &c, "flap.f", "5");
+    test_set(&v, &c, "flap.h0", "0.02");
+    test_set(&v, &c, "flap.theta0", "5");
+    test_set(&v, &c, "flap.phase", "90");
+    test_set(&v, &c, "flap.settle", settle);
+    test_set(&v, &c, "wing.nx", "2");
+    test_set(&v, &c, "wing.ny", "6");
+    test_set(&v, &c, "uvlm.nc", "1");
+    test_set(&v, &c, "dt", "0.0001");
+    test_set(&v, &c, "input.flap.f", "step 0.025 8");
     dmf_sim *sim = test_sim(&v, &c, 1);
     test_advance(sim, 500); /* 0.05 s */
     int ih = dmf_var_find("heave"), ith = dmf_var_find("wpitch");

@@ -13,15 +13,6 @@
 
 static char err[1024];
 
-static void set(dmf_vehicle *v, dmf_case *c, const char *name, const char *value)
-{
-    dmf_settings s;
-    dmf_settings_defaults(&s);
-    dmf_param_target t = {v, c, &s};
-    const dmf_param *p = dmf_param_find(name);
-    if (!p || dmf_param_set(p, t, value, err, sizeof err) != 0) fail_msg("set %s %s: %s", name, value, err);
-}
-
 /* Store `steps` steps of (v, c) with every step kept, then compare every
  * column of the view with the C value of the same sample.  The tolerance:
  * the view repeats vars.c's operations in the same order, so the values
@@ -91,8 +82,8 @@ static void test_drone_option1(void **state)
     dmf_vehicle v;
     dmf_case c;
     test_load_script("data/drone.dmf", &v, &c);
-    set(&v, &c, "aero", "linear");
-    set(&v, &c, "init.theta", "5");
+    test_set(&v, &c, "aero", "linear");
+    test_set(&v, &c, "init.theta", "5");
     assert_true(compare_run(&v, &c, 3000) > 0);
 }
 
@@ -103,7 +94,7 @@ static void test_drone_option2(void **state)
     dmf_vehicle v;
     dmf_case c;
     test_load_script("data/drone.dmf", &v, &c);
-    set(&v, &c, "aero", "uvlm");
+    test_set(&v, &c, "aero", "uvlm");
     assert_true(compare_run(&v, &c, 40) > 0);
 }
 
@@ -114,7 +105,7 @@ static void test_jetstar(void **state)
     dmf_vehicle v;
     dmf_case c;
     test_load_script("data/jetstar.dmf", &v, &c);
-    set(&v, &c, "init.theta", "1");
+    test_set(&v, &c, "init.theta", "1");
     assert_true(compare_run(&v, &c, 2000) > 0);
 }
 
@@ -127,15 +118,15 @@ static void test_tumbling(void **state)
     dmf_case c;
     dmf_vehicle_defaults(&v, "box");
     dmf_case_defaults(&c, "tumble");
-    set(&v, &c, "aero", "constant");
-    set(&v, &c, "constant.Fx", "3");
-    set(&v, &c, "constant.Fz", "-2");
-    set(&v, &c, "init.uI", "-10");
-    set(&v, &c, "init.wI", "4");
-    set(&v, &c, "init.p", "200");
-    set(&v, &c, "init.q", "150");
-    set(&v, &c, "init.r", "-90");
-    set(&v, &c, "dt", "0.001");
+    test_set(&v, &c, "aero", "constant");
+    test_set(&v, &c, "constant.Fx", "3");
+    test_set(&v, &c, "constant.Fz", "-2");
+    test_set(&v, &c, "init.uI", "-10");
+    test_set(&v, &c, "init.wI", "4");
+    test_set(&v, &c, "init.p", "200");
+    test_set(&v, &c, "init.q", "150");
+    test_set(&v, &c, "init.r", "-90");
+    test_set(&v, &c, "dt", "0.001");
     assert_true(compare_run(&v, &c, 5000) > 0);
 }
 
@@ -147,7 +138,7 @@ static void test_at_rest(void **state)
     dmf_case c;
     dmf_vehicle_defaults(&v, "still");
     dmf_case_defaults(&c, "still");
-    set(&v, &c, "g", "0");
+    test_set(&v, &c, "g", "0");
     assert_true(compare_run(&v, &c, 10) > 0);
 }
 

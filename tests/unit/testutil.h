@@ -92,6 +92,18 @@ static inline void test_apply_script(const char *relpath, dmf_vehicle *v, dmf_ca
     assert_true(nset > 0);
 }
 
+/* `set NAME VALUE` on v and c (default settings), failing the test with
+ * the program's message when it is refused. */
+static inline void test_set(dmf_vehicle *v, dmf_case *c, const char *name, const char *value)
+{
+    dmf_settings s;
+    dmf_settings_defaults(&s);
+    dmf_param_target t = {v, c, &s};
+    const dmf_param *p = dmf_param_find(name);
+    char why[1024] = "no such parameter";
+    if (!p || dmf_param_set(p, t, value, why, sizeof why) != 0) fail_msg("set %s %s: %s", name, value, why);
+}
+
 /* The same on a vehicle and a case that start from their defaults (as
  * `vehicle new` / `case new` do). */
 static inline void test_load_script(const char *relpath, dmf_vehicle *v, dmf_case *c)
