@@ -5,6 +5,8 @@
 DMF=${DMF:-${BUILD:-build}/dymoflaps}
 case "$DMF" in /*) ;; *) DMF="$(pwd)/$DMF" ;; esac
 TOP=$(pwd)
+# The schema version this build writes (include/dmf/store.h), for the migration tests.
+SCHEMA_VERSION=$(sed -n 's/^#define DMF_SCHEMA_VERSION \([0-9]*\).*/\1/p' include/dmf/store.h)
 TMPD=$(mktemp -d)
 trap 'rm -rf "$TMPD"' EXIT
 DYMOFLAPS_DB=${DYMOFLAPS_DB:-$TMPD/test.db}; export DYMOFLAPS_DB  # runs are stored here

@@ -275,11 +275,17 @@ typedef struct {
     long tasks, per_task, cpus;   /* array tasks, points per task (the last may have fewer), CPUs per task */
     long max_steps;               /* of the points */
     double step_cost;             /* s per step on one thread here, the largest of the probes */
+    double trim_cost;             /* s of a point's trim (`sweep ... trim`), the largest of the probes */
     double seconds;               /* --time per task */
     long mem_mb;                  /* --mem per task */
 } dmf_slurm_plan;
-/* The job array for spec's points run for run_time (NAN: each point's tend). */
-int dmf_slurm_plan_for(dmf_workspace *w, const dmf_sweep_spec *spec, double run_time, dmf_slurm_plan *plan,
-                       char *err, size_t n);
+/* `sweep ... trim`: v and c with their trim (the glide of `trim`) written
+ * in (init.*, the freed control), as `trim` leaves them; -1 with trim's message. */
+int dmf_sweep_trim(dmf_vehicle *v, dmf_case *c, char *err, size_t n);
+
+/* The job array for spec's points run for run_time (NAN: each point's
+ * tend), each trimmed first when trim is 1. */
+int dmf_slurm_plan_for(dmf_workspace *w, const dmf_sweep_spec *spec, double run_time, int trim,
+                       dmf_slurm_plan *plan, char *err, size_t n);
 
 #endif

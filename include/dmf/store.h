@@ -12,7 +12,7 @@
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
-#define DMF_SCHEMA_VERSION 5
+#define DMF_SCHEMA_VERSION 6
 
 typedef struct dmf_store dmf_store;
 
@@ -21,6 +21,7 @@ extern const char dmf_migrate_1_2_sql[]; /* src/store/migrate_1_2.sql */
 extern const char dmf_migrate_2_3_sql[]; /* src/store/migrate_2_3.sql */
 extern const char dmf_migrate_3_4_sql[]; /* src/store/migrate_3_4.sql */
 extern const char dmf_migrate_4_5_sql[]; /* src/store/migrate_4_5.sql */
+extern const char dmf_migrate_5_6_sql[]; /* src/store/migrate_5_6.sql */
 extern const char dmf_sample_values_sql[]; /* src/store/sample_values.sql: the view samples */
 
 /* Open (creating and migrating as needed) the database at path; ":memory:"
@@ -227,6 +228,7 @@ typedef struct {
     char uuid[40], name[DMF_NAME_MAX], command[1024];
     char vehicle_name[DMF_NAME_MAX], case_name[DMF_NAME_MAX];
     double run_time;              /* s; NAN: the case's tend */
+    int trim;                     /* 1: each point is trimmed before its run (`sweep ... trim`) */
     long points;
     char status[16];              /* running complete interrupted */
     char started_at[32], finished_at[32];

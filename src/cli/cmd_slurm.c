@@ -82,15 +82,17 @@ static int write_scripts(dmf_session *S, const char *dir, const char *exe, const
     if (close_checked(S, f, path) != 0 || rc != 0) return -1;
     if (!strcmp(set->slurm_time, "auto")) slurm_minutes(plan->seconds, time, sizeof time);
     else snprintf(time, sizeof time, "%s", set->slurm_time);
+    char trim_note[64] = "";
+    if (plan->trim_cost > 0) snprintf(trim_note, sizeof trim_note, " and %.3g s for its trim", plan->trim_cost);
     if (!(f = open_in(S, dir, "sweep.sbatch", path, sizeof path))) return -1;
     fprintf(f, "#!/bin/sh\n"
             "# dymoflaps sweep %s: %ld points in %ld array tasks of up to %ld each, written by\n"
             "# `sweep ... slurm DIR`.  Task K stores its points in part-K.db; merge.sbatch merges\n"
             "# the parts into sweep.db.  --time: %.3g s per step here (one thread) x %ld steps a\n"
-            "# point, three times over, and a minute to start (slurm.time overrides it).\n"
+            "# point%s, three times over, and a minute to start (slurm.time overrides it).\n"
             "#SBATCH --job-name=dmf-sweep\n#SBATCH --array=1-%ld\n#SBATCH --cpus-per-task=%ld\n"
             "#SBATCH --time=%s\n#SBATCH --mem=%ldM\n#SBATCH --output=%s/task-%%a.log\n",
-            uuid, npoints, plan->tasks, plan->per_task, plan->step_cost, plan->max_steps, plan->tasks,
+            uuid, npoints, plan->tasks, plan->per_task, plan->step_cost, plan->max_steps, trim_note, plan->tasks,
             plan->cpus, time, plan->mem_mb, dir);
     common_lines(f, set);
     fprintf(f, "first=$(( (SLURM_ARRAY_TASK_ID - 1) * %ld + 1 ))\nlast=$(( first + %ld - 1 ))\n"
@@ -172,7 +174,7 @@ int sweep_slurm(dmf_session *S, const dmf_sweep_spec *spec, const dmf_sweep_reco
     dmf_sweep_record r = *rec;
     if (!r.uuid[0] && random_uuid(r.uuid, sizeof r.uuid) != 0) return cli_error(S, "sweep: cannot read /dev/urandom");
     dmf_slurm_plan plan;
-    if (dmf_slurm_plan_for(&S->ws, spec, r.run_time, &plan, why, sizeof why) != 0) return cli_error(S, "sweep: %s", why);
+    if (dmf_slurm_plan_for(&S->ws, spec, r.run_time, r.trim, &plan, why, sizeof why) != 0) return cli_error(S, "sweep: %s", why);
     int64_t id;
     if (dmf_sweep_create(&S->ws, spec, &r, &id, S->err, sizeof S->err) != 0) return CMD_ERROR;
     if (dmf_store_sweep_slurm(S->ws.store, id, abs, "", S->err, sizeof S->err) != 0) return CMD_ERROR;

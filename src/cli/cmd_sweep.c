@@ -12,7 +12,7 @@
 #include "table.h"
 
 static const char sweep_usage[] =
-    "sweep PARAM LIST [PARAM LIST ...] [jobs N] [run TIME] [name NAME] [slurm DIR [submit]]";
+    "sweep PARAM LIST [PARAM LIST ...] [jobs N] [trim] [run TIME] [name NAME] [slurm DIR [submit]]";
 
 static int is_keyword(const char *w)
 {
@@ -136,9 +136,12 @@ static int parse_request(dmf_session *S, int argc, char **argv, sweep_request *r
             i += 2;
             continue;
         }
-        if (!strcmp(w, "trim"))
-            return cli_error(S, "sweep: trim is not available yet (there is no trim command to "
-                                "start the points from); sweep from the case's initial state"), -1;
+        if (!strcmp(w, "trim")) { /* each point trimmed, then run */
+            r->rec.trim = 1;
+            task_word(r, w);
+            i++;
+            continue;
+        }
         if (!is_keyword(w)) {
             if (parse_axis(S, &i, argc, argv, r) != 0) return -1;
             continue;

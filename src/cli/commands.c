@@ -220,12 +220,13 @@ const dmf_command dmf_commands[] = {
      "`rerun sweep ID` runs every run of a sweep again, in point order.",
      COMPLETE({"^sweep", COMP_NONE, NULL}, {"^", COMP_RUN_ID, "sweep"})},
     {"sweep", NULL, 1, -1, cmd_sweep,
-     "sweep PARAM LIST [PARAM LIST ...] [jobs N] [run TIME] [name NAME] [slurm DIR [submit]] | "
+     "sweep PARAM LIST [PARAM LIST ...] [jobs N] [trim] [run TIME] [name NAME] [slurm DIR [submit]] | "
      "sweep resume ID [jobs N] | sweep show ID [METRIC...] | sweep status ID",
      "run the current vehicle and case for every combination of parameter values",
      "Every combination of the lists (a cartesian product, the first parameter varying slowest) "
      "is one point: the current vehicle and case with those values set, run from the case's "
-     "initial state for TIME (default tend) and stored as a run of the current database, with "
+     "initial state (with `trim`: from its own trim, the glide `trim` finds, a failed trim "
+     "making the point an error with trim's reason) for TIME (default tend) and stored as a run of the current database, with "
      "the sweep and the point's values (tables sweeps, sweep_points, sweep_values). LIST is "
      "v1,v2,... (a unit after the list applies to each value: `sweep init.uI 30,40 kt`), A:B:N "
      "(N values from A to B inclusive) or A:B:N log; choices too (`sweep stepper ab2,rk4`). "
@@ -240,7 +241,7 @@ const dmf_command dmf_commands[] = {
      "(final_gamma, final_vT, ...). `plot runs M vs PARAM sweep ID` plots a sweep, `compare "
      "sweep ID` and `rerun sweep ID` take its runs. `slurm DIR` writes a Slurm job array for the "
      "sweep into DIR instead (see SWEEPS AND CLUSTERS in dymoflaps(1)); `submit` also calls "
-     "sbatch, and `sweep status ID` asks Slurm how far it is. `trim` is not available yet.",
+     "sbatch, and `sweep status ID` asks Slurm how far it is.",
      COMPLETE({"^", COMP_PARAM, "resume show status"})},
     {"sweeps", NULL, 0, 0, cmd_sweeps, "sweeps", "list the stored sweeps",
      "A table of the sweeps in the database, oldest first: id, name, points, how many are "

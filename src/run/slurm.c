@@ -79,8 +79,19 @@ static double step_cost(const dmf_vehicle *v, const dmf_case *c, const dmf_setti
     return done > 0 ? wall / (double)done : NAN;
 }
 
-int dmf_slurm_plan_for(dmf_workspace *w, const dmf_sweep_spec *spec, double run_time, dmf_slurm_plan *plan,
-                       char *err, size_t n)
+/* The wall time of a point's trim, s (one thread). */
+static double trim_cost(const dmf_vehicle *v, const dmf_case *c)
+{
+    dmf_vehicle tv = *v;
+    dmf_case tc = *c;
+    char why[1024];
+    double start = dmf_clock_seconds();
+    dmf_sweep_trim(&tv, &tc, why, sizeof why); /* a failing trim costs its iterations too */
+    return dmf_clock_seconds() - start;
+}
+
+int dmf_slurm_plan_for(dmf_workspace *w, const dmf_sweep_spec *spec, double run_time, int trim,
+                       dmf_slurm_plan *plan, char *err, size_t n)
 {
     memset(plan, 0, sizeof *plan);
     plan->cpus = 1; /* one point per CPU packs a cluster best: the points are independent */
@@ -113,6 +124,8 @@ int dmf_slurm_plan_for(dmf_workspace *w, const dmf_sweep_spec *spec, double run_
         if (k == probe[0] || k == probe[1] || k == probe[2]) {
             double cost = step_cost(&v, &c, &s, steps);
             if (cost > plan->step_cost) plan->step_cost = cost;
+            double tc = trim ? trim_cost(&v, &c) : 0;
+            if (tc > plan->trim_cost) plan->trim_cost = tc;
         }
     }
     dmf_ws_apply_threads(w);
@@ -120,7 +133,8 @@ int dmf_slurm_plan_for(dmf_workspace *w, const dmf_sweep_spec *spec, double run_
         return snprintf(err, n, "slurm: no point could be calibrated (every one is refused or fails at once)"), -1;
     /* Three times the estimate, a minute to start: a cluster's nodes and
      * loads differ from this machine's; in whole minutes, at least 5. */
-    double per_task = ceil((double)plan->per_task / (double)plan->cpus) * (double)plan->max_steps * plan->step_cost;
+    double per_task = ceil((double)plan->per_task / (double)plan->cpus) *
+                      ((double)plan->max_steps * plan->step_cost + plan->trim_cost);
     plan->seconds = fmax(300, 60 * ceil((3 * per_task + 60) / 60));
     /* The kept samples (160 bytes each) twice (the trace grows by doubling),
      * SQLite's cache and the program: per worker, plus the task's own. */

@@ -19,6 +19,7 @@
 #include <unistd.h>
 #include "dmf/clock.h"
 #include "dmf/run.h"
+#include "dmf/trim.h"
 
 extern char **environ;
 
@@ -211,6 +212,16 @@ static const char *const status_name[] = {
     [DMF_RUN_OK] = "complete", [DMF_RUN_INTERRUPTED] = "interrupted",
     [DMF_RUN_DIVERGED] = "diverged", [DMF_RUN_ERROR] = "error"};
 
+int dmf_sweep_trim(dmf_vehicle *v, dmf_case *c, char *err, size_t n)
+{
+    const dmf_trim_request glide = {DMF_TRIM_GLIDE, 0};
+    dmf_trim_result r;
+    if (dmf_trim(v, c, &glide, &r, err, n) != 0) return -1; /* its message names the trim */
+    *v = r.vehicle;
+    *c = r.cas;
+    return 0;
+}
+
 /* The point's vehicle, case and settings made current, and its steps. */
 static int prepare_point(dmf_workspace *w, dmf_store *st, int64_t sweep, long point, long threads,
                          long *nsteps, char *err, size_t n)
@@ -233,6 +244,7 @@ static int prepare_point(dmf_workspace *w, dmf_store *st, int64_t sweep, long po
     if (threads > 0) s.threads = threads;
     s.store_runs = 1; /* a point is its stored run */
     w->settings = s;
+    if (rec.trim && dmf_sweep_trim(&v, &c, err, n) != 0) return -1;
     if (dmf_ws_put(w, DMF_VEHICLES, &v, err, n) != 0 || dmf_ws_put(w, DMF_CASES, &c, err, n) != 0) return -1;
     if (!dmf_ws_reset(w, err, n)) return -1;
     double T = isnan(rec.run_time) ? c.tend : rec.run_time;

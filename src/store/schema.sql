@@ -1,4 +1,4 @@
--- dymoflaps database schema, version 5 (PRAGMA user_version = 5): what a new
+-- dymoflaps database schema, version 6 (PRAGMA user_version = 6): what a new
 -- database gets.  An older one is brought here by src/store/migrate_*.sql.
 -- Written for people who query it with sqlite3: parameters are rows with a
 -- value and a unit, the view samples has one REAL column per variable.
@@ -130,6 +130,8 @@ CREATE TABLE sweeps (
     vehicle_name  TEXT NOT NULL,
     case_name     TEXT NOT NULL,
     run_time      REAL,               -- s each point runs; NULL: the case's tend
+    start         TEXT NOT NULL DEFAULT 'initial' CHECK (start IN ('initial', 'trim')),
+                                      -- each point runs from the case's init.* or from its trim
     points        INTEGER NOT NULL,
     status        TEXT NOT NULL CHECK (status IN ('running', 'complete', 'interrupted')),
     started_at    TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),

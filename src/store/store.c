@@ -509,7 +509,8 @@ static int move_v3_samples(dmf_store *st, char *err, size_t n)
 /* Forward migrations: migrations[k] takes version k to k + 1.  An empty
  * file (version 0) gets the current schema at once. */
 static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql, dmf_migrate_2_3_sql,
-                                                            dmf_migrate_3_4_sql, dmf_migrate_4_5_sql};
+                                                            dmf_migrate_3_4_sql, dmf_migrate_4_5_sql,
+                                                            dmf_migrate_5_6_sql};
 
 static int migrate_body(dmf_store *st, void *ctx, char *err, size_t n)
 {
@@ -1189,8 +1190,8 @@ static int sweep_create_body(dmf_store *st, void *ctx, char *err, size_t n)
     const dmf_sweep_record *r = w->rec;
     sqlite3_stmt *s;
     if (store_prepare(st, "INSERT INTO sweeps (uuid, name, command, vehicle_name, case_name, run_time, "
-                      "points, status) VALUES (coalesce(?1, lower(hex(randomblob(16)))), ?2, ?3, ?4, ?5, "
-                      "?6, ?7, 'running')", &s, err, n) != 0)
+                      "points, status, start) VALUES (coalesce(?1, lower(hex(randomblob(16)))), ?2, ?3, ?4, ?5, "
+                      "?6, ?7, 'running', ?8)", &s, err, n) != 0)
         return -1;
     int b = r->uuid[0] ? sqlite3_bind_text(s, 1, r->uuid, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(s, 1);
     b |= r->name[0] ? sqlite3_bind_text(s, 2, r->name, -1, SQLITE_TRANSIENT) : sqlite3_bind_null(s, 2);
@@ -1199,6 +1200,7 @@ static int sweep_create_body(dmf_store *st, void *ctx, char *err, size_t n)
     b |= sqlite3_bind_text(s, 5, r->case_name, -1, SQLITE_TRANSIENT);
     b |= bind_real_or_null(s, 6, r->run_time);
     b |= sqlite3_bind_int64(s, 7, r->points);
+    b |= sqlite3_bind_text(s, 8, r->trim ? "trim" : "initial", -1, SQLITE_STATIC);
     if (step_done(st, s, b, err, n, "cannot record the sweep") != 0) return -1;
     int64_t id = sqlite3_last_insert_rowid(st->db);
     dmf_vehicle v = *w->v;
@@ -1557,7 +1559,7 @@ static int merge_one(dmf_store *st, dmf_store *src, merge_job *job, char *err, s
     if (rc == 0) rc = merge_children(st, src, "sample_state", "run", &r, NULL, NULL, samples, err, n);
     if (rc == 0)
         rc = merge_owners(st, src, "sweeps", "uuid", "uuid, name, command, vehicle_name, case_name, run_time, "
-                          "points, status, started_at, finished_at, slurm_dir, slurm_jobs", &w, &job->sweeps, err, n);
+                          "start, points, status, started_at, finished_at, slurm_dir, slurm_jobs", &w, &job->sweeps, err, n);
     if (rc == 0) rc = merge_children(st, src, "sweep_base", "sweep", &w, NULL, NULL, "scope, " PARAM_COLS, err, n);
     if (rc == 0) rc = merge_children(st, src, "sweep_points", "sweep", &w, "run", &r, "point, status, message", err, n);
     if (rc == 0) rc = merge_children(st, src, "sweep_values", "sweep", &w, NULL, NULL,

@@ -531,7 +531,7 @@ int dmf_sweep_point_missing(const char *status)
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status IN ('diverged', 'error')), " \
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND " \
     "p.status IN ('pending', 'running', 'interrupted', 'killed')), slurm_dir, slurm_jobs, " \
-    "writer_pid, writer_start, writer_host, writer_boot"
+    "writer_pid, writer_start, writer_host, writer_boot, start = 'trim'"
 
 static void sweep_row(sqlite3_stmt *s, void *out)
 {
@@ -558,6 +558,7 @@ static void sweep_row(sqlite3_stmt *s, void *out)
     col_text(s, 18, w.host, sizeof w.host);
     col_text(s, 19, w.boot, sizeof w.boot);
     r->writer = w;
+    r->trim = col_int(s, 20) != 0;
 }
 
 /* A 'running' sweep whose process is gone (killed, a reboot) reads as interrupted. */

@@ -6,7 +6,7 @@
 # against the same sweep run locally; the daemons stopped by their pids.
 . tests/lib.sh
 q() { sqlite3 "$1" "$2"; }
-SWEEP="sweep CDconst 0.01,0.02,0.03,0.04 run 5"
+SWEEP="sweep CDconst 0.01,0.02,0.03,0.04 trim run 5" # each point trimmed, then run
 
 # ---- the job scripts (no cluster needed) -------------------------------------------
 run_dmf --db "$TMPD/w.db" -c "source drone.dmf; $SWEEP name drag slurm $TMPD/w slurm.partition short slurm.account proj7"
@@ -20,11 +20,12 @@ assert_match "one array task per point" "$S" "^#SBATCH --array=1-4$"
 assert_match "--cpus-per-task" "$S" "^#SBATCH --cpus-per-task=1$"
 assert_match "--time estimated (whole minutes, at least 5)" "$S" "^#SBATCH --time=[0-9]+$"
 assert_match "--mem estimated" "$S" "^#SBATCH --mem=[0-9]+M$"
+assert_match "--time counts the points' trims" "$S" "^# point and [0-9.e-]+ s for its trim, three times over"
 assert_match "the slurm.partition option" "$S" "^#SBATCH --partition=short$"
 assert_match "the slurm.account option" "$S" "^#SBATCH --account=proj7$"
 assert_match "each task writes a database of its own" "$S" "--db $TMPD/w/part-\\\$SLURM_ARRAY_TASK_ID.db $TMPD/w/session.dmf"
 assert_match "each task runs its points of the same sweep (its uuid)" "$S" \
-    "\"sweep CDconst 0.01,0.02,0.03,0.04 run 5 name drag uuid [0-9a-f]{32} jobs .* points \\\$first-\\\$last\""
+    "\"sweep CDconst 0.01,0.02,0.03,0.04 trim run 5 name drag uuid [0-9a-f]{32} jobs .* points \\\$first-\\\$last\""
 assert_match "the merge job merges the parts into DIR/sweep.db" "$(cat "$TMPD/w/merge.sbatch")" \
     "--db $TMPD/w/sweep.db -c \"db merge \\\$\\*\""
 assert_eq "the sweep is recorded here too, with its directory" \

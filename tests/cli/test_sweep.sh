@@ -119,6 +119,32 @@ assert_eq "rerun sweep: one new run per run of the sweep" "$(q "SELECT max(id) -
 assert_eq "rerun sweep: the new runs are bit-identical to the points'" \
     "$(same "$((before + 1))" "$(q "SELECT run FROM sweep_points WHERE sweep = 1 AND point = 1")")" 1
 
+# ---- sweep ... trim: each point trimmed, then run ------------------------------------
+run_dmf -q --db "$DB" -c "source drone.dmf; sweep CDconst 0.01,0.03 aero linear,none trim run 1 jobs 2"
+assert_rc "sweep CDconst ... aero linear,none trim run 1" 0
+tid=$(q "SELECT max(id) FROM sweeps")
+assert_eq "the sweep records that its points start from their trim" "$(q "SELECT start FROM sweeps WHERE id = $tid")" trim
+assert_eq "the linear points complete, the aero-none points fail" \
+    "$(q "SELECT group_concat(status, ' ') FROM (SELECT status FROM sweep_points WHERE sweep = $tid ORDER BY point)")" \
+    "complete error complete error"
+assert_match "a point whose trim fails keeps trim's reason" \
+    "$(q "SELECT message FROM sweep_points WHERE sweep = $tid AND point = 2")" "^trim: aero none makes no aerodynamic force"
+run_dmf -q --db "$DB" -c "source drone.dmf; set CDconst 0.03; trim; run 1"
+trimmed=$(q "SELECT max(id) FROM runs")
+tpoint=$(q "SELECT run FROM sweep_points WHERE sweep = $tid AND point = 3")
+assert_eq "point 3 (CDconst 0.03, trim) is bit-identical to \`set CDconst 0.03; trim; run 1\`" "$(same "$tpoint" "$trimmed")" 1
+# A trimmed glide stays trimmed: gamma at the end of the run is gamma at its start (to 1e-6 deg, the trim test's bound).
+drift=$(q "SELECT max(abs((SELECT value FROM metrics WHERE run = p.run AND name = 'final_gamma')
+                      - (SELECT gamma FROM samples WHERE run = p.run AND step = 0)))
+           FROM sweep_points p WHERE p.sweep = $tid AND p.status = 'complete'")
+assert_lt "each trimmed point flies its steady glide (final gamma - initial gamma < 1e-6 deg)" "$drift" 1e-6
+g1=$(q "SELECT final_gamma FROM sweep_table WHERE sweep = $tid AND point = 1 AND name = 'CDconst'")
+g3=$(q "SELECT final_gamma FROM sweep_table WHERE sweep = $tid AND point = 3 AND name = 'CDconst'")
+assert_lt "and the trimmed glide steepens with the drag" "$g3" "$g1"
+run_dmf -q --db "$TMPD/merged.db" -c "db merge $DB"
+assert_eq "db merge keeps the sweep's start" \
+    "$(sqlite3 "$TMPD/merged.db" "SELECT start FROM sweeps WHERE uuid = '$(q "SELECT uuid FROM sweeps WHERE id = $tid")'")" trim
+
 # ---- Ctrl-C, resume, a killed worker ---------------------------------------------
 # Points of ~1 s of CPU each, one worker: interrupted while the second runs.
 wait_for() { # SQL: until it answers 1 (at most 60 s)
@@ -236,7 +262,6 @@ err "a choice as a range" "sweep stepper 1:2:2" "stepper is a choice: list its v
 err "an empty value" "sweep CDconst 0.01,,0.02" "has an empty value"
 err "threads is not swept" "sweep threads 1,2" "threads is not swept"
 err "a parameter swept twice" "sweep CDconst 1,2 CDconst 3" "CDconst is swept twice"
-err "trim is refused with the reason" "sweep CDconst 0.01,0.02 trim" "sweep: trim is not available yet"
 err "bad jobs" "sweep CDconst 0.01 jobs 0" "jobs '0' is not a whole number from 1 to 1024"
 err "bad run time" "sweep CDconst 0.01 run -3" "run -3: a time > 0 s is expected"
 err "too many points" "sweep CDconst 0:1:200 dt 0.001:0.01:200" "more than 10000 points in all"

@@ -1,0 +1,3 @@
+-- Version 5 -> 6: a sweep's points may start from their trim (`sweep ...
+-- trim`); the sweeps of older files started from the case's init.*.
+ALTER TABLE sweeps ADD COLUMN start TEXT NOT NULL DEFAULT 'initial' CHECK (start IN ('initial', 'trim'));
