@@ -147,7 +147,8 @@ int cmd_load(dmf_session *S, int argc, char **argv);
 int cmd_db(dmf_session *S, int argc, char **argv);
 int run_show(dmf_session *S, const char *idword);
 /* A run id word: a positive integer; -1 with S->err set otherwise. */
-int parse_run_id(dmf_session *S, const char *word, int64_t *id);
+int parse_run_id(dmf_session *S, const char *word, int64_t *id); /* ID, last, last-N */
+int is_run_ref(const char *word);                                  /* ID, last or last-N */
 int compare_runs(dmf_session *S, int argc, char **argv);
 /* Advance the current run with the prompt's sinks (watch, live plot,
  * progress) and report how it went. */

@@ -123,7 +123,7 @@ int cmd_metrics(dmf_session *S, int argc, char **argv)
 {
     int64_t id = 0;
     int first_var = 1;
-    if (argc > 1 && strspn(argv[1], "0123456789") == strlen(argv[1])) {
+    if (argc > 1 && (strspn(argv[1], "0123456789") == strlen(argv[1]) || is_run_ref(argv[1]))) {
         if (parse_run_id(S, argv[1], &id) != 0) return CMD_ERROR;
         first_var = 2;
     }

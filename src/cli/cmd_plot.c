@@ -184,9 +184,8 @@ static int parse_request(dmf_session *S, int argc, char **argv, int first, plot_
             if (*end || n < 1 || n > PLOT_MAX_RUNS) return cli_error(S, "plot: last '%.40s': a count from 1 to %d", val, PLOT_MAX_RUNS);
             p->last = (int)n;
         } else if (!strcmp(kw, "run")) {
-            char *end;
-            long long id = strtoll(val, &end, 10);
-            if (*end || id <= 0) return cli_error(S, "plot: '%.40s' is not a run id (`runs` lists them)", val);
+            int64_t id;
+            if (parse_run_id(S, val, &id) != 0) return -1;
             if (p->nruns == PLOT_MAX_RUNS) return cli_error(S, "plot: at most %d runs", PLOT_MAX_RUNS);
             p->runs[p->nruns++] = id;
         } else if (!strcmp(kw, "sweep") && p->over_runs) {

@@ -7,13 +7,42 @@
 #include "dmf/store.h"
 #include "table.h"
 
-int parse_run_id(dmf_session *S, const char *word, int64_t *id)
+/* `last` or `last-N`: N (0 for `last`), else -1. */
+static long last_offset(const char *word)
+{
+    if (strncmp(word, "last", 4) != 0) return -1;
+    if (word[4] == '\0') return 0;
+    char *end;
+    long n = word[4] == '-' ? strtol(word + 5, &end, 10) : -1;
+    return n >= 1 && n < 1000000 && *end == '\0' && end != word + 5 ? n : -1;
+}
+
+int is_run_ref(const char *word)
 {
     char *end;
     long long v = strtoll(word, &end, 10);
-    if (*end || end == word || v <= 0)
-        return cli_error(S, "'%.40s' is not a run id (a positive integer; `runs` lists them)", word), -1;
-    *id = v;
+    return (end != word && *end == '\0' && v > 0) || last_offset(word) >= 0;
+}
+
+int parse_run_id(dmf_session *S, const char *word, int64_t *id)
+{
+    long back = last_offset(word);
+    if (back >= 0) { /* the stored runs counted back from the newest */
+        dmf_store *st = session_store(S);
+        if (!st) return -1;
+        int64_t *ids = malloc((size_t)(back + 1) * sizeof *ids);
+        int count = 0;
+        if (!ids) return cli_error(S, "out of memory"), -1;
+        int rc = dmf_store_last_runs(st, (int)back + 1, ids, &count, S->err, sizeof S->err);
+        if (rc == 0 && count == back + 1) *id = ids[0];
+        else if (rc == 0) cli_error(S, "%s: the database has only %d stored run%s (last is the newest, last-1 the one before)", word, count, count == 1 ? "" : "s");
+        free(ids);
+        return rc == 0 && count == back + 1 ? 0 : -1;
+    }
+    if (!is_run_ref(word))
+        return cli_error(S, "'%.40s' is not a run id (a positive integer, or last, last-1, ...; `runs` lists "
+                            "them)", word), -1;
+    *id = strtoll(word, NULL, 10);
     return 0;
 }
 
@@ -187,13 +216,40 @@ static long compare_table(dmf_session *S, const char *label, char **words, int n
     return print_table(S, &t) == CMD_OK ? left_out : -1;
 }
 
-/* compare ID ID... [all]: the parameters, then the metrics, that differ
- * (all of them with `all`), side by side. */
+/* compare ID ID... METRIC...: the metrics named, in that order, side by side. */
+static int compare_named_metrics(dmf_session *S, char **ids_words, int nruns, const int64_t *ids,
+                                 char **names, int nnames)
+{
+    dmf_compare_row *rows, *picked = malloc((size_t)nnames * sizeof *picked);
+    size_t n;
+    if (!picked) return cli_error(S, "out of memory");
+    if (dmf_store_compare_metrics(S->ws.store, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) {
+        free(picked);
+        return CMD_ERROR;
+    }
+    int rc = CMD_OK;
+    for (int k = 0; k < nnames && rc == CMD_OK; k++) {
+        size_t i = 0;
+        while (i < n && strcmp(rows[i].name, names[k]) != 0) i++;
+        if (i < n) picked[k] = rows[i];
+        else rc = cli_error(S, "compare: no run of these has a metric '%.60s' (`metrics ID` lists a run's)", names[k]);
+    }
+    if (rc == CMD_OK && compare_table(S, "metric", ids_words, nruns, picked, (size_t)nnames, 1) < 0) rc = CMD_ERROR;
+    free(picked);
+    free(rows);
+    return rc;
+}
+
+/* compare ID ID... [all | METRIC...]: the parameters, then the metrics, that
+ * differ (all of them with `all`), side by side; or only the metrics named. */
 int compare_runs(dmf_session *S, int argc, char **argv)
 {
-    int all = strcmp(argv[argc - 1], "all") == 0;
-    int nruns = argc - 1 - all;
-    if (nruns < 2) return cli_error(S, "compare: at least two run ids; usage: compare ID ID... [all]");
+    int nruns = 0;
+    while (1 + nruns < argc && is_run_ref(argv[1 + nruns])) nruns++;
+    int all = argc == nruns + 2 && strcmp(argv[argc - 1], "all") == 0;
+    int nnames = all ? 0 : argc - 1 - nruns;
+    if (nruns < 2)
+        return cli_error(S, "compare: at least two run ids; usage: compare ID ID... [all | METRIC...]");
     dmf_store *st = session_store(S);
     if (!st) return CMD_ERROR;
     int64_t ids[DMF_ARGS_MAX];
@@ -202,16 +258,22 @@ int compare_runs(dmf_session *S, int argc, char **argv)
         dmf_stored_run r;
         if (dmf_store_load_run(st, ids[i], &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
     }
+    char idtext[DMF_ARGS_MAX][24], *idwords[DMF_ARGS_MAX]; /* the columns name runs by id, also for last-N */
+    for (int i = 0; i < nruns; i++) {
+        snprintf(idtext[i], sizeof idtext[i], "%lld", (long long)ids[i]);
+        idwords[i] = idtext[i];
+    }
+    if (nnames > 0) return compare_named_metrics(S, idwords, nruns, ids, argv + 1 + nruns, nnames);
     dmf_compare_row *rows;
     size_t n;
     if (dmf_store_compare_params(st, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;
     printf(all ? "# parameters\n" : "# parameters that differ\n");
-    long same_params = compare_table(S, "parameter", argv + 1, nruns, rows, n, all);
+    long same_params = compare_table(S, "parameter", idwords, nruns, rows, n, all);
     free(rows);
     if (same_params < 0) return CMD_ERROR;
     if (dmf_store_compare_metrics(st, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;
     printf(all ? "# metrics\n" : "# metrics that differ\n");
-    long same_metrics = compare_table(S, "metric", argv + 1, nruns, rows, n, all);
+    long same_metrics = compare_table(S, "metric", idwords, nruns, rows, n, all);
     free(rows);
     if (same_metrics < 0) return CMD_ERROR;
     if (!all) {

@@ -176,7 +176,7 @@ const dmf_command dmf_commands[] = {
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
      "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes`.",
      COMPLETE({"^", COMP_MODE, NULL})},
-    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all] | compare sweep ID",
+    {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all | METRIC...] | compare sweep ID",
      "the run against the linear solution, or stored runs side by side",
      "`compare linear` propagates the linear model from the run's initial perturbation and "
      "prints, per variable, the largest |nonlinear - linear| over the recorded run, "
@@ -187,7 +187,10 @@ const dmf_command dmf_commands[] = {
      "has none), one column per run and a difference column in the row's unit: for two "
      "runs the second minus the first, for more the largest minus the smallest (- when a "
      "value is text or NULL); a last line counts the rows equal in every run that were "
-     "left out, which `all` after the ids lists too; `compare sweep ID` those of a sweep's runs.",
+     "left out, which `all` after the ids lists too; with METRIC names after the ids (period_uB "
+     "final_gamma ...) only those metrics, in that order, equal or not (the thesis-tables script "
+     "prints its tables so); `compare sweep ID` those of a sweep's runs. An ID is a run id, `last` "
+     "(the newest stored run) or `last-N` (the N-th before it), as everywhere a run id is taken.",
      COMPLETE({"to", COMP_FILE, NULL}, {"^", COMP_RUN_ID, "linear"}, {"^linear", COMP_NONE, "long lat to"},
               {"^linear *", COMP_NONE, "to"}, {"^sweep", COMP_NONE, NULL}, {"", COMP_RUN_ID, "all"})},
     {"runs", NULL, 0, 4, cmd_runs, "runs [case NAME] [last N]", "list the stored runs",

@@ -99,7 +99,21 @@ run_dmf -q --db "$DB" -c 'set plot.width 700; set dt 0.1; run 0.2; compare 1 2 3
 assert_match "compare of three runs: a max - min column" "$OUT" "^# parameter${TAB}unit${TAB}run 1${TAB}run 2${TAB}run 3${TAB}max - min$"
 assert_match "compare of three runs: max - min of 800, 900, 700" "$OUT" "^  session.plot.width${TAB}px${TAB}800${TAB}900${TAB}700${TAB}200$"
 run_dmf -q --db "$DB" -c 'compare 1 all'
-assert_eq "compare ID all: one id is refused in one line" "$ERR" "-c:1: compare: at least two run ids; usage: compare ID ID... [all]"
+assert_eq "compare ID all: one id is refused in one line" "$ERR" "-c:1: compare: at least two run ids; usage: compare ID ID... [all | METRIC...]"
+# Named metrics: only those rows, in the order given, equal or not; last and last-N name runs.
+run_dmf -q --db "$DB" -c 'compare last-2 last final_t final_z final_theta'
+assert_rc "compare last-2 last METRIC...: exit status 0" 0
+assert_eq "compare ... METRIC...: the runs by id (last-2 is 1, last is 3), the metrics in the order given" \
+    "$(printf '%s\n' "$OUT" | cut -f1-2)" "# metric${TAB}unit${NL}  final_t${TAB}s${NL}  final_z${TAB}m${NL}  final_theta${TAB}deg"
+assert_match "compare ... METRIC...: a row with its values and difference" "$OUT" "^  final_t${TAB}s${TAB}1${TAB}0.2${TAB}-0.8$"
+run_dmf -q --db "$DB" -c 'compare 1 2 final_nothing'
+assert_eq "compare ... METRIC: an unknown metric in one line" "$ERR" \
+    "-c:1: compare: no run of these has a metric 'final_nothing' (\`metrics ID\` lists a run's)"
+run_dmf -q --db "$DB" -c 'run show last-9'
+assert_eq "last-N beyond the stored runs: one line" "$ERR" \
+    "-c:1: last-9: the database has only 3 stored runs (last is the newest, last-1 the one before)"
+run_dmf -q --db "$DB" -c 'metrics last t'
+assert_match "metrics last: the newest run's" "$OUT" "^# run 3 "
 
 # --- run show ---------------------------------------------------------------------------
 run_dmf -q --db "$DB" -c 'run show 1'
