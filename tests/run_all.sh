@@ -18,6 +18,11 @@
 cd "$(dirname "$0")/.." || exit 1
 BUILD=${BUILD:-build}
 export BUILD
+# `make -j2 check` runs two tests at a time: OpenMP threads that spin while
+# they wait for each other would take the other test's core.  Waiting
+# passively changes no result (the kernel's sums have a fixed order).
+OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+export OMP_WAIT_POLICY
 
 is_unit() { case "$1" in *.sh | man/*) return 1 ;; *) return 0 ;; esac; }
 
