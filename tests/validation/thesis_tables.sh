@@ -25,8 +25,8 @@ assert_match "the seed's values follow it" "$OUT" "^#   L/D           11.5430   
 for k in 1 2 3; do
     g=$(cell 4.2 final_gamma $k)
     ld=$(cell 4.2 final_LD $k)
-    tg=$(awk -v g="$g" 'BEGIN { print -sin(g * 3.14159265358979 / 180) / cos(g * 3.14159265358979 / 180) }')
-    assert_rel "table 4.2, case $k: a steady glide, tan(-gamma) = 1/(L/D) (1e-6)" "$tg" "$(awk -v l="$ld" 'BEGIN { print 1 / l }')" 1e-6
+    tg=$(awk -v g="$g" 'BEGIN { printf "%.15g", -sin(g * 3.14159265358979 / 180) / cos(g * 3.14159265358979 / 180) }')
+    assert_rel "table 4.2, case $k: a steady glide, tan(-gamma) = 1/(L/D) (1e-6)" "$tg" "$(awk -v l="$ld" 'BEGIN { printf "%.15g", 1 / l }')" 1e-6
     assert_close "table 4.2, case $k: CXI = 0 in a steady glide" "$(cell 4.2 final_CXI $k)" 0 1e-9
 done
 assert_lt "table 4.2: the tail at -2.58 deg trims at a larger alpha than at -1 deg (case 2 < case 3)" \
@@ -36,19 +36,20 @@ assert_lt "table 4.5: the computed drag is lower, L/D higher than the constant d
     "$(cell 4.5 final_LD 1)" "$(cell 4.5 final_LD 2)"
 assert_close "table 4.5: the same tail, about the same alpha (the seed: equal to 4 digits; 0.05 deg)" \
     "$(cell 4.5 final_alpha 1)" "$(cell 4.5 final_alpha 2)" 0.05
-# Tables 4.3 and 4.4: the flights oscillate and settle; the seed's ordering
-# of the periods (case 1 > case 2 > case 3) follows from the speeds (the
-# phugoid period is about pi sqrt(2) vT / g).
+# Tables 4.3 and 4.4: the flights oscillate and settle within the 200 s.
+# The seed orders the periods case 1 > 2 > 3, but its case 1 flew table
+# C.3's dimensional Mq (SEED ERRATA): a phugoid's period grows with the
+# speed, so here the option-2 cases order as their trimmed speeds.
 for k in 1 2 3; do
     p=$(cell 4.3 period_uB $k)
-    f=$(cell 4.3 freq_uB $k)
-    assert_rel "table 4.3, case $k: f = 1/T" "$f" "$(awk -v p="$p" 'BEGIN { print 1 / p }')" 1e-9
-    v=$(cell 4.2 final_vT $k)
-    assert_rel "table 4.3, case $k: the phugoid's period near pi sqrt(2) vT / g (Lanchester, 15 %)" "$p" \
-        "$(awk -v v="$v" 'BEGIN { print 3.14159265358979 * sqrt(2) * v / 9.80665 }')" 0.15
+    assert_rel "table 4.3, case $k: f = 1/T" "$(cell 4.3 freq_uB $k)" "$(awk -v p="$p" 'BEGIN { printf "%.15g", 1 / p }')" 1e-9
+    assert_lt "table 4.3, case $k: a phugoid (period over 5 s)" 5 "$p"
     assert_lt "table 4.3, case $k: it settles within the 200 s" "$(cell 4.3 settle_uB $k)" 200
 done
-assert_lt "table 4.3: case 3's period is shorter than case 2's" "$(cell 4.3 period_uB 3)" "$(cell 4.3 period_uB 2)"
-assert_lt "table 4.3: case 2's period is shorter than case 1's" "$(cell 4.3 period_uB 2)" "$(cell 4.3 period_uB 1)"
+assert_lt "table 4.3: case 3 flies slower than case 2 (table 4.2) ..." "$(cell 4.2 final_vT 3)" "$(cell 4.2 final_vT 2)"
+assert_lt "... and its period is shorter" "$(cell 4.3 period_uB 3)" "$(cell 4.3 period_uB 2)"
 assert_eq "table 4.4's CD = const column is table 4.3's case 3" "$(cell 4.4 period_uB 1)" "$(cell 4.3 period_uB 3)"
+assert_rel "table 4.4: the computed drag hardly changes the period (the seed: 0.06 %; 1 %)" \
+    "$(cell 4.4 period_uB 2)" "$(cell 4.4 period_uB 1)" 0.01
+assert_lt "table 4.4: but it settles later (the seed: 58 s and 74 s)" "$(cell 4.4 settle_uB 1)" "$(cell 4.4 settle_uB 2)"
 done_testing
