@@ -79,6 +79,24 @@
  * w_ind = normal velocity induced by the wake and the wing's chordwise
  * (trailing) segments, at the collocation points.
  *
+ * Symmetry (cfg.symmetry = 1, prescribed wake): while the flight is
+ * mirror-symmetric about the wing's plane y = 0 - no sideslip v[1], no
+ * roll or yaw rate omega[0], omega[2] (all exactly 0), a wind whose values
+ * at mirrored collocation points are mirrored exactly (u, -v, w), and a
+ * committed state that has been symmetric since t0 (the flapping, heave
+ * and pitch of the whole wing, always is) - each solve takes the
+ * collocation points of one half of the span (j < ceil(ny/2)) only: their
+ * velocities from the whole lattice (a ring and its mirror image), the
+ * half-size system whose columns are a ring plus its mirror (LU-factored
+ * once), the other half by mirroring, the loads summed over one half and
+ * doubled (the side force, rolling and yawing moments exactly 0).  The
+ * state (Gamma, the wake) is kept over the full span, so the first
+ * asymmetric step goes on over the full span from the same state; the
+ * asymmetry it sheds stays in the wake, so the solver stays on the full
+ * span from then on.  The loads equal the full-span solve's to round-off
+ * (the stations are mirror-symmetric to the last bit).  The free wake
+ * always takes the full span.
+ *
  * dmf_uvlm_loads has no side effects on the solver's state (it may be called
  * at trial states, any number of times); dmf_uvlm_advance commits a step
  * (sheds a wake row, stores Gamma and Phi for dGamma/dt).  An instance is not
@@ -131,6 +149,9 @@ typedef struct {
     double core;              /* free-wake vortex core radius, m (0: c / (10 nx)) */
     double ref[3];            /* moment reference point, wing axes, m (origin) */
     int threads;              /* OpenMP threads, 0: the OpenMP default */
+    /* 1 (the default): solve half the span with its mirror image while the
+     * flight is symmetric (see Symmetry above); 0: always the full span. */
+    int symmetry;
     /* The set-up's progress (NULL: none), read by dmf_uvlm_create only:
      * reported by stage (the influence matrix, its LU factors, the
      * prerolled wake's influence, ...) several times a second on a large
@@ -229,6 +250,9 @@ int dmf_uvlm_collocation_points(const dmf_uvlm *s, double *x, double *y, double 
 /* Sectional lift coefficients (lift per span / (q c)) of the committed
  * loads, ny values from y = -b/2 to b/2.  Returns 0, or -1 when q = 0. */
 int dmf_uvlm_strip_cl(const dmf_uvlm *s, double *cl);
+/* 1 when the committed solution was solved on the half span (the
+ * flight has been symmetric so far), else 0. */
+int dmf_uvlm_symmetric(const dmf_uvlm *s);
 /* Steps whose shedding line moved more than a quarter chord (the seed's
  * restriction on dt; a step of exactly c/4 is within it, round-off
  * aside), and the largest such travel in chords; the first solution

@@ -29,6 +29,7 @@ static const char *const wake_names[] = {[DMF_UVLM_WAKE_PRESCRIBED] = "prescribe
                                          [DMF_UVLM_WAKE_FREE] = "free", NULL};
 static const char *const start_names[] = {[DMF_UVLM_START_PREROLLED] = "prerolled",
                                           [DMF_UVLM_START_IMPULSIVE] = "impulsive", NULL};
+static const char *const symmetry_names[] = {"off", "auto", NULL}; /* cfg.symmetry 0, 1 */
 static const char *const suction_names[] = {[DMF_UVLM_SUCTION_KP] = "kp",
                                             [DMF_UVLM_SUCTION_FULL] = "full",
                                             [DMF_UVLM_SUCTION_NONE] = "none", NULL};
@@ -57,6 +58,7 @@ typedef struct {
     double massratio;          /* largest wing added mass / vehicle mass allowed (explicit) */
     int coupling;              /* coupling_scheme */
     double settle;             /* s: a flapping input's change reaches the wing in this time */
+    int symmetry;              /* 1 (auto): the half span while the flight is symmetric */
 } uvlm_case_config;
 DMF_MODEL_CFG_FITS(uvlm_case_config);
 
@@ -104,6 +106,10 @@ static const dmf_param uvlm_params[] = {
           "option 2: the time a change of a flapping input (input flap.*) takes to reach the wing: "
           "a critically damped response, 99 % after it, so that a step of flap.f or flap.h0 "
           "moves the wing smoothly (0: at once; a step then jumps the wing's velocity)"),
+    CCHOICE("uvlm.symmetry", symmetry, symmetry_names, "auto",
+            "option 2: auto (solve half the span with its mirror image while the flight is "
+            "symmetric: no sideslip, roll or yaw rate, a symmetric wind; the same loads to "
+            "round-off at half the cost) or off (always the full span)"),
     CCHOICE("uvlm.coupling", coupling, coupling_names, "explicit",
             "option 2: explicit (loads handed over once per step, the seed) or partitioned (the "
             "wing's heave added mass moved to the body's side: stable for light vehicles)"),
@@ -183,6 +189,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     cfg.wake = (dmf_uvlm_wake_model)cc->wake;
     cfg.start = (dmf_uvlm_start)cc->start;
     cfg.suction = (dmf_uvlm_suction)cc->suction;
+    cfg.symmetry = cc->symmetry;
     cfg.kin.h0 = cc->flap.h0;
     cfg.kin.f = cc->flap.f;
     cfg.kin.theta_m = cc->flap.thetaM + vc->wing.incidence;

@@ -98,6 +98,15 @@ struct dmf_uvlm {
     double *A_lu;     /* n x n LU (column-major, LAPACK) */
     int *ipiv;
     double *T;        /* n x n row-major: normal velocity of the chordwise segments */
+    /* The half span (uvlm.h, Symmetry): columns j < nyh = ceil(ny/2), nh =
+     * nx nyh collocation points (k_h = i nyh + j); the LU factors of the
+     * half system, a ring plus its mirror image per column (NULL: the
+     * symmetry is off); its right-hand side and solution. */
+    int nyh, nh;
+    double *Ah_lu;
+    int *ipivh;
+    double *gam_h;
+    int sym;              /* the committed solution was solved on the half span */
     /* committed */
     double t, tprev;
     int nhist;
@@ -165,6 +174,7 @@ void dmf_uvlm_defaults(dmf_uvlm_config *cfg)
     cfg->ddt_order = 2;
     cfg->core = 0;
     cfg->threads = 0;
+    cfg->symmetry = 1;
     cfg->kin.pivot = 0.25;
 }
 
@@ -462,6 +472,7 @@ typedef struct {
     pose P;
     dmf_uvlm_forces f;
     double travel;
+    int half;             /* solved on the half span */
 } evalres;
 
 static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres *E);
@@ -472,6 +483,28 @@ static int wind_finite(const double *wind, int n)
     for (int k = 0; wind && k < 3 * n; k++)
         if (!isfinite(wind[k])) return 0;
     return 1;
+}
+
+/* 1 when the wind (NULL: none) is mirror-symmetric to the last bit: at
+ * the mirrored collocation point (u, -v, w). */
+static int wind_symmetric(const dmf_uvlm *s, const double *wind)
+{
+    const int n = s->n, ny = s->ny;
+    for (int i = 0; wind && i < s->nx; i++)
+        for (int j = 0; j < s->nyh; j++) {
+            int k = i * ny + j, km = i * ny + ny - 1 - j;
+            if (wind[k] != wind[km] || wind[n + k] != -wind[n + km] || wind[2 * n + k] != wind[2 * n + km])
+                return 0;
+        }
+    return 1;
+}
+
+/* Solve on the half span at motion m (uvlm.h, Symmetry): the symmetry is
+ * on, the committed state symmetric, the motion and the wind too. */
+static int half_span(const dmf_uvlm *s, const dmf_uvlm_motion *m)
+{
+    return s->Ah_lu && s->sym && m->v[1] == 0 && m->omega[0] == 0 && m->omega[2] == 0 &&
+           wind_symmetric(s, m->wind);
 }
 
 static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, evalres *E)
@@ -489,14 +522,18 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
     pose *P = &E->P;
     move(s, mode == EVAL_TRIAL ? t : s->t, m, P);
 
+    /* The columns solved: all, or the half span's (point k = i ny + j of
+     * the wing is ka = i ncol + j among them). */
+    const int half = E->half = half_span(s, m);
+    const int ncol = half ? s->nyh : ny, nsolve = nx * ncol;
     /* collocation points (air) and their velocities relative to the air
      * around them (plate): the normal-flow right-hand side and V_rel */
     for (int i = 0; i < nx; i++) {
-        for (int j = 0; j < ny; j++) {
-            int k = i * ny + j;
+        for (int j = 0; j < ncol; j++) {
+            int k = i * ny + j, ka = i * ncol + j;
             vec3 rw = colloc_w(s, P, i, j);
             vec3 a = w_to_air(P, rw);
-            s->cx[k] = a.x; s->cy[k] = a.y; s->cz[k] = a.z;
+            s->cx[ka] = a.x; s->cy[ka] = a.y; s->cz[ka] = a.z;
             vec3 vk = w_to_plate(P, rel_vel(s, P, m, rw, k));
             s->vkx[k] = vk.x; s->vky[k] = vk.y; s->vkz[k] = vk.z;
         }
@@ -520,19 +557,27 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
         dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, cored ? s->ll2s : NULL,
                               cored ? s->ll2c : NULL, npr, s->np1,
                               cored ? s->cfg.core * s->cfg.core : 0};
-        kernel(s, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
-        for (int k = 0; k < n; k++) {
-            vec3 vp = m3_tmul_v(&P->Q, v3(s->ux[k], s->uy[k], s->uz[k]));
-            s->vpx[k] = vp.x; s->vpy[k] = vp.y; s->vpz[k] = vp.z;
-        }
+        kernel(s, &L, nsolve, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
+        for (int i = 0; i < nx; i++)
+            for (int j = 0; j < ncol; j++) {
+                int k = i * ny + j, ka = i * ncol + j;
+                vec3 vp = m3_tmul_v(&P->Q, v3(s->ux[ka], s->uy[ka], s->uz[ka]));
+                s->vpx[k] = vp.x; s->vpy[k] = vp.y; s->vpz[k] = vp.z;
+            }
     } else {
         for (int k = 0; k < n; k++) s->vpx[k] = s->vpy[k] = s->vpz[k] = 0;
     }
     E->f.wake_rows = nrings;
-    /* solve */
-    for (int k = 0; k < n; k++) s->gam_t[k] = s->vkz[k] - s->vpz[k];
-    lapack_int info = LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, s->A_lu, n, s->ipiv, s->gam_t, n);
+    /* solve; the half span's solution mirrored onto the other half */
+    double *g = half ? s->gam_h : s->gam_t;
+    for (int i = 0; i < nx; i++)
+        for (int j = 0; j < ncol; j++) g[i * ncol + j] = s->vkz[i * ny + j] - s->vpz[i * ny + j];
+    lapack_int info = LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', nsolve, 1, half ? s->Ah_lu : s->A_lu,
+                                          nsolve, half ? s->ipivh : s->ipiv, g, nsolve);
     if (info != 0) return fail(s, DMF_UVLM_ESINGULAR, "uvlm: dgetrs failed%s", "");
+    for (int i = 0; half && i < nx; i++)
+        for (int j = 0; j < ncol; j++)
+            s->gam_t[i * ny + j] = s->gam_t[i * ny + ny - 1 - j] = g[i * ncol + j];
     /* potential and its rate */
     for (int i = 0; i < nx; i++)
         for (int j = 0; j < ny; j++) {
@@ -560,10 +605,14 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
     const double rho = s->cfg.rho, dx = s->dx;
+    /* The half span: its columns, each counted twice but the middle one
+     * of an odd ny. */
+    const int half = E->half, ncol = half ? s->nyh : ny, nsolve = nx * ncol;
     /* trailing-segment downwash */
     const int par = n >= 256;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads) if (par)
-    for (int k = 0; k < n; k++) {
+    for (int ka = 0; ka < nsolve; ka++) {
+        const int k = ka / ncol * ny + ka % ncol;
         const double *Tk = s->T + (size_t)k * n;
         double acc = 0;
         for (int l = 0; l < n; l++) acc += Tk[l] * s->gam_t[l];
@@ -584,8 +633,9 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
     for (int i = 0; i < nx; i++) {
         double xb = s->xi_row[i];
         double xcen = -0.25 * s->cfg.c + (i + 0.5) * dx;
-        for (int j = 0; j < ny; j++) {
+        for (int j = 0; j < ncol; j++) {
             int k = i * ny + j;
+            const double wj = half && j != ny - 1 - j ? 2 : 1;
             double et = s->eta_m[j], dy = s->deta[j];
             double g = s->gam_t[k];
             double dgx = g - (i > 0 ? s->gam_t[k - ny] : 0);
@@ -603,15 +653,19 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
                 double vkn = w_to_plate(P, rel_vel(s, P, m, rb, k)).z;
                 Fx = -rho * dgx * dy * (-vkn + w_ind);
             }
-            Di += Nus * sina - rho * w_ind * dgx * dy;
-            Fs -= Fx;
+            Di += wj * (Nus * sina - rho * w_ind * dgx * dy);
+            Fs -= wj * Fx;
             vec3 fq = plate_to_wv(P, v3(Fx, 0, Nqs)), fu = plate_to_wv(P, v3(0, 0, Nus));
             vec3 rb = v3_sub(plate_to_w(s, P, xb, et), ref);
             vec3 rc = v3_sub(plate_to_w(s, P, xcen, et), ref);
-            F = v3_add(F, v3_add(fq, fu));
-            M = v3_add(M, v3_add(v3_cross(rb, fq), v3_cross(rc, fu)));
+            F = v3_add(F, v3_scale(v3_add(fq, fu), wj));
+            M = v3_add(M, v3_scale(v3_add(v3_cross(rb, fq), v3_cross(rc, fu)), wj));
             s->strip_t[j] += v3_dot(v3_add(fq, fu), eL);
         }
+    }
+    if (half) { /* the mirror image's side force, rolling and yawing moments cancel */
+        F.y = M.x = M.z = 0;
+        for (int j = 0; j < ncol; j++) s->strip_t[ny - 1 - j] = s->strip_t[j];
     }
     dmf_uvlm_forces *f = &E->f;
     f->F[0] = F.x; f->F[1] = F.y; f->F[2] = F.z;
@@ -721,6 +775,7 @@ static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int 
     memcpy(s->dphi, s->dphi_t, n * sizeof(double));
     memcpy(s->strip_c, s->strip_t, ny * sizeof(double));
     s->fc = E->f;
+    s->sym = E->half;
     if (s->cfg.wake == DMF_UVLM_WAKE_FREE) wake_velocities(s);
 }
 
@@ -782,9 +837,10 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
                       &s->uz, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
                       &s->vkx, &s->vky, &s->vkz, &s->vpx, &s->vpy, &s->vpz, &s->Sx, &s->Sy,
-                      &s->Sz};
+                      &s->Sz, &s->Ah_lu, &s->gam_h};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(*arr[i]);
     free(s->ipiv);
+    free(s->ipivh);
     dmf_uvlm_work_free(s->work);
     free(s);
 }
@@ -828,14 +884,14 @@ static int build_matrices(dmf_uvlm *s, double *A, const char *stage)
  * (the reference LAPACK's, with its panel width) spelled out, each panel
  * factored by dgetrf itself, the interchanges, the triangular solve and
  * the update of the rest by the same calls in the same order, so the same
- * bits with the reference LAPACK.  0, ECANCELLED or ESINGULAR. */
+ * bits with the reference LAPACK (stage NULL: no reports).  0, ECANCELLED
+ * or ESINGULAR. */
 #define LU_PANEL 64
-static int lu_factor(dmf_uvlm *s, double *A, lapack_int *ipiv, const char *stage)
+static int lu_factor(dmf_uvlm *s, double *A, lapack_int *ipiv, lapack_int n, const char *stage)
 {
-    const lapack_int n = s->n;
     for (lapack_int j = 0; j < n; j += LU_PANEL) {
         double left = (double)(n - j) / n; /* the work left goes as its cube */
-        int rc = report(s, stage, 1 - left * left * left);
+        int rc = stage ? report(s, stage, 1 - left * left * left) : 0;
         if (rc != 0) return rc;
         lapack_int jb = n - j < LU_PANEL ? n - j : LU_PANEL, rest = n - j - jb;
         double *Ajj = A + j + (size_t)j * n;
@@ -874,6 +930,13 @@ static int start_rows(const dmf_uvlm_config *cfg, double U, char *err, size_t er
     return 0;
 }
 
+/* The half span can be used (uvlm.h, Symmetry): asked for, a prescribed
+ * wake and the moment reference in the plane of symmetry. */
+static int symmetry_possible(const dmf_uvlm_config *cfg)
+{
+    return cfg->symmetry && cfg->wake == DMF_UVLM_WAKE_PRESCRIBED && cfg->ref[1] == 0;
+}
+
 /* The solver's sizes and zeroed arrays, the kernel's scratch; NULL with a
  * message when out of memory. */
 static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size_t errlen)
@@ -900,6 +963,13 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     AL(s->gam_t, n); AL(s->phi_t, n); AL(s->dphi_t, n); AL(s->wtr, n); AL(s->strip_t, ny);
     AL(s->vkx, n); AL(s->vky, n); AL(s->vkz, n); AL(s->vpx, n); AL(s->vpy, n); AL(s->vpz, n);
     AL(s->Sx, np1); AL(s->Sy, np1); AL(s->Sz, np1);
+    s->nyh = (ny + 1) / 2;
+    s->nh = s->nx * s->nyh;
+    if (symmetry_possible(cfg)) {
+        AL(s->Ah_lu, (size_t)s->nh * s->nh); AL(s->gam_h, s->nh);
+        s->ipivh = calloc((size_t)s->nh, sizeof *s->ipivh);
+        ok &= s->ipivh != NULL;
+    }
 #undef AL
     s->ipiv = calloc((size_t)n, sizeof *s->ipiv);
     s->nthreads = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
@@ -918,8 +988,9 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
  * in theta, at pi (j + 1/2) / ny (the "semicircle" rule of lifting-line
  * and vortex-lattice practice): with them the lift converges about as
  * h^3 against h^0.7 for uniform panels (man page, Option 2).  Uniform keeps
- * the arithmetic of a constant dy.  Both are mirror-symmetric to the last
- * bit, so a symmetric flight stays symmetric. */
+ * the arithmetic of a constant dy.  Both are made mirror-symmetric to the
+ * last bit (the starboard half the mirror image of the port half), so
+ * that a symmetric flight stays symmetric (uvlm.h, Symmetry). */
 static double cosine_station(double b, double theta_steps, int ny)
 {
     /* -b/2 cos(pi k / ny) for k = theta_steps, computed on the nearer
@@ -929,17 +1000,28 @@ static double cosine_station(double b, double theta_steps, int ny)
     return 2 * theta_steps == ny ? 0 : mirror ? e : -e;
 }
 
+/* The stations of the starboard half as the mirror images of the port
+ * half's (a middle one at 0). */
+static void mirror_stations(double *v, int count)
+{
+    for (int j = 0; j < count / 2; j++) v[count - 1 - j] = -v[j];
+    if (count % 2) v[count / 2] = 0;
+}
+
 static void span_stations(dmf_uvlm *s)
 {
     const int ny = s->ny, uniform = s->cfg.spacing == DMF_UVLM_SPACING_UNIFORM;
     const double b = s->cfg.b;
     for (int j = 0; j <= ny; j++)
         s->eta[j] = uniform ? -0.5 * b + j * s->dy : cosine_station(b, j, ny);
+    mirror_stations(s->eta, ny + 1);
     for (int j = 0; j < ny; j++) {
         s->eta_m[j] = uniform ? -0.5 * b + (j + 0.5) * s->dy : 0.5 * (s->eta[j] + s->eta[j + 1]);
         s->eta_c[j] = uniform ? s->eta_m[j] : cosine_station(b, j + 0.5, ny);
         s->deta[j] = uniform ? s->dy : s->eta[j + 1] - s->eta[j];
     }
+    mirror_stations(s->eta_m, ny);
+    mirror_stations(s->eta_c, ny);
     for (int j = 0; j < ny; j++) {
         /* beyond a tip, a phantom station one panel span out where Gamma = 0 */
         double lo = j > 0 ? s->eta_m[j - 1] : s->eta_m[j] - s->deta[j];
@@ -948,8 +1030,26 @@ static void span_stations(dmf_uvlm *s)
     }
 }
 
+/* The half span's matrix from the wing's (column-major, not yet
+ * factored): the normal velocity at a collocation point of the half span
+ * of a ring there plus its mirror image (the middle column of an odd ny
+ * is its own image). */
+static void half_matrix(dmf_uvlm *s)
+{
+    const int n = s->n, ny = s->ny, nyh = s->nyh, nh = s->nh;
+    for (int lh = 0; lh < nh; lh++) {
+        int il = lh / nyh, jl = lh % nyh, l = il * ny + jl, lm = il * ny + ny - 1 - jl;
+        for (int kh = 0; kh < nh; kh++) {
+            int k = kh / nyh * ny + kh % nyh;
+            double a = s->A_lu[(size_t)l * n + k];
+            s->Ah_lu[(size_t)lh * nh + kh] = lm != l ? a + s->A_lu[(size_t)lm * n + k] : a;
+        }
+    }
+}
+
 /* Panel sizes, the lattice rows (the last one on the shedding line, at U
- * of t0) and the LU factors of the wing's influence matrix. */
+ * of t0) and the LU factors of the wing's influence matrix (and of the
+ * half span's). */
 static int build_geometry(dmf_uvlm *s, double U)
 {
     const dmf_uvlm_config *cfg = &s->cfg;
@@ -962,7 +1062,11 @@ static int build_geometry(dmf_uvlm *s, double U)
     s->xi_row[s->nx] = 0.75 * cfg->c + s->dshed;
     span_stations(s);
     int rc = build_matrices(s, s->A_lu, "the influence matrix");
-    return rc != 0 ? rc : lu_factor(s, s->A_lu, s->ipiv, "its LU factors");
+    if (rc == 0 && s->Ah_lu) {
+        half_matrix(s);
+        rc = lu_factor(s, s->Ah_lu, s->ipivh, s->nh, NULL); /* an eighth of the work: unreported */
+    }
+    return rc != 0 ? rc : lu_factor(s, s->A_lu, s->ipiv, s->n, "its LU factors");
 }
 
 /* The pose at t0 (air frame = wing axes at t0), Wp[0] on its shedding
@@ -984,6 +1088,7 @@ static void start_pose(dmf_uvlm *s, const dmf_uvlm_motion *m0, pose *P0)
     memcpy(s->wy, s->Sy, np1 * sizeof(double));
     memcpy(s->wz, s->Sz, np1 * sizeof(double));
     s->nr = 0;
+    s->sym = 1; /* nothing asymmetric has happened yet */
     double xi = s->xi_row[s->nx], tr = 0;
     for (int j = 0; j < np1; j++) {
         vec3 v = kin_vel(s, P0, m0, plate_to_w(s, P0, xi, s->eta[j]));
@@ -1061,12 +1166,15 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
     }
     for (int k = 0; k < n && rc == 0; k++)
         s->gam_t[k] = w_to_plate(P0, rel_vel(s, P0, m0, colloc_w(s, P0, k / ny, k % ny), k)).z;
-    if (rc == 0) rc = lu_factor(s, Af, ip, "its LU factors");
+    if (rc == 0) rc = lu_factor(s, Af, ip, n, "its LU factors");
     if (rc == 0 && LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, Af, n, ip, s->gam_t, n) != 0) rc = -1;
     free(Af); free(Wv); free(ip);
     if (rc == DMF_UVLM_ECANCELLED) return rc;
     if (rc != 0)
         return fail(s, DMF_UVLM_ESINGULAR, "uvlm: the steady system of the prerolled start is singular%s", "");
+    if (half_span(s, m0)) /* a symmetric wake to the last bit */
+        for (int k = 0; k < n; k++)
+            if (k % ny >= s->nyh) s->gam_t[k] = s->gam_t[k - k % ny + ny - 1 - k % ny];
     const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
     for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
     memcpy(s->gfar, gte, ny * sizeof(double));
@@ -1175,6 +1283,7 @@ int dmf_uvlm_panels(const dmf_uvlm *s, int *nx, int *ny)
     return s->n;
 }
 const double *dmf_uvlm_gamma(const dmf_uvlm *s) { return s->gam; }
+int dmf_uvlm_symmetric(const dmf_uvlm *s) { return s->sym; }
 int dmf_uvlm_collocation_points(const dmf_uvlm *s, double *x, double *y, double *z)
 {
     if (!s || !x || !y || !z) return DMF_UVLM_EINVAL;
