@@ -97,6 +97,13 @@
  * (the stations are mirror-symmetric to the last bit).  The free wake
  * always takes the full span.
  *
+ * Threads: the kernel call of each solve runs on the team of cfg.threads
+ * or on one thread, whichever was faster when last timed (4 calls each
+ * way, every 2048 calls, up to 64 times less often while one thread
+ * wins): on a machine shared with other work a team
+ * that waits at each step's barrier for a descheduled thread can be many
+ * times slower than one thread.  The results do not depend on it.
+ *
  * dmf_uvlm_loads has no side effects on the solver's state (it may be called
  * at trial states, any number of times); dmf_uvlm_advance commits a step
  * (sheds a wake row, stores Gamma and Phi for dGamma/dt).  An instance is not
@@ -148,7 +155,7 @@ typedef struct {
     int ddt_order;            /* 1 or 2: backward difference for dPhi/dt (2) */
     double core;              /* free-wake vortex core radius, m (0: c / (10 nx)) */
     double ref[3];            /* moment reference point, wing axes, m (origin) */
-    int threads;              /* OpenMP threads, 0: the OpenMP default */
+    int threads;              /* OpenMP threads at most, 0: the OpenMP default (see Threads) */
     /* 1 (the default): solve half the span with its mirror image while the
      * flight is symmetric (see Symmetry above); 0: always the full span. */
     int symmetry;
@@ -290,6 +297,9 @@ typedef struct dmf_uvlm_work dmf_uvlm_work;
 /* Scratch for up to nthreads threads and lattices of up to maxpts points. */
 dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts);
 void dmf_uvlm_work_free(dmf_uvlm_work *w);
+/* Threads the next dmf_uvlm_induce calls use, 1 to the nthreads of
+ * dmf_uvlm_work_new (the results do not depend on it). */
+void dmf_uvlm_work_set_threads(dmf_uvlm_work *w, int nthreads);
 const char *dmf_uvlm_kernel_isa(void);
 
 /* Velocity (u, v, w) induced at npts points (px, py, pz) by the lattice,

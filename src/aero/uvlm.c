@@ -134,6 +134,12 @@ struct dmf_uvlm {
     double *Sx, *Sy, *Sz; /* shedding line at the evaluation time */
     dmf_uvlm_work *work;
     int nthreads;
+    /* The solve's kernel call on the team or on one thread (uvlm.h,
+     * Threads): calls so far, the next probe's and the gap to it, the
+     * choice, the probe's times each way. */
+    long solve_calls, probe_at, probe_gap;
+    int solve_team;
+    double probe_s[2];
     dmf_uvlm_stats stats;
     char err[256];
 };
@@ -452,12 +458,39 @@ static int wake_lattice(dmf_uvlm *s, const pose *P, double tau, int base, int *n
     return r - base;
 }
 
+#define PROBE_CALLS 4  /* timed each way */
+#define REPROBE 2048   /* calls to the next probe, doubled (to 64 times) while one thread wins */
+/* The team or one thread for a solve's kernel call (at most n points;
+ * larger calls, the free wake's, always take the team): during a probe
+ * alternately one and the other, timed, then the faster. */
+static int solve_threads(dmf_uvlm *s, int npts, int *probing)
+{
+    *probing = 0;
+    if (s->nthreads < 2 || npts > s->n) return s->nthreads;
+    if (s->solve_calls++ < s->probe_at) return s->solve_team ? s->nthreads : 1;
+    *probing = 1 + (int)(s->solve_calls % 2); /* 1: one thread, 2: the team */
+    return *probing == 2 ? s->nthreads : 1;
+}
+
 static void kernel(dmf_uvlm *s, const dmf_uvlm_lattice *L, int npts, const double *px,
                    const double *py, const double *pz, double *u, double *v, double *w)
 {
+    int probing;
+    dmf_uvlm_work_set_threads(s->work, solve_threads(s, npts, &probing));
     double t0 = omp_get_wtime();
     dmf_uvlm_induce(s->work, L, npts, px, py, pz, u, v, w);
-    s->stats.seconds += omp_get_wtime() - t0;
+    double el = omp_get_wtime() - t0;
+    s->stats.seconds += el;
+    if (probing) {
+        s->probe_s[probing - 1] += el;
+        if (s->solve_calls == s->probe_at + 2 * PROBE_CALLS) {
+            s->solve_team = s->probe_s[1] < s->probe_s[0];
+            s->probe_gap = s->solve_team ? REPROBE : 2 * s->probe_gap > 64 * REPROBE ? 64 * REPROBE
+                                                                                  : 2 * s->probe_gap;
+            s->probe_at = s->solve_calls + s->probe_gap;
+            s->probe_s[0] = s->probe_s[1] = 0;
+        }
+    }
     s->stats.calls++;
     double np = (double)L->nrows * L->ncols;
     double nseg = 2 * np - L->ncols - 1;
@@ -974,6 +1007,8 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     s->ipiv = calloc((size_t)n, sizeof *s->ipiv);
     s->nthreads = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
     s->work = dmf_uvlm_work_new(s->nthreads, s->maxlat);
+    s->solve_team = 1;
+    s->probe_gap = REPROBE;
     if (!ok || !s->ipiv || !s->work) {
         dmf_uvlm_destroy(s);
         snprintf(err, errlen, "uvlm: out of memory for %d panels and %d wake rows", n, N);

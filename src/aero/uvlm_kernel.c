@@ -29,6 +29,7 @@ typedef void (*point_fn)(const dmf_uvlm_lattice *, double, double, double, doubl
 
 struct dmf_uvlm_work {
     int nthreads, maxpts;
+    int active;    /* threads used, 1..nthreads */
     size_t stride; /* doubles per thread, multiple of 8 */
     double *buf;   /* 64-byte aligned */
     point_fn plain, cored;
@@ -95,9 +96,9 @@ point_body(const dmf_uvlm_lattice *L, double px, double py, double pz, double *r
         } else {                                                                  \
             k = num / t;                                                          \
         }                                                                         \
-        u += k * cx;                                                              \
-        v += k * cy;                                                              \
-        w += k * cz;                                                              \
+        u = MADD(k, cx, u);                                                       \
+        v = MADD(k, cy, v);                                                       \
+        w = MADD(k, cz, w);                                                       \
     } while (0)
     double u = 0, v = 0, w = 0;
 #pragma omp simd reduction(+ : u, v, w)
@@ -166,7 +167,7 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     if (maxpts < 1) maxpts = 1;
     dmf_uvlm_work *w = calloc(1, sizeof *w);
     if (!w) return NULL;
-    w->nthreads = nthreads;
+    w->nthreads = w->active = nthreads;
     w->maxpts = maxpts;
     w->plain = pick(0, NULL);
     w->cored = pick(1, NULL);
@@ -176,6 +177,11 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     if (!w->buf) { free(w); return NULL; }
     memset(w->buf, 0, bytes);
     return w;
+}
+
+void dmf_uvlm_work_set_threads(dmf_uvlm_work *w, int nthreads)
+{
+    w->active = nthreads < 1 ? 1 : nthreads > w->nthreads ? w->nthreads : nthreads;
 }
 
 void dmf_uvlm_work_free(dmf_uvlm_work *w)
@@ -197,8 +203,8 @@ void dmf_uvlm_induce(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, c
     const size_t stride = wk->stride;
     double *const buf = wk->buf;
     /* Below ~30 k segment evaluations a fork/join costs more than it saves. */
-    const int par = wk->nthreads > 1 && (double)npts * np > 3e4;
-#pragma omp parallel for schedule(static) num_threads(wk->nthreads) if (par)
+    const int par = wk->active > 1 && (double)npts * np > 3e4;
+#pragma omp parallel for schedule(static) num_threads(wk->active) if (par)
     for (int i = 0; i < npts; i++) {
         double *ws = buf + (size_t)omp_get_thread_num() * 4 * stride;
         fn(lat, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);

@@ -1,16 +1,78 @@
 /* bench_option2.c - `make bench`: the drone of table 2.1 with option 2
- * (4 x 20 vortex rings, 4-chord prescribed wake: 62 rows at dt = 0.00065 s),
- * fixed wing, coupled to the 6-DOF motion for 200 s (307 693 steps), as in
- * the seed's section 4.6 (about three days in Matlab). */
+ * (4 x 20 vortex rings, cosine spacing, 4-chord prescribed wake: 62 rows at
+ * dt = 0.00065 s), fixed wing, coupled to the 6-DOF motion for 200 s
+ * (307 693 steps), as in the seed's section 4.6 (about three days in
+ * Matlab).  First the solver alone at that configuration, ms per step on 1
+ * and 2 threads (wall and CPU time: on a shared machine the CPU time is the
+ * fairer figure), on the half span of the symmetric flight and on the full
+ * span, against Katz & Plotkin's Program 16 (1.59 ms per step here,
+ * gfortran -O2, frozen wake, the same rows); then the 200-s flight. */
 #include <math.h>
 #include <stdio.h>
+#include <time.h>
+#include <omp.h>
 #include "dmf/aero.h"
 #include "dmf/param.h"
 #include "dmf/sim.h"
+#include "dmf/uvlm.h"
 #include "benchutil.h"
+
+#define KP_PROGRAM16_MS 1.59
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ms per committed step (wall, CPU) of the drone's wing at 20 m/s and
+ * 2.7 deg, pitching gently (a symmetric flight), over nsteps steps. */
+static int solver_ms(int threads, int symmetry, int nsteps, double *wall_ms, double *cpu_ms)
+{
+    dmf_uvlm_config c;
+    dmf_uvlm_defaults(&c);
+    c.spacing = DMF_UVLM_SPACING_COSINE;
+    c.threads = threads;
+    c.symmetry = symmetry;
+    double a = 2.7 * M_PI / 180;
+    dmf_uvlm_motion m = {{-20 * cos(a), 0, -20 * sin(a)}, {0, 0, 0}, NULL};
+    char err[256];
+    dmf_uvlm *s = dmf_uvlm_create(&c, &m, err, sizeof err);
+    if (!s) { fprintf(stderr, "bench_option2: %s\n", err); return -1; }
+    dmf_uvlm_forces f;
+    long k = 0;
+    for (int i = 0; i < 50; i++) dmf_uvlm_advance(s, ++k * c.dt, &m, &f); /* warm-up */
+    double w0 = bench_now(), c0 = cpu_now();
+    for (int i = 0; i < nsteps; i++) {
+        m.omega[1] = 0.05 * sin(0.01 * (double)k);
+        if (dmf_uvlm_advance(s, ++k * c.dt, &m, &f) != 0) {
+            fprintf(stderr, "bench_option2: %s\n", dmf_uvlm_error(s));
+            dmf_uvlm_destroy(s);
+            return -1;
+        }
+    }
+    *wall_ms = 1e3 * (bench_now() - w0) / nsteps;
+    *cpu_ms = 1e3 * (cpu_now() - c0) / nsteps;
+    int half = dmf_uvlm_symmetric(s);
+    dmf_uvlm_destroy(s);
+    if (half != symmetry) { fprintf(stderr, "bench_option2: the half span was not used as asked\n"); return -1; }
+    return 0;
+}
 
 int main(void)
 {
+    printf("option 2 solver, drone 4 x 20 cosine, 62 wake rows, ms per step (wall / CPU)  "
+           "[K&P Program 16: %.2f ms]\n", KP_PROGRAM16_MS);
+    for (int symmetry = 1; symmetry >= 0; symmetry--)
+        for (int threads = 1; threads <= 2; threads++) {
+            double wall, cpu;
+            if (solver_ms(threads, symmetry, 4000, &wall, &cpu) != 0) return 1;
+            printf("  %-9s %d thread%s: %.4f / %.4f ms  (%.1fx Program 16)\n",
+                   symmetry ? "half span" : "full span", threads, threads > 1 ? "s" : " ", wall, cpu,
+                   KP_PROGRAM16_MS / wall);
+        }
+
     dmf_vehicle v;
     dmf_case c;
     if (bench_load_drone(&v, &c) != 0) return 1;
@@ -19,11 +81,13 @@ int main(void)
     c.theta = 1.66 * M_PI / 180; /* seed section 4.2.1 */
     long steps;
     double U[DMF_NSTATE];
+    double c0 = cpu_now();
     double wall = bench_flight(&v, &c, &steps, U);
     if (wall < 0) return 1;
-    printf("option 2, drone, fixed wing, 200 s at dt = %g s: %ld steps, %.1f s wall, %.1f us/step"
-           "  [seed: about 3 days; target <= 60 s]\n", c.dt, steps, wall, 1e6 * wall / steps);
-    printf("  final state: x = %.6g m, z = %.6g m, uI = %.6g m/s, wI = %.6g m/s\n", U[DMF_X],
+    printf("option 2, drone, fixed wing, 200 s at dt = %g s, %d OpenMP threads: %ld steps, %.1f s "
+           "wall (%.1f s CPU), %.1f us/step  [seed: about 3 days; target < 10 s]\n", c.dt,
+           omp_get_max_threads(), steps, wall, cpu_now() - c0, 1e6 * wall / steps);
+    printf("  final state: x = %.10g m, z = %.10g m, uI = %.10g m/s, wI = %.10g m/s\n", U[DMF_X],
            U[DMF_Z], U[DMF_U], U[DMF_W]);
     return 0;
 }

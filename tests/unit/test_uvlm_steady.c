@@ -346,6 +346,35 @@ static void test_no_side_effects_and_reproducible(void **state)
     dmf_uvlm_destroy(s);
 }
 
+/* The team or one thread for each solve, timed and chosen anew every
+ * 2048 steps or more (uvlm.h, Threads), changes no bit: 2100 steps of the
+ * drone's wing (54 000 segment evaluations per solve: parallel) across
+ * the first re-probe, two threads against one, full and half span. */
+static void test_thread_choice_changes_no_bit(void **state)
+{
+    (void)state;
+    for (int symmetry = 0; symmetry < 2; symmetry++) {
+        dmf_uvlm_forces f[2];
+        double g[2][80];
+        for (int th = 1; th <= 2; th++) {
+            dmf_uvlm_config c;
+            dmf_uvlm_defaults(&c);
+            c.threads = th;
+            c.symmetry = symmetry;
+            dmf_uvlm_motion m = glide(20, 2 * DEG);
+            dmf_uvlm *s = make(&c, &m);
+            for (int k = 1; k <= 2100; k++) {
+                m.omega[1] = 0.1 * sin(0.01 * k);
+                assert_int_equal(dmf_uvlm_advance(s, k * c.dt, &m, &f[th - 1]), 0);
+            }
+            memcpy(g[th - 1], dmf_uvlm_gamma(s), sizeof g[0]);
+            dmf_uvlm_destroy(s);
+        }
+        assert_memory_equal(&f[0], &f[1], sizeof f[0]);
+        assert_memory_equal(g[0], g[1], sizeof g[0]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -357,6 +386,7 @@ int main(void)
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_frequency_helpers),
         cmocka_unit_test(test_no_side_effects_and_reproducible),
+        cmocka_unit_test(test_thread_choice_changes_no_bit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
