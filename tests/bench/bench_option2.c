@@ -68,9 +68,9 @@ int main(void)
         for (int threads = 1; threads <= 2; threads++) {
             double wall, cpu;
             if (solver_ms(threads, symmetry, 4000, &wall, &cpu) != 0) return 1;
-            printf("  %-9s %d thread%s: %.4f / %.4f ms  (%.1fx Program 16)\n",
+            printf("  %-9s %d thread%s: %.4f / %.4f ms  (Program 16 / this: %.1fx wall, %.1fx CPU)\n",
                    symmetry ? "half span" : "full span", threads, threads > 1 ? "s" : " ", wall, cpu,
-                   KP_PROGRAM16_MS / wall);
+                   KP_PROGRAM16_MS / wall, KP_PROGRAM16_MS / cpu);
         }
 
     dmf_vehicle v;
