@@ -41,6 +41,7 @@ units.h model
 sim.h sim
 vars.h sim
 wind.h sim
+atmosphere.h model
 analysis.h analysis
 trim.h analysis
 trim_modes.h analysis

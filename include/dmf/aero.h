@@ -93,7 +93,17 @@ typedef struct {
 typedef struct {
     dmf_controls controls;
     dmf_wind wind;
+    /* The air's density at the CG (the case's atmosphere), kg/m^3; 0: the
+     * airframe's rho.  Models scale their loads with it (dymoflaps(1),
+     * ATMOSPHERE AND STOP CONDITIONS). */
+    double rho;
 } dmf_inputs;
+
+/* The local density over the airframe's rho_ref: what the loads scale with. */
+static inline double dmf_density_ratio(const dmf_inputs *in, double rho_ref)
+{
+    return in && in->rho > 0 ? in->rho / rho_ref : 1;
+}
 
 static inline vec3 dmf_wind_at(const dmf_inputs *in, double t, vec3 r_I)
 {

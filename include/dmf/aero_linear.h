@@ -85,7 +85,10 @@ void dmf_linear_derivatives(const dmf_airframe *a, const dmf_linear_config *L, d
 /* The model's frame-independent core, shared with the analysis layer:
  * aerodynamic force and moment in flight-mechanics axes for body velocity
  * v_fm (m/s) relative to the air, rates w_fm (rad/s), gravity g_fm (m/s^2,
- * FM axes) and control deflections de, da, dr (rad; ctrl may be NULL: none). */
+ * FM axes) and control deflections de, da, dr (rad; ctrl may be NULL: none),
+ * in air of density sigma times the airframe's: every aerodynamic term
+ * (X0, Z0, the derivatives, the CDconst drag) is the reference
+ * condition's times sigma, the ratio of the dynamic pressures at u0. */
 typedef struct {
     double D[DMF_NDERIV];
     double m, u0, X0, Z0;      /* kg, m/s, N, N */
@@ -95,6 +98,6 @@ typedef struct {
 void dmf_linear_aero_init(dmf_linear_aero *a, const dmf_airframe *air,
                           const dmf_linear_config *L, double g);
 void dmf_linear_aero_fm(const dmf_linear_aero *a, vec3 v_fm, vec3 w_fm, vec3 g_fm,
-                        const dmf_controls *ctrl, vec3 *force_fm, vec3 *moment_fm);
+                        const dmf_controls *ctrl, double sigma, vec3 *force_fm, vec3 *moment_fm);
 
 #endif

@@ -34,6 +34,8 @@ typedef struct {
     double de, da, dr, thrust; /* set values of the controls: rad, rad, rad, N (inputs.h) */
     char input[DMF_NINPUTS][DMF_TEXT_MAX]; /* the inputs' schedules, input.NAME */
     dmf_gust_config gust;      /* the wind field */
+    int atmosphere;            /* enum dmf_atmosphere_model (atmosphere.h) */
+    int stop_ground;           /* 1: a run stops when z goes below 0 (dmf_stop_rules) */
     dmf_model_cfg aero_cfg[DMF_NAERO];       /* each aero model's case parameters */
     dmf_model_cfg stepper_cfg[DMF_NSTEPPERS]; /* each stepper's parameters */
 } dmf_case;

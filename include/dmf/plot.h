@@ -80,4 +80,18 @@ typedef int (*dmf_plot_column_fn)(void *ctx, const char *name);
 int dmf_plot_expression(const char *text, dmf_plot_column_fn column, void *ctx, char *using,
                         size_t usinglen, char *err, size_t errlen);
 
+/* A compiled expression of variables, evaluated here: names, numbers,
+ * + - * / % ** (^), the functions above (radians, as gnuplot's), and
+ * comparisons < <= > >= == != joined by `and` and `or` (and binds first).
+ * lookup gives a name's index into the values dmf_expr_eval reads (-1: no
+ * such name).  condition: the whole must be a comparison or a join of
+ * them.  NULL with a message in err naming what is wrong and where. */
+typedef struct dmf_expr dmf_expr;
+typedef int (*dmf_expr_lookup)(void *ctx, const char *name);
+dmf_expr *dmf_expr_compile(const char *text, int condition, dmf_expr_lookup lookup, void *ctx,
+                           char *err, size_t errlen);
+/* Its value (a condition: 1 true, 0 false; NaN compares false). */
+double dmf_expr_eval(const dmf_expr *e, const double *values);
+void dmf_expr_free(dmf_expr *e);
+
 #endif

@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <stddef.h>
 #include "dmf/aero.h"
+#include "dmf/atmosphere.h"
 #include "dmf/model.h"
 #include "dmf/stepper.h"
 #include "dmf/wind.h"
@@ -19,6 +20,7 @@ typedef struct {
     dmf_loads loads;
     dmf_controls controls;  /* the inputs applied (set values + schedules) */
     vec3 wind;              /* the wind at the CG, inertial, m/s */
+    dmf_air air;            /* the atmosphere at the CG */
 } dmf_sample;
 
 typedef struct {
@@ -37,6 +39,19 @@ typedef enum {
 } dmf_run_status;
 
 typedef struct dmf_sim dmf_sim;
+
+/* How a run may end before its steps are done, checked after every step;
+ * a run that ends so returns DMF_RUN_OK with sim->stopped saying why.  A
+ * sim from dmf_sim_create has none: the run layer arms the ground from the
+ * case (stop.ground), `run until` sets the condition. */
+typedef struct {
+    int ground;                                /* stop once z < 0 */
+    int (*until)(void *ctx, const double *var); /* 1: stop (var: every variable, dmf_vars_eval) */
+    void *ctx;
+    char text[256];                            /* the condition as given (the store keeps it) */
+} dmf_stop_rules;
+
+typedef enum { DMF_STOP_NONE, DMF_STOP_CONDITION, DMF_STOP_GROUND } dmf_stop_reason;
 
 /* What a run keeps in its trace (and the store): every `every`-th step
  * when every > 0, else one sample per `interval` s of simulated time (the
@@ -82,6 +97,10 @@ struct dmf_sim {
     long last_recorded;             /* step of the last trace sample, -1: none */
     long next_interval;             /* by interval: the multiple of it the next sample is due at */
     dmf_trace trace;
+    dmf_stop_rules stop;
+    dmf_stop_reason stopped;        /* why the last advance ended early (NONE: it did not) */
+    char stop_msg[256];             /* and what it says about it */
+    int air_failed;                 /* the last loads failed for the atmosphere (err says why) */
     char err[256];
 };
 

@@ -12,7 +12,7 @@
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
-#define DMF_SCHEMA_VERSION 5
+#define DMF_SCHEMA_VERSION 6
 
 typedef struct dmf_store dmf_store;
 
@@ -21,6 +21,7 @@ extern const char dmf_migrate_1_2_sql[]; /* src/store/migrate_1_2.sql */
 extern const char dmf_migrate_2_3_sql[]; /* src/store/migrate_2_3.sql */
 extern const char dmf_migrate_3_4_sql[]; /* src/store/migrate_3_4.sql */
 extern const char dmf_migrate_4_5_sql[]; /* src/store/migrate_4_5.sql */
+extern const char dmf_migrate_5_6_sql[]; /* src/store/migrate_5_6.sql */
 extern const char dmf_sample_values_sql[]; /* src/store/sample_values.sql: the view samples */
 
 /* Open (creating and migrating as needed) the database at path; ":memory:"

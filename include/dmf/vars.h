@@ -65,7 +65,12 @@
     X(wyI, "m/s", "inertial", "wind at the CG along Y")                                 \
     X(wzI, "m/s", "inertial", "wind at the CG along Z (up)")                            \
     X(vG, "m/s", "-", "ground speed |v|")                                               \
-    X(gammaG, "deg", "inertial", "ground-relative flight-path angle: asin(wI / vG)")
+    X(gammaG, "deg", "inertial", "ground-relative flight-path angle: asin(wI / vG)")          \
+    X(rho, "kg/m^3", "-", "air density at the CG (the case's atmosphere)")                  \
+    X(Tair, "K", "-", "air temperature at the CG")                                       \
+    X(pair, "Pa", "-", "air pressure at the CG")                                        \
+    X(a, "m/s", "-", "speed of sound at the CG")                                         \
+    X(mach, "", "-", "Mach number vT / a")
 
 enum dmf_core_var {
 #define DMF_VAR_ENUM(name, unit, frame, help) DMF_VAR_##name,
@@ -81,7 +86,7 @@ const dmf_var *dmf_var_at(int i);   /* 0 <= i < DMF_NVARS */
 int dmf_var_find(const char *name); /* index, or -1 */
 
 /* All variables of one sample at once (out has DMF_NVARS entries);
- * coefficients use the vehicle's rho, S and c. */
+ * coefficients use the local density rho and the vehicle's S and c. */
 void dmf_vars_eval(const dmf_sample *s, const dmf_vehicle *v, double out[DMF_NVARS]);
 
 #endif

@@ -79,7 +79,7 @@ void dmf_linear_aero_init(dmf_linear_aero *a, const dmf_airframe *air,
 }
 
 void dmf_linear_aero_fm(const dmf_linear_aero *a, vec3 v_fm, vec3 w_fm, vec3 g_fm,
-                        const dmf_controls *ctrl, vec3 *force_fm, vec3 *moment_fm)
+                        const dmf_controls *ctrl, double sigma, vec3 *force_fm, vec3 *moment_fm)
 {
     const double *D = a->D;
     double du = v_fm.x - a->u0, v = v_fm.y, w = v_fm.z;
@@ -91,19 +91,20 @@ void dmf_linear_aero_fm(const dmf_linear_aero *a, vec3 v_fm, vec3 w_fm, vec3 g_f
     vec3 drag = v3_scale(v_fm, -a->half_rho_S_CD * v3_norm(v_fm));
     double Z1 = a->Z0 + D[DMF_D_Zu] * du + D[DMF_D_Zw] * w + D[DMF_D_Zq] * q + drag.z +
                 D[DMF_D_Zde] * de;
-    double wdot = (Z1 + a->m * g_fm.z - a->m * (p * v - q * v_fm.x)) / (a->m - D[DMF_D_Zwdot]);
+    double wdot = (sigma * Z1 + a->m * g_fm.z - a->m * (p * v - q * v_fm.x)) /
+                  (a->m - sigma * D[DMF_D_Zwdot]);
 
-    *force_fm = v3(a->X0 + D[DMF_D_Xu] * du + D[DMF_D_Xw] * w + D[DMF_D_Xwdot] * wdot +
-                       D[DMF_D_Xq] * q + drag.x + D[DMF_D_Xde] * de,
-                   D[DMF_D_Yv] * v + D[DMF_D_Yp] * p + D[DMF_D_Yr] * r + drag.y +
-                       D[DMF_D_Yda] * da + D[DMF_D_Ydr] * dr,
-                   Z1 + D[DMF_D_Zwdot] * wdot);
-    *moment_fm = v3(D[DMF_D_Lv] * v + D[DMF_D_Lp] * p + D[DMF_D_Lr] * r + D[DMF_D_Lda] * da +
-                        D[DMF_D_Ldr] * dr,
-                    D[DMF_D_Mu] * du + D[DMF_D_Mw] * w + D[DMF_D_Mwdot] * wdot + D[DMF_D_Mq] * q +
-                        D[DMF_D_Mde] * de,
-                    D[DMF_D_Nv] * v + D[DMF_D_Np] * p + D[DMF_D_Nr] * r + D[DMF_D_Nda] * da +
-                        D[DMF_D_Ndr] * dr);
+    *force_fm = v3_scale(v3(a->X0 + D[DMF_D_Xu] * du + D[DMF_D_Xw] * w + D[DMF_D_Xwdot] * wdot +
+                                D[DMF_D_Xq] * q + drag.x + D[DMF_D_Xde] * de,
+                            D[DMF_D_Yv] * v + D[DMF_D_Yp] * p + D[DMF_D_Yr] * r + drag.y +
+                                D[DMF_D_Yda] * da + D[DMF_D_Ydr] * dr,
+                            Z1 + D[DMF_D_Zwdot] * wdot), sigma);
+    *moment_fm = v3_scale(v3(D[DMF_D_Lv] * v + D[DMF_D_Lp] * p + D[DMF_D_Lr] * r + D[DMF_D_Lda] * da +
+                                 D[DMF_D_Ldr] * dr,
+                             D[DMF_D_Mu] * du + D[DMF_D_Mw] * w + D[DMF_D_Mwdot] * wdot + D[DMF_D_Mq] * q +
+                                 D[DMF_D_Mde] * de,
+                             D[DMF_D_Nv] * v + D[DMF_D_Np] * p + D[DMF_D_Nr] * r + D[DMF_D_Nda] * da +
+                                 D[DMF_D_Ndr] * dr), sigma);
 }
 
 #define BIG 1e12
@@ -132,7 +133,7 @@ DMF_MODEL_CFG_FITS(dmf_linear_config);
 
 typedef struct {
     dmf_linear_aero lin;
-    double g;
+    double rho, g;             /* the airframe's density (the reference condition's), gravity */
 } linear_model;
 
 static void *linear_create(const dmf_aero_setup *su, char *err, size_t n)
@@ -143,12 +144,13 @@ static void *linear_create(const dmf_aero_setup *su, char *err, size_t n)
         return NULL;
     }
     dmf_linear_aero_init(&m->lin, &su->air, su->vehicle_cfg, su->g);
+    m->rho = su->air.rho;
     m->g = su->g;
     return m;
 }
 
 /* The wind at the CG shifts the airspeed the derivatives see; the
- * controls add their derivatives' loads. */
+ * controls add their derivatives' loads; the local density scales them. */
 static int linear_loads(void *self, double t, const double *U, const dmf_inputs *in, dmf_loads *out)
 {
     const linear_model *m = self;
@@ -158,7 +160,8 @@ static int linear_loads(void *self, double t, const double *U, const dmf_inputs 
     vec3 g_B = m3_mul_v(&R, v3(0, 0, -m->g));
     vec3 F_fm, M_fm;
     dmf_linear_aero_fm(&m->lin, dmf_body_to_fm(v_B), dmf_body_to_fm(dmf_state_omega(U)),
-                       dmf_body_to_fm(g_B), in ? &in->controls : NULL, &F_fm, &M_fm);
+                       dmf_body_to_fm(g_B), in ? &in->controls : NULL, dmf_density_ratio(in, m->rho),
+                       &F_fm, &M_fm);
     out->force_I = m3_tmul_v(&R, dmf_fm_to_body(F_fm));
     out->moment_B = dmf_fm_to_body(M_fm);
     return 0;

@@ -263,7 +263,8 @@ static vec3 lift_direction(vec3 v)
  * (g_z - c_z) instead of m w' = F_z + m (g_z - c_z), c = w x v; the force
  * handed to the rigid body is what gives that w'.  Steady flight is
  * unchanged; the heave added mass is treated implicitly. */
-static double uvlm_partition(const uvlm_model *m, double t, double wn, double Fz, double gz, double cz)
+static double uvlm_partition(const uvlm_model *m, double t, double wn, double Fz, double gz, double cz,
+                             double sigma)
 {
     /* The same second-order backward difference the solver takes of Gamma
      * (first order on the first step), at t or at the committed time. */
@@ -272,7 +273,8 @@ static double uvlm_partition(const uvlm_model *m, double t, double wn, double Fz
     if (t > m->t_now) { w0 = wn; w1 = m->wn_now; w2 = m->wn_prev; h = t - m->t_now; k++; }
     else { w0 = m->wn_now; w1 = m->wn_prev; w2 = m->wn_prev2; h = m->t_now - m->t_prev; }
     double wdot_lag = k >= 2 ? (3 * w0 - 4 * w1 + w2) / (2 * h) : k == 1 ? (w0 - w1) / h : 0;
-    return m->mass * (Fz + m->added * (wdot_lag - gz + cz)) / (m->mass + m->added);
+    double added = m->added * sigma; /* the local density's */
+    return m->mass * (Fz + added * (wdot_lag - gz + cz)) / (m->mass + added);
 }
 
 /* The air's velocity, body axes, at body point r (from the CG). */
@@ -358,12 +360,15 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
         snprintf(m->err, sizeof m->err, "%s", dmf_uvlm_error(m->wing));
         return -1;
     }
-    vec3 F = v3(f.F[0], f.F[1], f.F[2]);
-    vec3 M = v3_add(v3(f.M[0], f.M[1], f.M[2]), v3_cross(m->r_wing, F));
+    /* The wing's loads are the density times those of its circulation,
+     * which the density does not change: the local density scales them. */
+    double sigma = dmf_density_ratio(in, m->rho), rho = m->rho * sigma;
+    vec3 F = v3_scale(v3(f.F[0], f.F[1], f.F[2]), sigma);
+    vec3 M = v3_add(v3_scale(v3(f.M[0], f.M[1], f.M[2]), sigma), v3_cross(m->r_wing, F));
 
     double speed = v3_norm(v_air);
     vec3 e_D = speed > 0 ? v3_scale(v_air, -1 / speed) : v3(0, 0, 0);
-    double qS = 0.5 * m->rho * speed * speed * m->S;
+    double qS = 0.5 * rho * speed * speed * m->S;
     if (m->drag_model == DRAG_CONSTANT) { /* the imposed drag replaces the wing's */
         vec3 vw = v3_sub(v3(mo.v[0], mo.v[1], mo.v[2]), wind_if(&mo, in, t, U, &R, m->r_wing));
         double sw = v3_norm(vw);
@@ -381,14 +386,14 @@ static int uvlm_loads(void *self, double t, const double *U, const dmf_inputs *i
         if (st > 0) {
             /* The elevator is the tail itself: de adds to its incidence. */
             double alpha = atan2(-v_t.z, -v_t.x) + m->tail_incidence + (in ? in->controls.de : 0);
-            vec3 Lt = v3_scale(lift_direction(v_t), 0.5 * m->rho * st * st * m->tail_S * m->tail_CLa * alpha);
+            vec3 Lt = v3_scale(lift_direction(v_t), 0.5 * rho * st * st * m->tail_S * m->tail_CLa * alpha);
             F = v3_add(F, Lt);
             M = v3_add(M, v3_cross(m->r_tail, Lt));
         }
     }
     if (m->partitioned) {
         vec3 g_B = m3_mul_v(&R, v3(0, 0, -m->g));
-        F.z = uvlm_partition(m, t, mo.v[2], F.z, g_B.z, v3_cross(w_B, v_B).z);
+        F.z = uvlm_partition(m, t, mo.v[2], F.z, g_B.z, v3_cross(w_B, v_B).z, sigma);
     }
     out->force_I = m3_tmul_v(&R, F);
     out->moment_B = M;

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include "cli.h"
 #include "dmf/clock.h"
+#include "dmf/plot.h"
 #include "table.h"
 
 /* The progress bar on stderr (a terminal), drawn once a run has taken a
@@ -216,7 +217,9 @@ int session_advance(dmf_session *S, long nsteps)
     fflush(stdout);
     report_stored(S, &res);
     switch (res.status) {
-    case DMF_RUN_OK: return CMD_OK;
+    case DMF_RUN_OK:
+        if (sim->stopped != DMF_STOP_NONE) fprintf(stderr, "%s\n", sim->stop_msg);
+        return CMD_OK;
     case DMF_RUN_INTERRUPTED:
         if (res.signal == SIGTERM || res.signal == SIGHUP) { /* the program ends, as asked */
             fprintf(stderr, "%s at t = %.6g s after %ld steps%s; exiting\n", res.message,
@@ -273,6 +276,68 @@ static int steps_to(dmf_session *S, double T, double dt, const char *what, long 
     return 0;
 }
 
+/* A TIME of words w[0..n-1] ("2", "2 s", "2s") in seconds, >= 0. */
+static int parse_time(dmf_session *S, const char *what, char **w, int n, double *T, char *text, size_t len)
+{
+    if (n < 1 || n > 2) return cli_error(S, "run: %s expects a TIME (s), such as 30 or 30 s", what);
+    snprintf(text, len, "%s%s%s", w[0], n > 1 ? " " : "", n > 1 ? w[1] : "");
+    char why[256];
+    if (dmf_parse_quantity(text, DMF_P_REAL, "s", T, why, sizeof why) != 0) return cli_error(S, "run: %s", why);
+    if (*T < 0) return cli_error(S, "run: TIME %s is negative; a time >= 0 s is expected", text);
+    return 0;
+}
+
+static int var_lookup(void *ctx, const char *name)
+{
+    (void)ctx;
+    return dmf_var_find(name);
+}
+
+static int until_holds(void *ctx, const double *var) { return dmf_expr_eval(ctx, var) != 0; }
+
+/* run until COND [max TIME]: the condition is the words between `until`
+ * and the last `max`. */
+static int run_until(dmf_session *S, dmf_sim *sim, int argc, char **argv)
+{
+    int max_at = argc;
+    for (int i = argc - 1; i > 1; i--)
+        if (strcmp(argv[i], "max") == 0) { max_at = i; break; }
+    char cond[sizeof sim->stop.text] = "";
+    size_t len = 0;
+    for (int i = 2; i < max_at; i++)
+        len += (size_t)snprintf(cond + len, len < sizeof cond ? sizeof cond - len : 0, "%s%s", i > 2 ? " " : "", argv[i]);
+    if (len >= sizeof cond) return cli_error(S, "run until: the condition is too long (at most %zu characters)", sizeof cond - 1);
+    if (!cond[0]) return cli_error(S, "run until: a condition is expected, such as `run until z < 0 max 60`");
+    char why[512];
+    dmf_expr *e = dmf_expr_compile(cond, 1, var_lookup, NULL, why, sizeof why);
+    if (!e) return cli_error(S, "run until: %s", why);
+    long nsteps = 0;
+    double dt = sim->cas.dt, T;
+    char text[128];
+    int rc = 0;
+    if (max_at < argc) {
+        rc = parse_time(S, "max", argv + max_at + 1, argc - max_at - 1, &T, text, sizeof text);
+        if (rc == 0) rc = steps_to(S, T, dt, text, &nsteps);
+    } else {
+        snprintf(text, sizeof text, "tend = %g s", sim->cas.tend);
+        rc = steps_to(S, sim->cas.tend, dt, text, &nsteps);
+        nsteps -= sim->step;
+    }
+    if (rc != 0) {
+        dmf_expr_free(e);
+        return CMD_ERROR;
+    }
+    sim->stop.until = until_holds;
+    sim->stop.ctx = e;
+    snprintf(sim->stop.text, sizeof sim->stop.text, "%s", cond);
+    rc = nsteps > 0 ? session_advance(S, nsteps) : CMD_OK;
+    if (nsteps <= 0) printf("t = %.6g s is already at tend = %.6g s (`run until COND max TIME` goes further)\n",
+                            sim->now.t, sim->cas.tend);
+    if (S->ws.sim == sim) sim->stop.until = NULL; /* this command's only */
+    dmf_expr_free(e);
+    return rc;
+}
+
 int cmd_run(dmf_session *S, int argc, char **argv)
 {
     if (argc >= 2 && strcmp(argv[1], "show") == 0) {
@@ -280,19 +345,19 @@ int cmd_run(dmf_session *S, int argc, char **argv)
         return run_show(S, argv[2]);
     }
     if (refused(S, &argc, &argv)) return CMD_ERROR;
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], "max") == 0 && strcmp(argv[1], "until") != 0)
+            return cli_error(S, "run: max TIME goes with until: run until COND max TIME");
     dmf_sim *sim = ensure_sim(S);
     if (!sim) return CMD_ERROR;
+    if (argc >= 2 && strcmp(argv[1], "until") == 0) return run_until(S, sim, argc, argv);
     if (argc > 3) return too_many_words(S, "run");
     long nsteps = 0;
     double dt = sim->cas.dt;
     if (argc >= 2) {
         char text[128];
         double T;
-        snprintf(text, sizeof text, "%s%s%s", argv[1], argc > 2 ? " " : "", argc > 2 ? argv[2] : "");
-        char why[256];
-        if (dmf_parse_quantity(text, DMF_P_REAL, "s", &T, why, sizeof why) != 0)
-            return cli_error(S, "run: %s", why);
-        if (T < 0) return cli_error(S, "run: TIME %s is negative; a time >= 0 s is expected", text);
+        if (parse_time(S, "TIME", argv + 1, argc - 1, &T, text, sizeof text) != 0) return CMD_ERROR;
         if (steps_to(S, T, dt, text, &nsteps) != 0) return CMD_ERROR;
     } else {
         char what[64];

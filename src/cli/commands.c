@@ -77,7 +77,8 @@ const dmf_command dmf_commands[] = {
      "non-dimensional and dimensional option-1 derivatives.",
      COMPLETE({"", COMP_PARAM, "all vehicle case settings state quat rotation euler forces coeffs "
                        "derivatives"})},
-    {"run", NULL, 0, 3, cmd_run, "run [continue] [TIME [s]] | run show ID",
+    {"run", NULL, 0, DMF_ARGS_MAX, cmd_run,
+     "run [continue] [TIME [s]] | run [continue] until COND [max TIME] | run show ID",
      "advance the simulation by TIME, or up to the case's tend; or show a stored run",
      "A run longer than about a second shows a progress bar on a terminal (watched lines "
      "print above it), and so does a long set-up of the aero model (64 x 64 uvlm panels: "

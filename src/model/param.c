@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "dmf/aero.h"
+#include "dmf/atmosphere.h"
 #include "dmf/inputs.h"
 #include "dmf/param.h"
 #include "dmf/units.h"
@@ -63,6 +64,12 @@ static const dmf_param core_params[] = {
     CANGLE("init.phi", phi, 0, -180, 180, "initial bank angle (3-2-1)"),
     CANGLE("init.theta", theta, 0, -90, 90, "initial pitch angle (3-2-1), nose up positive"),
     CANGLE("init.psi", psi, 0, -180, 180, "initial heading (3-2-1)"),
+    DMF_PARAM_CHOICE("atmosphere", DMF_SCOPE_CASE, dmf_case, atmosphere, dmf_atmosphere_names, "constant",
+                     "constant: the vehicle's rho at every altitude; isa: the 1976 U.S. Standard "
+                     "Atmosphere at the CG's altitude z (-5 km to 80 km; rho, Tair, pair, a)"),
+    DMF_PARAM_CHOICE("stop.ground", DMF_SCOPE_CASE, dmf_case, stop_ground, dmf_onoff_names, "on",
+                     "on: `run` stops, with the status ground, at the first step that takes z below 0 "
+                     "(unless the case starts below 0)"),
     /* session settings */
     SCHOICE("store.runs", store_runs, dmf_onoff_names, "on", "store every run in the database"),
     DMF_PARAM_AUTO("store.dt", DMF_SCOPE_SETTINGS, dmf_settings, store_dt, "s", 0, 1e6, 1,

@@ -55,6 +55,7 @@ dmf_sim *dmf_ws_build_sim(dmf_workspace *w, const dmf_vehicle *v, const dmf_case
     catch_stop_signals(old);
     dmf_progress watched = {&w->setup_progress, setup_report};
     dmf_sim *sim = dmf_sim_create_reporting(v, c, recording, &watched, err, n);
+    if (sim) sim->stop.ground = c->stop_ground && c->z >= 0; /* a run the case starts below it flies on */
     release_stop_signals(old);
     dmf_progress_report(&w->setup_progress, NULL, 1); /* the end: the display goes */
     w->setup_signal = interrupted;
@@ -167,10 +168,16 @@ static void store_update(dmf_workspace *w, double wall, dmf_run_result *res,
     static const char *const status_name[] = {
         [DMF_RUN_OK] = "complete", [DMF_RUN_INTERRUPTED] = "interrupted",
         [DMF_RUN_DIVERGED] = "diverged", [DMF_RUN_ERROR] = "error"};
+    static const char *const stopped_name[] = {[DMF_STOP_CONDITION] = "stopped", [DMF_STOP_GROUND] = "ground"};
     if (w->run_id == 0 || !w->store) return;
     char err[1024];
     const char *message = res->status == DMF_RUN_OK ? NULL : res->message;
-    if (dmf_store_run_update(w->store, w->run_id, w->sim, &w->run_written, status_name[res->status],
+    const char *status = status_name[res->status];
+    if (res->status == DMF_RUN_OK && w->sim->stopped != DMF_STOP_NONE) {
+        status = stopped_name[w->sim->stopped];
+        message = w->sim->stop_msg;
+    }
+    if (dmf_store_run_update(w->store, w->run_id, w->sim, &w->run_written, status,
                              message, wall, err, sizeof err) != 0) {
         warn(res, hooks, "run %lld not brought up to date: %s", (long long)w->run_id, err);
         res->store_failed = 1;

@@ -5,18 +5,29 @@
 #include <stdlib.h>
 #include <string.h>
 #include "dmf/sim.h"
+#include "dmf/vars.h"
 
 /* A state is "runaway" past these: far beyond any vehicle this tool models,
  * and well before doubles overflow. */
 #define RUNAWAY_SPEED 1e6  /* m/s */
 #define RUNAWAY_RATE 1e6   /* rad/s */
 
-/* The right-hand side the stepper sees: aero loads, then rigid body. */
-static int sim_rhs_loads(dmf_sim *sim, double t, const double *U, double *dU, dmf_loads *L)
+/* The air at altitude z into sim->inputs (and *air); -1 with sim->err
+ * outside the atmosphere model. */
+static int air_at(dmf_sim *sim, double z, dmf_air *air)
+{
+    sim->air_failed = dmf_air_at(sim->cas.atmosphere, sim->vehicle.rho, z, air, sim->err, sizeof sim->err) != 0;
+    sim->inputs.rho = air->rho;
+    return sim->air_failed ? -1 : 0;
+}
+
+/* The right-hand side the stepper sees: the air, aero loads, then rigid body. */
+static int sim_rhs_loads(dmf_sim *sim, double t, const double *U, double *dU, dmf_loads *L, dmf_air *air)
 {
     memset(L, 0, sizeof *L); /* models fill only what they have */
     L->model = sim->cas.aero;
     dmf_sim_inputs_at(sim, t);
+    if (air_at(sim, U[DMF_Z], air) != 0) return -1;
     if (sim->aero_type->loads(sim->aero, t, U, &sim->inputs, L) != 0) return -1;
     /* The thrust is no aerodynamic load: it goes to the body only. */
     mat3 R = dmf_quat_to_dcm(dmf_state_quat(U));
@@ -30,7 +41,8 @@ static int sim_rhs_loads(dmf_sim *sim, double t, const double *U, double *dU, dm
 static int sim_rhs(void *ctx, double t, const double *U, double *dU)
 {
     dmf_loads L;
-    return sim_rhs_loads(ctx, t, U, dU, &L);
+    dmf_air air;
+    return sim_rhs_loads(ctx, t, U, dU, &L, &air);
 }
 
 dmf_recording dmf_recording_for(const dmf_settings *s, const dmf_vehicle *v, const dmf_case *c)
@@ -89,6 +101,11 @@ dmf_sim *dmf_sim_create_reporting(const dmf_vehicle *v, const dmf_case *c, dmf_r
     dmf_stepper_reset(&sim->st, aero->trial_ok);
     sim->st.cfg = dmf_case_stepper_cfg(&sim->cas, c->stepper);
     dmf_case_initial_state(c, sim->now.U);
+    if (air_at(sim, sim->now.U[DMF_Z], &sim->now.air) != 0) {
+        snprintf(err, errlen, "%s (init.z)", sim->err);
+        dmf_sim_free(sim);
+        return NULL;
+    }
     sim->recording = recording;
     sim->last_recorded = -1;
     return sim;
@@ -120,7 +137,8 @@ void dmf_sim_restore(dmf_sim *sim, double t, long step, const double U[DMF_NSTAT
 int dmf_sim_current_loads(dmf_sim *sim)
 {
     if (sim->now_loads_ok) return 0;
-    if (sim_rhs_loads(sim, sim->now.t, sim->now.U, sim->dU, &sim->now.loads) != 0) {
+    if (sim_rhs_loads(sim, sim->now.t, sim->now.U, sim->dU, &sim->now.loads, &sim->now.air) != 0) {
+        if (sim->air_failed) return -1; /* sim->err says why */
         const char *why = sim->aero_type->error ? sim->aero_type->error(sim->aero) : NULL;
         snprintf(sim->err, sizeof sim->err, "aero model %s failed at t = %.6g s%s%.180s",
                  sim->aero_type->name, sim->now.t, why ? ": " : "", why ? why : "");
@@ -202,6 +220,26 @@ static int state_ok(const double *U)
     return v2 < RUNAWAY_SPEED * RUNAWAY_SPEED && w2 < RUNAWAY_RATE * RUNAWAY_RATE;
 }
 
+/* Has the run reached one of its stop rules at the current state?  The
+ * condition needs the loads, which the next step needs anyway. */
+static int stop_due(dmf_sim *sim)
+{
+    if (sim->stop.ground && sim->now.U[DMF_Z] < 0) {
+        sim->stopped = DMF_STOP_GROUND;
+        snprintf(sim->stop_msg, sizeof sim->stop_msg, "reached the ground at t = %.6g s (z = %.3g m "
+                 "after the step); `set stop.ground off` and `reset` fly on below z = 0",
+                 sim->now.t, sim->now.U[DMF_Z]);
+        return 1;
+    }
+    if (!sim->stop.until || dmf_sim_current_loads(sim) != 0) return 0; /* the loop reports a failure */
+    double var[DMF_NVARS];
+    dmf_vars_eval(&sim->now, &sim->vehicle, var);
+    if (!sim->stop.until(sim->stop.ctx, var)) return 0;
+    sim->stopped = DMF_STOP_CONDITION;
+    snprintf(sim->stop_msg, sizeof sim->stop_msg, "stopped at t = %.6g s: %.200s", sim->now.t, sim->stop.text);
+    return 1;
+}
+
 static int call_sinks(dmf_sim *sim, const dmf_sink *sinks, int nsinks, int last)
 {
     int stop = 0;
@@ -220,6 +258,8 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
         return DMF_RUN_DIVERGED;
     }
     if (dmf_sim_reserve(sim, nsteps) != 0) return DMF_RUN_ERROR;
+    sim->stopped = DMF_STOP_NONE;
+    sim->stop_msg[0] = '\0';
     const double dt = sim->cas.dt;
     double next[DMF_NSTATE];
     dmf_run_status status = DMF_RUN_OK;
@@ -228,13 +268,15 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
      * history, and a continued run must not count that derivative twice. */
     dmf_stepper_state before;
     for (long k = 0; k < nsteps; k++) {
+        if (k == 0 && stop_due(sim)) break; /* already there: not a step more */
         if (dmf_sim_current_loads(sim) != 0) { status = DMF_RUN_ERROR; break; }
         if (record_due(sim)) record(sim);
         before = sim->st;
         if (sim->stepper->step(sim->stepper, &sim->st, sim_rhs, sim, sim->now.t, dt,
                                sim->now.U, sim->dU, next) != 0) {
-            snprintf(sim->err, sizeof sim->err, "aero model %s failed at a trial state "
-                     "near t = %.6g s", sim->aero_type->name, sim->now.t);
+            if (!sim->air_failed)
+                snprintf(sim->err, sizeof sim->err, "aero model %s failed at a trial state "
+                         "near t = %.6g s", sim->aero_type->name, sim->now.t);
             sim->st = before;
             status = DMF_RUN_ERROR;
             break;
@@ -267,6 +309,7 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
         sim->now_loads_ok = 0;
         if (nsinks && call_sinks(sim, sinks, nsinks, 0)) { status = DMF_RUN_INTERRUPTED; break; }
         if (stop && *stop) { status = DMF_RUN_INTERRUPTED; break; }
+        if (stop_due(sim)) break;
     }
     /* The final state is always recorded, with its loads. */
     if (status != DMF_RUN_ERROR && dmf_sim_current_loads(sim) == 0) record(sim);

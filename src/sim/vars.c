@@ -1,6 +1,7 @@
 /* vars.c - the variable list and how each variable derives from a sample.
  * Angles are in degrees and rates in deg/s, as everywhere at the user's
- * side; coefficients use q = rho vT^2 / 2 with the vehicle's S and c. */
+ * side; coefficients use q = rho vT^2 / 2, rho the air's at the CG,
+ * with the vehicle's S and c. */
 #include <math.h>
 #include <string.h>
 #include "dmf/vars.h"
@@ -81,6 +82,8 @@ void dmf_vars_eval(const dmf_sample *s, const dmf_vehicle *veh, double o[DMF_NVA
     VAR(flap_f) = c->flap_f; VAR(flap_h0) = c->flap_h0;
     VAR(flap_theta0) = c->flap_theta0 * DEG; VAR(flap_thetaM) = c->flap_thetaM * DEG;
     VAR(flap_phase) = c->flap_phase * DEG;
+    VAR(rho) = s->air.rho; VAR(Tair) = s->air.T; VAR(pair) = s->air.p; VAR(a) = s->air.a;
+    VAR(mach) = vT / s->air.a; /* a > 0: T > 0 in either model */
     VAR(FxI) = s->loads.force_I.x; VAR(FyI) = s->loads.force_I.y;
     VAR(FzI) = s->loads.force_I.z;
     VAR(FxB) = F_B.x; VAR(FyB) = F_B.y; VAR(FzB) = F_B.z;
@@ -89,7 +92,7 @@ void dmf_vars_eval(const dmf_sample *s, const dmf_vehicle *veh, double o[DMF_NVA
 
     /* Lift and drag: drag opposes the velocity relative to the air; lift is
      * normal to it in the XZ body plane, positive towards +Z body (up). */
-    double qS = 0.5 * veh->rho * vT * vT * veh->S;
+    double qS = 0.5 * s->air.rho * vT * vT * veh->S;
     double CL = 0, CD = 0;
     if (qS > 0) {
         vec3 e_v = v3_scale(vA_B, 1 / vT);

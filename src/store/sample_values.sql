@@ -3,7 +3,9 @@
 -- src/core/quat.c, in the same order of operations so that the values are
 -- those dymoflaps computes (bit for bit but for theta, phi and psi, where
 -- SQLite has no hypot(): sqrt(x*x + y*y) may differ in the last bit).
--- Coefficients use the run's rho, S and c (run_params, exact si values).
+-- Coefficients use the air's density at the CG (rho; for a run before
+-- schema 6, NULL, the vehicle's rho) and the run's S and c (run_params,
+-- exact si values).
 -- The program wraps this SELECT in the view samples, whose columns are the
 -- variables in `help variables` order, each + 0.0 as in vars.c (-0 shows
 -- as 0) (src/store/store.c); the names ending in _ are intermediate values.
@@ -52,11 +54,12 @@ FROM (SELECT *,
              r10_ * uaI_ + r11_ * vaI_ + r12_ * waI_ AS vaB_,
              r20_ * uaI_ + r21_ * vaI_ + r22_ * waI_ AS waB_,
              sqrt(r00_ * r00_ + r01_ * r01_) AS hyp_,
+             vT / a AS mach,
              row_number() OVER (PARTITION BY run ORDER BY step) AS k_,
              0.5 * rho_ * vT * vT * S_ AS qS_
 -- R of the attitude quaternion (inertial -> body), the velocity relative
 -- to the air (the wind wxI, wyI, wzI at the CG is stored) and the airspeed,
--- the vehicle's rho, S and c.
+-- the density and the vehicle's S and c.
 FROM (SELECT s.*,
              q1 * q1 - q2 * q2 - q3 * q3 + q4 * q4 AS r00_,
              2 * (q1 * q2 + q4 * q3) AS r01_,
@@ -70,7 +73,7 @@ FROM (SELECT s.*,
              uI - wxI AS uaI_, vI - wyI AS vaI_, wI - wzI AS waI_,
              sqrt((uI - wxI) * (uI - wxI) + (vI - wyI) * (vI - wyI) + (wI - wzI) * (wI - wzI)) AS vT,
              sqrt(uI * uI + vI * vI + wI * wI) AS vG,
-             p_rho.si AS rho_, p_S.si AS S_, p_c.si AS c_
+             coalesce(s.rho, p_rho.si) AS rho_, p_S.si AS S_, p_c.si AS c_
 FROM sample_state s
 LEFT JOIN run_params p_rho ON p_rho.run = s.run AND p_rho.scope = 'vehicle' AND p_rho.name = 'rho'
 LEFT JOIN run_params p_S ON p_S.run = s.run AND p_S.scope = 'vehicle' AND p_S.name = 'S'

@@ -1,4 +1,4 @@
--- dymoflaps database schema, version 5 (PRAGMA user_version = 5): what a new
+-- dymoflaps database schema, version 6 (PRAGMA user_version = 6): what a new
 -- database gets.  An older one is brought here by src/store/migrate_*.sql.
 -- Written for people who query it with sqlite3: parameters are rows with a
 -- value and a unit, the view samples has one REAL column per variable.
@@ -53,8 +53,11 @@ CREATE TABLE runs (
     steps         INTEGER,
     store_every   INTEGER NOT NULL,   -- every N-th step is in samples (and the last); 0: store_dt rules
     store_dt      REAL,               -- s between samples (store.dt, or what auto chose); NULL: store_every rules
-    status        TEXT NOT NULL CHECK (status IN ('complete', 'interrupted', 'diverged', 'error', 'running')),
+    -- stopped: its `run until` condition held; ground: z went below 0 (stop.ground)
+    status        TEXT NOT NULL CHECK (status IN ('complete', 'interrupted', 'diverged', 'error', 'running',
+                                                  'stopped', 'ground')),
     message       TEXT,               -- why it stopped, when it did not complete
+    stop_condition TEXT,              -- the condition of its last `run until`, as given (NULL: none)
     wall_time     REAL,               -- s
     version       TEXT NOT NULL,      -- dymoflaps version
     build         TEXT,               -- compiler, vortex-lattice kernel ISA, host: bit-identical reruns need the same
@@ -99,6 +102,8 @@ CREATE TABLE sample_state (
     t REAL, x REAL, y REAL, z REAL, uI REAL, vI REAL, wI REAL, p REAL, q REAL, r REAL,
     q1 REAL, q2 REAL, q3 REAL, q4 REAL, FxI REAL, FyI REAL, FzI REAL, L REAL, M REAL, N REAL,
     wxI REAL DEFAULT 0, wyI REAL DEFAULT 0, wzI REAL DEFAULT 0, -- the wind at the CG, m/s
+    -- the air at the CG: kg/m^3, K, Pa, m/s (NULL in runs of versions before 6)
+    rho REAL, Tair REAL, pair REAL, a REAL,
     PRIMARY KEY (run, step)
 ) WITHOUT ROWID;
 

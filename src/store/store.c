@@ -509,7 +509,8 @@ static int move_v3_samples(dmf_store *st, char *err, size_t n)
 /* Forward migrations: migrations[k] takes version k to k + 1.  An empty
  * file (version 0) gets the current schema at once. */
 static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql, dmf_migrate_2_3_sql,
-                                                            dmf_migrate_3_4_sql, dmf_migrate_4_5_sql};
+                                                            dmf_migrate_3_4_sql, dmf_migrate_4_5_sql,
+                                                            dmf_migrate_5_6_sql};
 
 static int migrate_body(dmf_store *st, void *ctx, char *err, size_t n)
 {
@@ -1000,7 +1001,7 @@ static int run_update_body(dmf_store *st, void *ctx, char *err, size_t n)
      * never given out again), nothing is written and the caller is told. */
     sqlite3_stmt *s;
     if (store_prepare(st, "UPDATE runs SET t_end = ?2, steps = ?3, status = ?4, message = ?5, "
-                "wall_time = coalesce(wall_time, 0) + ?6, "
+                "wall_time = coalesce(wall_time, 0) + ?6, stop_condition = coalesce(?7, stop_condition), "
                 "finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1", &s, err, n) != 0)
         return -1;
     int b = sqlite3_bind_int64(s, 1, r->run);
@@ -1010,6 +1011,8 @@ static int run_update_body(dmf_store *st, void *ctx, char *err, size_t n)
     if (r->message) b |= sqlite3_bind_text(s, 5, r->message, -1, SQLITE_TRANSIENT);
     else b |= sqlite3_bind_null(s, 5);
     b |= sqlite3_bind_double(s, 6, r->wall);
+    if (r->sim->stop.until) b |= sqlite3_bind_text(s, 7, r->sim->stop.text, -1, SQLITE_TRANSIENT);
+    else b |= sqlite3_bind_null(s, 7);
     if (step_done(st, s, b, err, n, "cannot update the run") != 0) return -1;
     if (sqlite3_changes(st->db) == 0) {
         snprintf(err, n, "database %s: run %lld is no longer there (deleted by another session?): "

@@ -94,7 +94,7 @@ rows=$(($(wc -l < "$TMPD/sp.csv") - 1))
 assert_close "CSV: one row per sample (5000 steps every 10: 501)" "$rows" 501 0
 run_dmf --db "$DB" -c 'db delete run 2; db vacuum; db info'
 assert_match "db info: file" "$OUT" "^file .*runs.db$"
-assert_match "db info: schema version" "$OUT" "^schema version 5$"
+assert_match "db info: schema version" "$OUT" "^schema version 6$"
 assert_match "db info: two runs left" "$OUT" "^runs 2$"
 n=$(sqlite3 "$DB" "SELECT count(*) FROM samples WHERE run = 2")
 assert_close "db delete run: its samples go too" "$n" 0 0
@@ -106,7 +106,7 @@ vars=$("$DMF" -c 'help variables' | awk '{ print $1 }' | sort | tr '\n' ' ')
 cols=$(sqlite3 "$DB" "SELECT name FROM pragma_table_info('samples') WHERE name NOT IN ('run', 'step')" | sort | tr '\n' ' ')
 assert_match "samples has one column per variable, and no other" "$cols" "^$vars$"
 v=$(sqlite3 "$DB" "PRAGMA user_version")
-assert_close "PRAGMA user_version is the schema version" "$v" 5 0
+assert_close "PRAGMA user_version is the schema version" "$v" 6 0
 jm=$(sqlite3 "$DB" "PRAGMA journal_mode")
 assert_match "WAL journal" "$jm" "^wal$"
 
@@ -125,13 +125,13 @@ ok "commands that store nothing run without a database"
 # of version 1); a newer database is refused and left untouched.
 : > "$TMPD/v0.db"
 run_dmf --db "$TMPD/v0.db" -c 'db info'
-assert_match "migration 0 -> 5" "$OUT" "^schema version 5$"
+assert_match "migration 0 -> 6" "$OUT" "^schema version 6$"
 sqlite3 "$TMPD/v1.db" < tests/store/schema_v1.sql && sqlite3 "$TMPD/v1.db" "PRAGMA user_version = 1;
     INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
     VALUES (1, 'old', 'old', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');
     INSERT INTO samples (run, step, t, x) VALUES (1, 10, 1.0, -3.5);"
 run_dmf --db "$TMPD/v1.db" "$J" -c 'run 1; db info'
-assert_match "migration 1 -> 5: the database is at version 5" "$OUT" "^schema version 5$"
+assert_match "migration 1 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
 assert_match "migration 1 -> 2: the old run is kept and a new one stored" "$OUT" "^runs 2$"
 assert_match "migration 1 -> 2: old samples intact, new columns empty" \
     "$(sqlite3 "$TMPD/v1.db" "SELECT t, x, CLw IS NULL FROM samples WHERE run = 1")" "^1.0\|-3.5\|1$"
@@ -154,7 +154,7 @@ sqlite3 "$TMPD/v2.db" < tests/store/schema_v2.sql && sqlite3 "$TMPD/v2.db" "PRAG
     INSERT INTO metrics (run, name, value, unit) VALUES (2, 'final_t', 1.0, 's');
     INSERT INTO run_state (run, i, value) VALUES (2, 0, 7.5);"
 run_dmf --db "$TMPD/v2.db" -c 'db delete run 2; db info'
-assert_match "migration 2 -> 5: the database is at version 5" "$OUT" "^schema version 5$"
+assert_match "migration 2 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
 assert_eq "migration 2 -> 3: the other run and its rows are kept" \
     "$(sqlite3 "$TMPD/v2.db" "SELECT r.id, s.x, length(r.uuid) FROM runs r JOIN samples s ON s.run = r.id")" "1|-3.5|32"
 assert_eq "migration 2 -> 3: the deleted run's rows went with it (foreign keys on again)" \
@@ -170,17 +170,45 @@ sqlite3 "$TMPD/v4.db" < tests/store/schema_v4.sql && sqlite3 "$TMPD/v4.db" "PRAG
     INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
     VALUES (1, 'a', 'a', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');"
 run_dmf --db "$TMPD/v4.db" -c 'db info; sweeps'
-assert_match "migration 4 -> 5: the database is at version 5" "$OUT" "^schema version 5$"
+assert_match "migration 4 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
 assert_match "migration 4 -> 5: the run is kept" "$OUT" "^runs 1$"
 assert_match "migration 4 -> 5: sweeps works on it (none yet)" "$OUT" "^# \(none\)$"
 assert_eq "migration 4 -> 5: the same tables and views as a new database" \
     "$(sqlite3 "$TMPD/v4.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \
     "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")"
+# Version 5 -> 6: runs rebuilt for the statuses 'stopped' and 'ground' and
+# stop_condition, its AUTOINCREMENT counter kept (run 2 was deleted: the next
+# is 3); the air columns added, NULL in the old rows, whose coefficients
+# still use the vehicle's rho (tests/store/schema_v5.sql).
+sqlite3 "$TMPD/v5.db" < tests/store/schema_v5.sql && sqlite3 "$TMPD/v5.db" "PRAGMA user_version = 5;
+    INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
+    VALUES (1, 'a', 'a', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0'),
+           (2, 'b', 'b', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');
+    DELETE FROM runs WHERE id = 2;
+    INSERT INTO run_params (run, scope, name, value, unit, si) VALUES (1, 'vehicle', 'rho', 2, 'kg/m^3', 2),
+        (1, 'vehicle', 'S', 1, 'm^2', 1), (1, 'vehicle', 'c', 1, 'm', 1);
+    INSERT INTO sample_state (run, step, t, x, z, uI, vI, wI, q1, q2, q3, q4, FxI, FyI, FzI, M)
+    VALUES (1, 10, 1.0, -3.5, 0, -10, 0, 0, 0, 0, 0, 1, 0, 0, 50, 0);"
+run_dmf --db "$TMPD/v5.db" -c 'db info'
+assert_match "migration 5 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
+assert_eq "migration 5 -> 6: the old run's sample: no air recorded, CL with the vehicle's rho (50 / (2 * 10^2 / 2))" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT x, rho IS NULL, mach IS NULL, CL FROM samples WHERE run = 1")" "-3.5|1|1|0.5"
+run_dmf --db "$TMPD/v5.db" -c 'set init.z 1; run until t > 0.05 max 1 s'
+assert_eq "migration 5 -> 6: a new run is 3 (2's id not given again), stopped with its condition" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT group_concat(id || ' ' || status || ' ' || coalesce(stop_condition, '-'), ', ') FROM (SELECT * FROM runs ORDER BY id)")" \
+    "1 complete -, 3 stopped t > 0.05"
+assert_eq "migration 5 -> 6: integrity ok" "$(sqlite3 "$TMPD/v5.db" 'PRAGMA integrity_check; PRAGMA foreign_key_check')" "ok"
+assert_eq "migration 5 -> 6: the same tables and views as a new database" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \
+    "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")"
+assert_eq "migration 5 -> 6: runs has the columns of a new database" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT group_concat(name) FROM pragma_table_info('runs')")" \
+    "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM pragma_table_info('runs')")"
 sqlite3 "$TMPD/new.db" "CREATE TABLE future(x); PRAGMA user_version = 9"
 before=$(cksum < "$TMPD/new.db")
 run_dmf --db "$TMPD/new.db" -c 'db info'
 assert_rc "a newer database is refused" 1
-assert_match "newer database: one line naming file and versions" "$ERR" "new.db has schema version 9, newer than this dymoflaps knows \(5\)"
+assert_match "newer database: one line naming file and versions" "$ERR" "new.db has schema version 9, newer than this dymoflaps knows \(6\)"
 [ "$before" = "$(cksum < "$TMPD/new.db")" ] && ok "newer database left untouched" || not_ok "newer database left untouched"
 
 # Broken databases: one line naming the file and the cause; the session goes on.
