@@ -14,6 +14,9 @@
 
 #define DMF_LINE_MAX 4096
 #define DMF_ARGS_MAX 64
+/* Most variables one print or watch names (a comma list is one word: all
+ * of them fit, some twice). */
+#define DMF_VARLIST_MAX 256
 
 /* Handler return contract (as SQLite's dot-commands): */
 enum { CMD_OK = 0, CMD_ERROR = 1, CMD_QUIT = 2 };
@@ -24,7 +27,7 @@ typedef struct dmf_command dmf_command;       /* below */
 /* The prompt's own state around the workspace (run.h) it drives. */
 typedef struct {
     dmf_workspace ws;             /* vehicles, cases, settings, current run, database */
-    int watch[DMF_ARGS_MAX], nwatch;
+    int watch[DMF_VARLIST_MAX], nwatch;
     long watch_every;
     int watch_header_due;
     dmf_linsys excited_sys;       /* system of the last `excite`, for `compare` */

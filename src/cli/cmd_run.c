@@ -122,8 +122,8 @@ typedef struct {
 
 static void print_watch_header(dmf_session *S)
 {
-    char names[DMF_ARGS_MAX][64];
-    const char *cells[DMF_ARGS_MAX];
+    char names[DMF_VARLIST_MAX][64];
+    const char *cells[DMF_VARLIST_MAX];
     for (int i = 0; i < S->nwatch; i++) {
         const dmf_var *v = dmf_var_at(S->watch[i]);
         snprintf(names[i], sizeof names[i], "%s%s%s%s", v->name, v->unit[0] ? "[" : "", v->unit,
@@ -136,8 +136,8 @@ static void print_watch_header(dmf_session *S)
 /* One watched line of the variables var, in the columns of the header. */
 static void print_watch_row(dmf_session *S, const double *var)
 {
-    char text[DMF_ARGS_MAX][32];
-    const char *cells[DMF_ARGS_MAX];
+    char text[DMF_VARLIST_MAX][32];
+    const char *cells[DMF_VARLIST_MAX];
     for (int i = 0; i < S->nwatch; i++) {
         snprintf(text[i], sizeof text[i], "%.10g", var[S->watch[i]]);
         cells[i] = text[i];
@@ -424,7 +424,7 @@ static int parse_vars(dmf_session *S, int argc, char **argv, int *idx, long *eve
         for (char *name = strtok_r(list, ",", &save); name; name = strtok_r(NULL, ",", &save)) {
             int k = dmf_var_find(name);
             if (k < 0) return cli_error(S, "unknown variable '%.60s' (`help variables` lists them)", name), -1;
-            if (n == DMF_ARGS_MAX) return cli_error(S, "%s: at most %d variables", argv[0], DMF_ARGS_MAX), -1;
+            if (n == DMF_VARLIST_MAX) return cli_error(S, "%s: at most %d variables", argv[0], DMF_VARLIST_MAX), -1;
             idx[n++] = k;
         }
     }
@@ -434,7 +434,7 @@ static int parse_vars(dmf_session *S, int argc, char **argv, int *idx, long *eve
 
 int cmd_print(dmf_session *S, int argc, char **argv)
 {
-    int idx[DMF_ARGS_MAX];
+    int idx[DMF_VARLIST_MAX];
     int n = parse_vars(S, argc, argv, idx, NULL);
     if (n < 0) return CMD_ERROR;
     dmf_sim *sim = ensure_sim(S);
@@ -453,7 +453,7 @@ int cmd_watch(dmf_session *S, int argc, char **argv)
         S->nwatch = 0;
         return CMD_OK;
     }
-    int idx[DMF_ARGS_MAX];
+    int idx[DMF_VARLIST_MAX];
     long every = 1;
     int n = parse_vars(S, argc, argv, idx, &every);
     if (n < 0) return CMD_ERROR;

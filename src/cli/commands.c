@@ -86,6 +86,12 @@ const dmf_command dmf_commands[] = {
      "(at the prompt the session goes on; a script stops there with exit status 130); "
      "SIGTERM and SIGHUP too, then the program exits with 128 + the signal. A diverging "
      "run stops with the time and step. "
+     "`run until COND [max TIME]` stops after the first step at which COND holds (at once if it "
+     "holds already), else after TIME (without max: at tend): COND compares expressions of "
+     "variables in their units (deg, deg/s) with < <= > >= == !=, joined by and/or, as in `run "
+     "until z < 0 or abs(phi) > 60 max 200`; the run is stored with the status stopped and the "
+     "condition. With stop.ground on (the default) a run stops, with the status ground, at the "
+     "first step below z = 0 when its case starts above it (init.z > 0). "
      "With store.runs on, the run is stored while it goes on (one sample per store.dt of "
      "flight, or every store.every-th step, and the last), every half second of wall time "
      "and after each run or step, until `reset` starts a new one (so does making another "
@@ -97,7 +103,9 @@ const dmf_command dmf_commands[] = {
      "still wait for `reset`); setting a value back, or to what it is, changes nothing. "
      "Before the first step an edit applies at once; settings (store.*, plot.*) never stop a run. "
      "`run show ID` prints a stored run: its record, metrics and parameter snapshot.",
-     COMPLETE({"^", COMP_NONE, "continue show"}, {"^show", COMP_RUN_ID, NULL})},
+     COMPLETE({"^", COMP_NONE, "continue show until"}, {"^show", COMP_RUN_ID, NULL},
+              {"^continue", COMP_NONE, "until"}, {"max", COMP_NONE, NULL}, {"until", COMP_VAR, NULL},
+              {"^until *", COMP_NONE, "max"}, {"", COMP_VAR, "and or max"})},
     {"step", NULL, 0, 2, cmd_step, "step [continue] [N]",
      "advance the simulation by N steps (default 1)",
      "Takes N time steps of the case's stepper and prints the watched variables. After an "

@@ -54,3 +54,7 @@ ALTER TABLE sample_state ADD COLUMN rho REAL;
 ALTER TABLE sample_state ADD COLUMN Tair REAL;
 ALTER TABLE sample_state ADD COLUMN pair REAL;
 ALTER TABLE sample_state ADD COLUMN a REAL;
+-- Runs and sweeps stored before stop.ground flew through z = 0: their
+-- snapshots say so, so that `rerun` and `sweep resume` fly them as they were.
+INSERT OR IGNORE INTO run_params (run, scope, name, unit, text) SELECT id, 'case', 'stop.ground', '', 'off' FROM runs;
+INSERT OR IGNORE INTO sweep_base (sweep, scope, name, unit, text) SELECT id, 'case', 'stop.ground', '', 'off' FROM sweeps;

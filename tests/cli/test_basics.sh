@@ -171,13 +171,14 @@ assert_rc "help variables: exit status 0" 0
 # constant model's force.
 assert_eq "help variables: the core list, then the models' outputs" \
     "$(printf '%s\n' "$OUT" | awk '{ printf "%s ", $1 }')" \
-    "t x y z uI vI wI uB vB wB p q r q1 q2 q3 q4 phi theta psi alpha gamma vT FxI FyI FzI FxB FyB FzB L M N CL CD CM CXI CZI CXB CZB LD de da dr thrust flap_f flap_h0 flap_theta0 flap_thetaM flap_phase wxI wyI wzI vG gammaG CLw CDw CMw wake heave wpitch GammaTE Fconst "
+    "t x y z uI vI wI uB vB wB p q r q1 q2 q3 q4 phi theta psi alpha gamma vT FxI FyI FzI FxB FyB FzB L M N CL CD CM CXI CZI CXB CZB LD de da dr thrust flap_f flap_h0 flap_theta0 flap_thetaM flap_phase wxI wyI wzI vG gammaG rho Tair pair a mach CLw CDw CMw wake heave wpitch GammaTE Fconst "
 NVARS=$(printf '%s\n' "$OUT" | grep -c '')
 assert_match "help variables: z is up, in m, inertial" "$OUT" "^  z +m +inertial +CG position along Z \(up\)$"
 assert_match "help variables: q in deg/s, body" "$OUT" "^  q +deg/s +body "
 assert_match "help variables: CL without unit" "$OUT" "^  CL +- +wind "
-# Every listed variable can be printed: one tab-separated line, one field each.
-vars=$(printf '%s\n' "$OUT" | awk '{ printf "%s ", $1 }')
+# Every listed variable can be printed: one tab-separated line, one field each
+# (a comma list: there are more variables than the 64 words of a line).
+vars=$(printf '%s\n' "$OUT" | awk '{ printf "%s%s", (NR > 1 ? "," : ""), $1 }')
 run_dmf -c "print $vars"
 assert_rc "print of every listed variable: exit status 0" 0
 assert_eq "print of every listed variable: one tab-separated field each" \

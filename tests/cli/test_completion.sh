@@ -67,6 +67,11 @@ completed a "compare linear to $F/out_p" "compare linear to $F/out_plot.png "
 completed a 'load vehicle je' 'load vehicle jetx '
 completed a 'load case cru' 'load case cruisey '
 tabs_list a 'load case ' '^cruisey +zcase *$' "Tab Tab after load case lists the saved cases"
+completed a 'run unt' 'run until '
+completed a 'run until alp' 'run until alpha '
+completed a 'run until alpha > 5 o' 'run until alpha > 5 or '
+completed a 'run until vT < 5 an' 'run until vT < 5 and '
+completed a 'set atmosphere i' 'set atmosphere isa '
 completed a 'plot runs zz_' 'plot runs zz_custom_metric '
 completed a 'plot runs final_x,final_alp' 'plot runs final_x,final_alpha '
 completed a 'plot runs final_x, final_alp' 'plot runs final_x, final_alpha '

@@ -75,7 +75,7 @@ seg_begin a; keys a -l 'step cont'; keys a Tab; enter a; send a 'print t'; seg_e
 assert_match "Tab completes step cont -> step continue" "$SEG" "^dymoflaps> step continue $"
 assert_eq "Tab-completed step continue ran" "$AT" "0.40000000000000002"
 seg_begin a; keys a -l 'run '; keys a Tab; keys a Tab; keys a C-u; seg_end a
-assert_match "Tab Tab after run lists continue and show" "$AT" "^continue +show *$"
+assert_match "Tab Tab after run lists continue, show and until" "$AT" "^continue +show +until *$"
 assert_alive a "the session is still there"
 send a 'quit'
 if ended a; then ok "quit leaves the prompt"; else not_ok "quit leaves the prompt" "$(screen a | tail -5)"; fi
@@ -131,7 +131,7 @@ assert_eq "after every bad input: the run had not moved, and steps" "$(printf '%
 assert_alive b "after every bad input the session is still there"
 
 # --- divergence: stops with a message, the state stays finite ------------------------
-at b 'source data/jetstar.dmf' 'set init.q 1' 'set dt 1' 'reset' 'run 100'
+at b 'source data/jetstar.dmf' 'set stop.ground off' 'set init.q 1' 'set dt 1' 'reset' 'run 100'
 assert_match "divergence at the prompt: error with time, step and advice" "$AT" \
     "^error: diverged at t = [0-9.e+]+ s \(step [0-9]+\): the state became (unbounded|non-finite); try a smaller time step \(dt = 1 s\), or see .modes. for an unstable vehicle$"
 tdiv=$(printf '%s\n' "$AT" | sed -n 's/.*diverged at t = \([0-9.e+]*\) s.*/\1/p')
@@ -145,7 +145,7 @@ at b 'reset' 'print t'
 assert_eq "after divergence: reset starts again" "$AT" "0"
 
 # --- Ctrl-C: during a long run, at the prompt ---------------------------------------
-at b 'source data/drone.dmf' "set $EVERY 0" 'reset'
+at b 'source data/drone.dmf' "set $EVERY 0" 'set stop.ground off' 'reset'
 tmx send-keys -t b -l -- "run 100000$CR" # no wait: it takes 20 s unless stopped
 if wait_for b '\[#* *\] +[0-9]+%  t = [0-9.e+]+ s  eta [0-9]+ s'; then
     ok "a long run shows a progress bar"

@@ -111,7 +111,7 @@ done
 # kill -9 cannot be caught: the run stays with what was stored before
 # (here its row, 0 steps), and `rerun` of it is an error, not a 0-step run.
 long_run() { # DB: a drone glide of 1e5 s (about 20 s of wall time) in the background
-    "$DMF" --db "$1" -q "$D/drone.dmf" -c 'set store.every 1000; run 100000' \
+    "$DMF" --db "$1" -q "$D/drone.dmf" -c 'set stop.ground off; set store.every 1000; run 100000' \
         >"$TMPD/long.out" 2>"$TMPD/long.err" &
     PID=$!
     _i=0 # until its run row is there, then a little more

@@ -119,7 +119,7 @@ done
 
 # Ctrl-C during a script's run: the run stops with its state kept and stored,
 # and so does the script (it went on to its next line before).
-printf 'source drone.dmf\nset store.dt 100\necho started\nrun 100000\necho not-reached\n' > "$TMPD/long.dmf"
+printf 'source drone.dmf\nset store.dt 100\nset stop.ground off\necho started\nrun 100000\necho not-reached\n' > "$TMPD/long.dmf"
 "$DMF" -q --db "$TMPD/long.db" "$TMPD/long.dmf" >"$TMPD/out" 2>"$TMPD/err" &
 pid=$!
 # (stdout to a file is buffered: the run's row in the database says it began)
@@ -129,7 +129,7 @@ wait $pid
 RC=$?
 assert_eq "SIGINT during a script's run: exit status 130, the lines after it not run" "$RC|$(cat "$TMPD/out")" "130|started"
 assert_match "SIGINT during a script's run: one line naming where" "$(cat "$TMPD/err")" \
-    "^$TMPD/long.dmf:4: interrupted at t = [0-9.e+]+ s after [0-9]+ steps \(Ctrl-C\); the state is kept, the script stops$"
+    "^$TMPD/long.dmf:5: interrupted at t = [0-9.e+]+ s after [0-9]+ steps \(Ctrl-C\); the state is kept, the script stops$"
 assert_eq "SIGINT during a script's run: the run is stored as interrupted" \
     "$(sqlite3 "$TMPD/long.db" 'SELECT status FROM runs')" "interrupted"
 

@@ -274,12 +274,13 @@ assert_eq "compare linear without excite: both systems" "$(printf '%s\n' "$OUT" 
     "long long long long lat lat lat lat "
 
 # --- divergence -----------------------------------------------------------------
-run_dmf -c 'source data/jetstar.dmf; set init.q 1; set dt 1; echo before; run 100; echo after'
+# (stop.ground off: it sinks through z = 0 before it diverges)
+run_dmf -c 'source data/jetstar.dmf; set stop.ground off; set init.q 1; set dt 1; echo before; run 100; echo after'
 assert_rc "diverging run (dt = 1 s on the Jetstar): exit status 1" 1
 assert_eq "diverging run: what came before ran, what follows did not" "$OUT" "before"
 assert_lines "diverging run: one line on stderr" "$ERR" 1
 assert_match "diverging run: names the time, the step, the time step, and suggests a smaller one" "$ERR" \
-    "^-c:5: diverged at t = [0-9.e+]+ s \(step [0-9]+\): the state became (unbounded|non-finite); try a smaller time step \(dt = 1 s\), or see .modes. for an unstable vehicle$"
+    "^-c:6: diverged at t = [0-9.e+]+ s \(step [0-9]+\): the state became (unbounded|non-finite); try a smaller time step \(dt = 1 s\), or see .modes. for an unstable vehicle$"
 t_div=$(printf '%s\n' "$ERR" | sed -n 's/.*at t = \([0-9.e+]*\) s (step \([0-9]*\)).*/\1 \2/p')
 assert_close "diverging run: the time is the step times dt" "$(field 1 "$t_div")" "$(field 2 "$t_div")" 0
 run_dmf -c "source data/jetstar.dmf; set Cmq 50; set init.q 1; set $EVERY 0; run 100"
@@ -292,7 +293,7 @@ assert_match "unstable vehicle: diverges within seconds, with time, step and adv
 run_dmf -c 'source data/drone.dmf; set motion captive; run 10; print t x z uB wB theta FzB'
 assert_rc "motion captive: runs" 0
 assert_close "captive: x moves at the initial velocity (-20 m/s for 10 s)" "$(field 2 "$OUT")" -200.005 1e-6
-assert_close "captive: no fall" "$(field 3 "$OUT")" 0 0
+assert_close "captive: no fall (z stays at init.z = 1000 m)" "$(field 3 "$OUT")" 1000 0
 assert_close "captive: velocity kept" "$(field 4 "$OUT")" -20 0
 assert_close "captive: attitude kept" "$(field 6 "$OUT")" 0 0
 assert_close "captive: the loads are there (lift = weight = 19.62 N at the reference)" "$(field 7 "$OUT")" 19.62 1e-9

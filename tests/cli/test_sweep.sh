@@ -125,7 +125,7 @@ wait_for() { # SQL: until it answers 1 (at most 60 s)
     i=0
     while [ "$(q "$1" 2>/dev/null)" != 1 ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i + 1)); done
 }
-"$DMF" -q --db "$DB" -c "source drone.dmf; sweep CDconst 0.01,0.02,0.03 run 2500 jobs 1 name slow" \
+"$DMF" -q --db "$DB" -c "source drone.dmf; set stop.ground off; sweep CDconst 0.01,0.02,0.03 run 2500 jobs 1 name slow" \
     >"$TMPD/int.out" 2>"$TMPD/int.err" &
 pid=$!
 wait_for "SELECT count(*) >= 1 FROM sweep_points p JOIN sweeps s ON s.id = p.sweep WHERE s.name = 'slow' AND p.status = 'complete'
@@ -152,7 +152,7 @@ assert_eq "resume: the first point kept its run" "$(q "SELECT count(*) FROM swee
 run_dmf -q --db "$DB" -c "sweep resume $sid"
 assert_match "resume of a complete sweep says there is nothing to do" "$OUT" "has no missing points"
 
-"$DMF" -q --db "$DB" -c "source drone.dmf; sweep CDconst 0.01,0.02 run 2500 jobs 2 name victim" \
+"$DMF" -q --db "$DB" -c "source drone.dmf; set stop.ground off; sweep CDconst 0.01,0.02 run 2500 jobs 2 name victim" \
     >"$TMPD/kill.out" 2>"$TMPD/kill.err" &
 pid=$!
 wait_for "SELECT count(*) = 2 FROM runs WHERE status = 'running'"
@@ -172,7 +172,7 @@ assert_eq "a sweep with a killed point is not complete (resume runs it)" "$(q "S
 
 # The sweep's own process killed: its worker finishes its point, the sweep reads as interrupted.
 last=$(q "SELECT max(id) FROM runs")
-"$DMF" -q --db "$DB" -c "source drone.dmf; sweep CDconst 0.01,0.02 run 2500 jobs 1 name orphan" \
+"$DMF" -q --db "$DB" -c "source drone.dmf; set stop.ground off; sweep CDconst 0.01,0.02 run 2500 jobs 1 name orphan" \
     >/dev/null 2>&1 &
 pid=$!
 wait_for "SELECT count(*) = 1 FROM runs WHERE id > $last AND status = 'running'"
@@ -188,7 +188,7 @@ run_dmf -q --db "$DB" -c "sweep resume $sid jobs 2"
 assert_eq "and resume completes it" "$(q "SELECT status FROM sweeps WHERE id = $sid")" complete
 
 # ---- the progress line (a terminal) ------------------------------------------------
-script -qec "$DMF --db $DB -c 'source drone.dmf; sweep CDconst 0.01,0.02 run 400 jobs 1'" /dev/null >"$TMPD/tty.out" 2>&1
+script -qec "$DMF --db $DB -c 'source drone.dmf; set stop.ground off; sweep CDconst 0.01,0.02 run 400 jobs 1'" /dev/null >"$TMPD/tty.out" 2>&1
 assert_match "on a terminal: a progress line with done, failed and eta" "$(tr '\r' '\n' <"$TMPD/tty.out")" \
     "sweep [0-9]+: 1/2 done, 0 failed, eta [0-9]+ s"
 assert_match "and the last line says it is done" "$(tr '\r' '\n' <"$TMPD/tty.out")" "sweep [0-9]+: 2/2 done, 0 failed, "
@@ -203,7 +203,7 @@ if command -v tmux >/dev/null 2>&1; then
     screen() { tmx capture-pane -p -J -t p -S -2000 2>/dev/null; }
     until_screen() { i=0; while ! screen | grep -Eq -- "$1" && [ $i -lt 600 ]; do sleep 0.1; i=$((i + 1)); done; }
     until_screen '^dymoflaps> $'
-    tmx send-keys -t p "source drone.dmf" Enter "sweep CDconst 0.01,0.02,0.03 run 2500 jobs 1 name tty" Enter
+    tmx send-keys -t p "source drone.dmf" Enter "set stop.ground off" Enter "sweep CDconst 0.01,0.02,0.03 run 2500 jobs 1 name tty" Enter
     until_screen 'sweep [0-9]+: 1/3 done, 0 failed, eta [0-9]+ s'
     assert_match "at the prompt: the progress line while the sweep runs" "$(screen)" "sweep [0-9]+: 1/3 done, 0 failed, eta"
     tmx send-keys -t p C-c

@@ -197,6 +197,8 @@ run_dmf --db "$TMPD/v5.db" -c 'set init.z 1; run until t > 0.05 max 1 s'
 assert_eq "migration 5 -> 6: a new run is 3 (2's id not given again), stopped with its condition" \
     "$(sqlite3 "$TMPD/v5.db" "SELECT group_concat(id || ' ' || status || ' ' || coalesce(stop_condition, '-'), ', ') FROM (SELECT * FROM runs ORDER BY id)")" \
     "1 complete -, 3 stopped t > 0.05"
+assert_eq "migration 5 -> 6: the old run's snapshot has stop.ground off (it flew through z = 0)" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT text FROM run_params WHERE run = 1 AND name = 'stop.ground'")" "off"
 assert_eq "migration 5 -> 6: integrity ok" "$(sqlite3 "$TMPD/v5.db" 'PRAGMA integrity_check; PRAGMA foreign_key_check')" "ok"
 assert_eq "migration 5 -> 6: the same tables and views as a new database" \
     "$(sqlite3 "$TMPD/v5.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \

@@ -38,7 +38,7 @@ static void check_galilean(const char *aero, const char *drag)
     vec3 W = v3(0.7, 0.3, -0.4); /* m/s, inertial */
     memcpy(Urel, U, sizeof U);
     Urel[DMF_U] -= W.x; Urel[DMF_V] -= W.y; Urel[DMF_W] -= W.z;
-    dmf_inputs windy = {{0}, {uniform_wind, &W}}, still = {{0}, {NULL, NULL}};
+    dmf_inputs windy = {{0}, {uniform_wind, &W}, 0}, still = {{0}, {NULL, NULL}, 0};
     dmf_loads a, b, none, calm;
     memset(&a, 0, sizeof a); memset(&b, 0, sizeof b);
     memset(&none, 0, sizeof none); memset(&calm, 0, sizeof calm);

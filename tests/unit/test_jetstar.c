@@ -177,8 +177,8 @@ static void test_trim_is_equilibrium(void **state)
         for (int i = DMF_U; i <= DMF_W; i++) assert_close(sim->now.U[i], U[i], 1e-12 * dmf_vehicle_linear(&v)->u0);
         for (int i = DMF_P; i <= DMF_R; i++) assert_close(sim->now.U[i], 0, 1e-15);
         for (int i = DMF_Q1; i <= DMF_Q4; i++) assert_close(sim->now.U[i], U[i], 1e-14);
-        /* and the path is the straight line x = uI t, z = wI t */
-        assert_close(sim->now.U[DMF_Z], U[DMF_W] * sim->now.t, 1e-9 * dmf_vehicle_linear(&v)->u0 * sim->now.t);
+        /* and the path is the straight line x = uI t, z = init.z + wI t */
+        assert_close(sim->now.U[DMF_Z] - c.z, U[DMF_W] * sim->now.t, 1e-9 * dmf_vehicle_linear(&v)->u0 * sim->now.t);
         dmf_sim_free(sim);
     }
 }

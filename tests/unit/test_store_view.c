@@ -87,6 +87,20 @@ static void test_drone_option1(void **state)
     assert_true(compare_run(&v, &c, 3000) > 0);
 }
 
+/* The standard atmosphere at 3 km: the stored air, and the coefficients
+ * and mach from the local density and speed of sound. */
+static void test_drone_isa(void **state)
+{
+    (void)state;
+    dmf_vehicle v;
+    dmf_case c;
+    test_load_script("data/drone.dmf", &v, &c);
+    test_set(&v, &c, "aero", "linear");
+    test_set(&v, &c, "atmosphere", "isa");
+    test_set(&v, &c, "init.z", "3000");
+    assert_true(compare_run(&v, &c, 2000) > 0);
+}
+
 /* Option 2 (vortex lattice): its wing outputs, the others' NULL. */
 static void test_drone_option2(void **state)
 {
@@ -145,7 +159,7 @@ static void test_at_rest(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_drone_option1), cmocka_unit_test(test_drone_option2),
+        cmocka_unit_test(test_drone_option1), cmocka_unit_test(test_drone_isa), cmocka_unit_test(test_drone_option2),
         cmocka_unit_test(test_jetstar), cmocka_unit_test(test_tumbling), cmocka_unit_test(test_at_rest),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

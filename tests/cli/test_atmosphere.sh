@@ -1,0 +1,100 @@
+# tests/cli/test_atmosphere.sh - atmosphere constant | isa through the
+# binary (the variables, the loads scaling with the density, a glide at
+# altitude), run until COND [max TIME] and stop.ground: the statuses
+# stored, every bad input one line.
+. tests/lib.sh
+J="$TOP/data/jetstar.dmf"
+DRONE="$TOP/data/drone.dmf"
+DB=$TMPD/atm.db
+
+# The air at 5 km: the 1976 standard's Table I (0.73643 kg/m^3, 255.676 K,
+# 54 048 Pa, 320.545 m/s) to 0.1 %; constant keeps the vehicle's rho.
+run_dmf -q --db :memory: "$J" -c 'set init.z 5000; set atmosphere isa; print rho Tair pair a mach'
+assert_rel "isa at 5 km: rho" "$(field 1 "$OUT")" 0.73643 1e-3
+assert_rel "isa at 5 km: Tair" "$(field 2 "$OUT")" 255.676 1e-3
+assert_rel "isa at 5 km: pair" "$(field 3 "$OUT")" 54048 1e-3
+assert_rel "isa at 5 km: a" "$(field 4 "$OUT")" 320.545 1e-3
+assert_rel "isa at 5 km: mach = 136.33 / a" "$(field 5 "$OUT")" "$(echo "136.33 / $(field 4 "$OUT")" | bc -l)" 1e-12
+run_dmf -q --db :memory: "$J" -c 'set init.z 5000; print rho Tair'
+assert_match "constant: the vehicle's rho at any altitude, 288.15 K" "$OUT" "^1.2250000000000001	288.14999999999998$"
+
+# cell ROW N: the N-th field of line ROW of $OUT.
+cell() { printf '%s\n' "$OUT" | awk -v r="$1" -v n="$2" 'NR == r { print $n }'; }
+
+# scales NAME SCRIPT SETUP TOL: SCRIPT prints FzI and a coefficient after a
+# captive step at sea level, then (SETUP) in the standard atmosphere with rho:
+# the force is rho / rho_ref times the first, the coefficient the same.
+scales() {
+    run_dmf -q --db :memory: "$2" -c "$3; set motion captive; run 0.02; print FzI $5; set atmosphere isa; $4; reset; run 0.02; print FzI $5 rho"
+    assert_rel "$1: FzI is rho / rho_ref of the sea-level one" "$(cell 2 1)" "$(echo "$(cell 1 1) * $(cell 2 3) / 1.225" | bc -l)" "$6"
+    assert_rel "$1: the same $5" "$(cell 2 2)" "$(cell 1 2)" 1e-12
+}
+# Option 1's loads scale with the density ratio (captive: the loads at the
+# initial state; Czadot 0, so that no w-dot term enters), its coefficients do not;
+# option 2's (a captive vortex-lattice wing) with the local density too.
+scales "option 1 at 5 km" "$J" "set Czadot 0; set init.z 0" "set init.z 5000" CL 1e-12
+scales "option 2 at 3 km" "$DRONE" "set aero uvlm; set init.theta 4; set init.z 0" "set init.z 3000" CLw 1e-9
+
+# A glide at altitude: the speed of a model quadratic in the airspeed scales
+# with 1/sqrt(sigma), sigma = rho / rho_ref at the end (1.06 / 1.225); option
+# 1, linear about u0, gives (1/sigma - 1) u0 / 2 more, its first order: 0.3 %
+# apart at this sigma, so 0.5 %.  The glide angle stays (L/D does).
+run_dmf -q --db :memory: "$DRONE" -c 'set init.z 2000; set dt 0.005; run 200; print vT gamma; set atmosphere isa; reset; run 200; print vT gamma rho'
+assert_rel "glide at altitude: vT / vT(constant) = 1/sqrt(sigma) to 0.5 %" "$(echo "$(cell 2 1) / $(cell 1 1)" | bc -l)" \
+    "$(echo "1 / sqrt($(cell 2 3) / 1.225)" | bc -l)" 5e-3
+assert_rel "glide at altitude: the same glide angle to 1 %" "$(cell 2 2)" "$(cell 1 2)" 1e-2
+
+# Outside the standard atmosphere: one line naming the altitude.
+run_dmf -q --db :memory: "$J" -c 'set atmosphere isa; set init.z 90000; run 1'
+assert_rc "isa above 80 km: refused" 1
+assert_match "isa above 80 km: one line" "$ERR" "^-c:3: atmosphere isa: the altitude z = 90000 m is outside the standard atmosphere's -5 km to 80 km \(init.z\)$"
+assert_lines "isa above 80 km: only that line" "$ERR" 1
+
+# run until: stops when the condition holds, stored as stopped with it.
+run_dmf -q --db "$DB" "$DRONE" -c 'set init.z 100; run until z < 95 or abs(phi) > 60 max 60 s; print t z'
+assert_rc "run until: ran" 0
+assert_match "run until: says where it stopped" "$ERR" "^stopped at t = [0-9.]+ s: z < 95 or abs\(phi\) > 60$"
+Z=$(field 2 "$OUT")
+assert_lt "run until: z just below 95 m" "$Z" 95
+assert_lt "run until: within a step of it" 94.99 "$Z"
+assert_eq "run until: stored with the status stopped and the condition" \
+    "$(sqlite3 "$DB" "SELECT status, stop_condition FROM runs ORDER BY id DESC LIMIT 1")" "stopped|z < 95 or abs(phi) > 60"
+run_dmf -q --db "$DB" "$DRONE" -c 'set init.z 100; run until vT > 1000 max 0.5; print t'
+assert_match "run until ... max: the condition never held, the run took TIME" "$OUT" "^0.5"
+assert_eq "run until ... max: complete, the condition kept" \
+    "$(sqlite3 "$DB" "SELECT status, stop_condition FROM runs ORDER BY id DESC LIMIT 1")" "complete|vT > 1000"
+
+# stop.ground: the drone let go from rest at 10 m stops at the first step below z = 0.
+run_dmf -q --db "$DB" "$DRONE" -c 'set init.uI 0; set init.z 10; run 10; print t z; run 1; print t z'
+assert_lt "stop.ground: the run stops just below z = 0" "$(cell 1 2)" 0
+assert_lt "stop.ground: within a step (less than 2 cm at under 20 m/s)" -0.02 "$(cell 1 2)"
+assert_lt "stop.ground: after the fall of 10 m (more than sqrt(2 h / g) = 1.43 s)" 1.42 "$(cell 1 1)"
+assert_match "stop.ground: a message" "$ERR" "^reached the ground at t = [0-9.]+ s \(z = -[0-9.e-]+ m after the step\); \`set stop.ground off\` and \`reset\` fly on below z = 0$"
+assert_eq "stop.ground: a later run takes no step" "$(cell 2 1) $(cell 2 2)" "$(cell 1 1) $(cell 1 2)"
+assert_eq "stop.ground: stored with the status ground" \
+    "$(sqlite3 "$DB" "SELECT status FROM runs ORDER BY id DESC LIMIT 1")" "ground"
+run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z 10; set stop.ground off; run 10; print t'
+assert_match "stop.ground off: flies on below 0" "$OUT" "^10\.0"
+run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z 0; run 1; print t'
+assert_match "a case that starts at z = 0 (no altitude given) flies on" "$OUT" "^1\.0"
+run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z -10; run 1; print t'
+assert_match "a case that starts below 0 flies on" "$OUT" "^1\.0"
+
+# Bad inputs: one line each.
+for c in 'run until z <|a number, a variable or .\(. expected at the end of .z <.' \
+         'run until foo > 1|.foo. in .foo > 1. is neither a variable' \
+         'run until z + 1|.z \+ 1. is no condition' \
+         'run until|a condition is expected' \
+         'run until z < 0 < 1|one comparison at a time' \
+         'run until z < 0 and 3|a comparison is expected after and/or' \
+         'run until z < 0 max|max expects a TIME' \
+         'run until z < 0 max -3|TIME -3 is negative' \
+         'run max 3|max TIME goes with until' \
+         'run until z < 0 max 3 parsecs|'; do
+    cmd=${c%%|*}; msg=${c#*|}
+    run_dmf -q --db :memory: "$DRONE" -c "$cmd"
+    assert_rc "$cmd: refused" 1
+    assert_lines "$cmd: one line" "$ERR" 1
+    [ -n "$msg" ] && assert_match "$cmd: says what" "$ERR" "$msg"
+done
+done_testing
