@@ -295,6 +295,8 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
         }
         double t_next = dt * (double)(sim->step + 1); /* no drift from repeated sums */
         dmf_sim_inputs_at(sim, t_next);
+        dmf_air air;
+        air_at(sim, next[DMF_Z], &air); /* the air the committed state is in (a failure: the next loads say it) */
         if (sim->aero_type->advance(sim->aero, t_next, next, &sim->inputs) != 0) {
             const char *why = sim->aero_type->error ? sim->aero_type->error(sim->aero) : NULL;
             snprintf(sim->err, sizeof sim->err, "aero model %s failed to advance at t = %.6g s%s%.180s",

@@ -2,7 +2,8 @@
 -- the status 'stopped' (its `run until` condition held: stop_condition)
 -- or 'ground' (stop.ground: z went below 0); sample_state records the air
 -- at the CG (rho, Tair, pair, a; NULL in the rows of older runs, which did
--- not record it: their coefficients use the vehicle's rho, as before).
+-- not record it: their coefficients use the vehicle's rho, as before;
+-- added by the program, below).
 -- SQLite cannot change a CHECK in place: runs is rebuilt as in
 -- migrate_2_3.sql (foreign keys off, the same ids), keeping its
 -- AUTOINCREMENT counter so that the id of a deleted run is not given again.
@@ -50,10 +51,9 @@ SELECT r.id, r.case_name, r.vehicle_name, r.stepper, r.aero, r.dt, r.t_end, r.st
        (SELECT value FROM metrics m WHERE m.run = r.id AND m.name = 'final_vT') AS final_vT,
        (SELECT value FROM metrics m WHERE m.run = r.id AND m.name = 'final_gamma') AS final_gamma
 FROM runs r;
-ALTER TABLE sample_state ADD COLUMN rho REAL;
-ALTER TABLE sample_state ADD COLUMN Tair REAL;
-ALTER TABLE sample_state ADD COLUMN pair REAL;
-ALTER TABLE sample_state ADD COLUMN a REAL;
+-- (sample_state's columns rho, Tair, pair and a: the program adds them when
+-- it opens a file that lacks them, NULL in the older rows; src/store/store.c,
+-- view_reads.)
 -- Runs and sweeps stored before stop.ground flew through z = 0: their
 -- snapshots say so, so that `rerun` and `sweep resume` fly them as they were.
 INSERT OR IGNORE INTO run_params (run, scope, name, unit, text) SELECT id, 'case', 'stop.ground', '', 'off' FROM runs;

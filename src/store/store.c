@@ -376,13 +376,20 @@ static int add_column(dmf_store *st, const char *name, char *err, size_t n)
 }
 
 /* Stored columns the view's formulas read that a file made before them
- * lacks: the wind at the CG (still air in its rows: DEFAULT 0). */
-static const char *const view_reads[] = {"wxI", "wyI", "wzI"};
+ * lacks, and what its older rows hold: the wind at the CG (still air:
+ * DEFAULT 0); the air at the CG (not recorded: NULL; the view then uses
+ * the vehicle's rho). */
+static const struct {
+    const char *name, *type;
+} view_reads[] = {
+    {"wxI", "REAL DEFAULT 0"}, {"wyI", "REAL DEFAULT 0"}, {"wzI", "REAL DEFAULT 0"},
+    {"rho", "REAL"}, {"Tair", "REAL"}, {"pair", "REAL"}, {"a", "REAL"},
+};
 
 static int view_reads_present(const column_list *state)
 {
     for (int i = 0; i < DMF_COUNT(view_reads); i++)
-        if (!has_column(state, view_reads[i])) return 0;
+        if (!has_column(state, view_reads[i].name)) return 0;
     return 1;
 }
 
@@ -391,8 +398,9 @@ static int add_view_reads(dmf_store *st, char *err, size_t n)
     column_list *state = malloc(sizeof *state);
     int rc = state ? columns_of(st, "SELECT * FROM sample_state", state, err, n) : (snprintf(err, n, "out of memory"), -1);
     for (int i = 0; rc == 0 && i < DMF_COUNT(view_reads); i++)
-        if (!has_column(state, view_reads[i])) {
-            char *sql = sqlite3_mprintf("ALTER TABLE sample_state ADD COLUMN \"%w\" REAL DEFAULT 0", view_reads[i]);
+        if (!has_column(state, view_reads[i].name)) {
+            char *sql = sqlite3_mprintf("ALTER TABLE sample_state ADD COLUMN \"%w\" %s", view_reads[i].name,
+                                        view_reads[i].type);
             rc = sql ? exec(st, sql, err, n) : (snprintf(err, n, "out of memory"), -1);
             sqlite3_free(sql);
         }

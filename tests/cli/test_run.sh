@@ -293,7 +293,7 @@ assert_match "unstable vehicle: diverges within seconds, with time, step and adv
 run_dmf -c 'source data/drone.dmf; set motion captive; run 10; print t x z uB wB theta FzB'
 assert_rc "motion captive: runs" 0
 assert_close "captive: x moves at the initial velocity (-20 m/s for 10 s)" "$(field 2 "$OUT")" -200.005 1e-6
-assert_close "captive: no fall (z stays at init.z = 1000 m)" "$(field 3 "$OUT")" 1000 0
+assert_close "captive: no fall (z stays at init.z = 2000 m)" "$(field 3 "$OUT")" 2000 0
 assert_close "captive: velocity kept" "$(field 4 "$OUT")" -20 0
 assert_close "captive: attitude kept" "$(field 6 "$OUT")" 0 0
 assert_close "captive: the loads are there (lift = weight = 19.62 N at the reference)" "$(field 7 "$OUT")" 19.62 1e-9

@@ -87,7 +87,7 @@ assert_match "load of an unknown vehicle: one line naming it" "$ERR" "^-c:1: dat
 run_dmf --db "$DB" -c "db export 2 $TMPD/sp.csv"
 assert_rc "db export" 0
 head=$(head -n 1 "$TMPD/sp.csv")
-assert_match "CSV header: names with units" "$head" "^step,t\[s\],x\[m\],y\[m\],z\[m\],uI\[m/s\],.*,theta\[deg\],.*,CZI\[-\],CXB\[-\],CZB\[-\],LD\[-\],de\[deg\],.*,gammaG\[deg\],CLw\[-\],.*,GammaTE\[m\^2/s\],Fconst\[N\]$"
+assert_match "CSV header: names with units" "$head" "^step,t\[s\],x\[m\],y\[m\],z\[m\],uI\[m/s\],.*,theta\[deg\],.*,CZI\[-\],CXB\[-\],CZB\[-\],LD\[-\],de\[deg\],.*,gammaG\[deg\],rho\[kg/m\^3\],Tair\[K\],pair\[Pa\],a\[m/s\],mach\[-\],CLw\[-\],.*,GammaTE\[m\^2/s\],Fconst\[N\]$"
 clw=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "CLw[-]") k = i } NR == 2 { print "[" $k "]" }' "$TMPD/sp.csv")
 assert_eq "CSV: an output of a model that did not fly is empty (NULL), not 0" "$clw" "[]"
 rows=$(($(wc -l < "$TMPD/sp.csv") - 1))
@@ -232,9 +232,9 @@ assert_close "full disk (ulimit -f): the script exits 1, the run not stored" "$R
 assert_match "full disk: the state is there" "$(cat "$TMPD/out")" "^30$"
 assert_match "full disk: one line naming the file" "$(cat "$TMPD/err")" "^warning: run (1 not brought up to date|not stored): database .*full.db: .*(disk I/O error|database or disk is full)"
 # Room for the run's row and some chunks, not for all its samples: the row
-# says so (status error, the reason), the chunks written are kept (2400
-# blocks: the empty file of schema 5 takes some 100 kB of them).
-( ulimit -f 2400; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
+# says so (status error, the reason), the chunks written are kept (3200
+# blocks: the empty file of schema 6 takes some 100 kB of them).
+( ulimit -f 3200; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
 assert_eq "full disk mid-run: the script exits 1, the state is there" "$RC $(cat "$TMPD/out")" "1 30"
 # (Marking it needs one more page in the -wal: when even that does not fit,
 # the run stays 'running' until the next session finds its writer gone.)
@@ -266,7 +266,7 @@ if [ "$(id -u)" -ne 0 ] || [ -n "$as_user" ]; then
 fi
 
 # A process killed in the middle of a run leaves a consistent database.
-"$DMF" --db "$TMPD/kill.db" "$TOP/data/drone.dmf" -c 'set store.every 100; run 1e4' >/dev/null 2>&1 &
+"$DMF" --db "$TMPD/kill.db" "$TOP/data/drone.dmf" -c 'set stop.ground off; set store.every 100; run 1e4' >/dev/null 2>&1 &
 pid=$!
 i=0; while [ $i -lt 50 ] && [ "$(sqlite3 "$TMPD/kill.db" 'SELECT count(*) FROM runs' 2>/dev/null)" != 1 ]; do sleep 0.1; i=$((i + 1)); done
 kill -9 $pid; wait $pid 2>/dev/null

@@ -77,7 +77,7 @@ assert_eq "runs.store_dt: NULL under store.every, store.dt under store.every 0" 
 
 # ---- a run whose process died ------------------------------------------------
 db=$TMPD/kill.db
-"$DMF" --db "$db" "$D" -c 'set store.every 100; run 1e4' >/dev/null 2>&1 &
+"$DMF" --db "$db" "$D" -c 'set stop.ground off; set store.every 100; run 1e4' >/dev/null 2>&1 &
 pid=$!
 i=0; while [ $i -lt 50 ] && [ "$(sqlite3 "$db" 'SELECT count(*) FROM runs' 2>/dev/null)" != 1 ]; do sleep 0.1; i=$((i + 1)); done
 sleep 1
