@@ -376,13 +376,20 @@ static int add_column(dmf_store *st, const char *name, char *err, size_t n)
 }
 
 /* Stored columns the view's formulas read that a file made before them
- * lacks: the wind at the CG (still air in its rows: DEFAULT 0). */
-static const char *const view_reads[] = {"wxI", "wyI", "wzI"};
+ * lacks, and what its older rows hold: the wind at the CG (still air:
+ * DEFAULT 0); the air at the CG (not recorded: NULL; the view then uses
+ * the vehicle's rho). */
+static const struct {
+    const char *name, *type;
+} view_reads[] = {
+    {"wxI", "REAL DEFAULT 0"}, {"wyI", "REAL DEFAULT 0"}, {"wzI", "REAL DEFAULT 0"},
+    {"rho", "REAL"}, {"Tair", "REAL"}, {"pair", "REAL"}, {"a", "REAL"},
+};
 
 static int view_reads_present(const column_list *state)
 {
     for (int i = 0; i < DMF_COUNT(view_reads); i++)
-        if (!has_column(state, view_reads[i])) return 0;
+        if (!has_column(state, view_reads[i].name)) return 0;
     return 1;
 }
 
@@ -391,8 +398,9 @@ static int add_view_reads(dmf_store *st, char *err, size_t n)
     column_list *state = malloc(sizeof *state);
     int rc = state ? columns_of(st, "SELECT * FROM sample_state", state, err, n) : (snprintf(err, n, "out of memory"), -1);
     for (int i = 0; rc == 0 && i < DMF_COUNT(view_reads); i++)
-        if (!has_column(state, view_reads[i])) {
-            char *sql = sqlite3_mprintf("ALTER TABLE sample_state ADD COLUMN \"%w\" REAL DEFAULT 0", view_reads[i]);
+        if (!has_column(state, view_reads[i].name)) {
+            char *sql = sqlite3_mprintf("ALTER TABLE sample_state ADD COLUMN \"%w\" %s", view_reads[i].name,
+                                        view_reads[i].type);
             rc = sql ? exec(st, sql, err, n) : (snprintf(err, n, "out of memory"), -1);
             sqlite3_free(sql);
         }
@@ -510,7 +518,7 @@ static int move_v3_samples(dmf_store *st, char *err, size_t n)
  * file (version 0) gets the current schema at once. */
 static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql, dmf_migrate_2_3_sql,
                                                             dmf_migrate_3_4_sql, dmf_migrate_4_5_sql,
-                                                            dmf_migrate_5_6_sql};
+                                                            dmf_migrate_5_6_sql, dmf_migrate_6_7_sql};
 
 static int migrate_body(dmf_store *st, void *ctx, char *err, size_t n)
 {
@@ -1001,7 +1009,7 @@ static int run_update_body(dmf_store *st, void *ctx, char *err, size_t n)
      * never given out again), nothing is written and the caller is told. */
     sqlite3_stmt *s;
     if (store_prepare(st, "UPDATE runs SET t_end = ?2, steps = ?3, status = ?4, message = ?5, "
-                "wall_time = coalesce(wall_time, 0) + ?6, "
+                "wall_time = coalesce(wall_time, 0) + ?6, stop_condition = coalesce(?7, stop_condition), "
                 "finished_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1", &s, err, n) != 0)
         return -1;
     int b = sqlite3_bind_int64(s, 1, r->run);
@@ -1011,6 +1019,8 @@ static int run_update_body(dmf_store *st, void *ctx, char *err, size_t n)
     if (r->message) b |= sqlite3_bind_text(s, 5, r->message, -1, SQLITE_TRANSIENT);
     else b |= sqlite3_bind_null(s, 5);
     b |= sqlite3_bind_double(s, 6, r->wall);
+    if (r->sim->stop.until) b |= sqlite3_bind_text(s, 7, r->sim->stop.text, -1, SQLITE_TRANSIENT);
+    else b |= sqlite3_bind_null(s, 7);
     if (step_done(st, s, b, err, n, "cannot update the run") != 0) return -1;
     if (sqlite3_changes(st->db) == 0) {
         snprintf(err, n, "database %s: run %lld is no longer there (deleted by another session?): "

@@ -87,7 +87,7 @@ assert_match "load of an unknown vehicle: one line naming it" "$ERR" "^-c:1: dat
 run_dmf --db "$DB" -c "db export 2 $TMPD/sp.csv"
 assert_rc "db export" 0
 head=$(head -n 1 "$TMPD/sp.csv")
-assert_match "CSV header: names with units" "$head" "^step,t\[s\],x\[m\],y\[m\],z\[m\],uI\[m/s\],.*,theta\[deg\],.*,CZI\[-\],CXB\[-\],CZB\[-\],LD\[-\],de\[deg\],.*,gammaG\[deg\],CLw\[-\],.*,GammaTE\[m\^2/s\],Fconst\[N\]$"
+assert_match "CSV header: names with units" "$head" "^step,t\[s\],x\[m\],y\[m\],z\[m\],uI\[m/s\],.*,theta\[deg\],.*,CZI\[-\],CXB\[-\],CZB\[-\],LD\[-\],de\[deg\],.*,gammaG\[deg\],rho\[kg/m\^3\],Tair\[K\],pair\[Pa\],a\[m/s\],mach\[-\],CLw\[-\],.*,GammaTE\[m\^2/s\],Fconst\[N\]$"
 clw=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "CLw[-]") k = i } NR == 2 { print "[" $k "]" }' "$TMPD/sp.csv")
 assert_eq "CSV: an output of a model that did not fly is empty (NULL), not 0" "$clw" "[]"
 rows=$(($(wc -l < "$TMPD/sp.csv") - 1))
@@ -187,6 +187,36 @@ assert_eq "migration 5 -> 6: the older sweep started from the case's init.*" \
 assert_eq "migration 5 -> 6: the same columns as a new database" \
     "$(sqlite3 "$TMPD/v5.db" "SELECT group_concat(name) FROM (SELECT name FROM pragma_table_info('sweeps') ORDER BY name)")" \
     "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM pragma_table_info('sweeps') ORDER BY name)")"
+# Version 6 -> 7: runs rebuilt for the statuses 'stopped' and 'ground' and
+# stop_condition, its AUTOINCREMENT counter kept (run 2 was deleted: the next
+# is 3); the air columns added, NULL in the old rows, whose coefficients
+# still use the vehicle's rho (tests/store/schema_v6.sql).
+sqlite3 "$TMPD/v6.db" < tests/store/schema_v6.sql && sqlite3 "$TMPD/v6.db" "PRAGMA user_version = 6;
+    INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
+    VALUES (1, 'a', 'a', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0'),
+           (2, 'b', 'b', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');
+    DELETE FROM runs WHERE id = 2;
+    INSERT INTO run_params (run, scope, name, value, unit, si) VALUES (1, 'vehicle', 'rho', 2, 'kg/m^3', 2),
+        (1, 'vehicle', 'S', 1, 'm^2', 1), (1, 'vehicle', 'c', 1, 'm', 1);
+    INSERT INTO sample_state (run, step, t, x, z, uI, vI, wI, q1, q2, q3, q4, FxI, FyI, FzI, M)
+    VALUES (1, 10, 1.0, -3.5, 0, -10, 0, 0, 0, 0, 0, 1, 0, 0, 50, 0);"
+run_dmf --db "$TMPD/v6.db" -c 'db info'
+assert_match "migration 6 -> now: the database is at version $SCHEMA_VERSION" "$OUT" "^schema version $SCHEMA_VERSION$"
+assert_eq "migration 6 -> 7: the old run's sample: no air recorded, CL with the vehicle's rho (50 / (2 * 10^2 / 2))" \
+    "$(sqlite3 "$TMPD/v6.db" "SELECT x, rho IS NULL, mach IS NULL, CL FROM samples WHERE run = 1")" "-3.5|1|1|0.5"
+run_dmf --db "$TMPD/v6.db" -c 'set init.z 1; run until t > 0.05 max 1 s'
+assert_eq "migration 6 -> 7: a new run is 3 (2's id not given again), stopped with its condition" \
+    "$(sqlite3 "$TMPD/v6.db" "SELECT group_concat(id || ' ' || status || ' ' || coalesce(stop_condition, '-'), ', ') FROM (SELECT * FROM runs ORDER BY id)")" \
+    "1 complete -, 3 stopped t > 0.05"
+assert_eq "migration 6 -> 7: the old run's snapshot has stop.ground off (it flew through z = 0)" \
+    "$(sqlite3 "$TMPD/v6.db" "SELECT text FROM run_params WHERE run = 1 AND name = 'stop.ground'")" "off"
+assert_eq "migration 6 -> 7: integrity ok" "$(sqlite3 "$TMPD/v6.db" 'PRAGMA integrity_check; PRAGMA foreign_key_check')" "ok"
+assert_eq "migration 6 -> 7: the same tables and views as a new database" \
+    "$(sqlite3 "$TMPD/v6.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \
+    "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")"
+assert_eq "migration 6 -> 7: runs has the columns of a new database" \
+    "$(sqlite3 "$TMPD/v6.db" "SELECT group_concat(name) FROM pragma_table_info('runs')")" \
+    "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM pragma_table_info('runs')")"
 sqlite3 "$TMPD/new.db" "CREATE TABLE future(x); PRAGMA user_version = 9"
 before=$(cksum < "$TMPD/new.db")
 run_dmf --db "$TMPD/new.db" -c 'db info'
@@ -213,9 +243,9 @@ assert_close "full disk (ulimit -f): the script exits 1, the run not stored" "$R
 assert_match "full disk: the state is there" "$(cat "$TMPD/out")" "^30$"
 assert_match "full disk: one line naming the file" "$(cat "$TMPD/err")" "^warning: run (1 not brought up to date|not stored): database .*full.db: .*(disk I/O error|database or disk is full)"
 # Room for the run's row and some chunks, not for all its samples: the row
-# says so (status error, the reason), the chunks written are kept (2400
-# blocks: the empty file of schema 5 takes some 100 kB of them).
-( ulimit -f 2400; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
+# says so (status error, the reason), the chunks written are kept (3200
+# blocks: the empty file of schema 6 takes some 100 kB of them).
+( ulimit -f 3200; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
 assert_eq "full disk mid-run: the script exits 1, the state is there" "$RC $(cat "$TMPD/out")" "1 30"
 # (Marking it needs one more page in the -wal: when even that does not fit,
 # the run stays 'running' until the next session finds its writer gone.)
@@ -247,7 +277,7 @@ if [ "$(id -u)" -ne 0 ] || [ -n "$as_user" ]; then
 fi
 
 # A process killed in the middle of a run leaves a consistent database.
-"$DMF" --db "$TMPD/kill.db" "$TOP/data/drone.dmf" -c 'set store.every 100; run 1e4' >/dev/null 2>&1 &
+"$DMF" --db "$TMPD/kill.db" "$TOP/data/drone.dmf" -c 'set stop.ground off; set store.every 100; run 1e4' >/dev/null 2>&1 &
 pid=$!
 i=0; while [ $i -lt 50 ] && [ "$(sqlite3 "$TMPD/kill.db" 'SELECT count(*) FROM runs' 2>/dev/null)" != 1 ]; do sleep 0.1; i=$((i + 1)); done
 kill -9 $pid; wait $pid 2>/dev/null
