@@ -50,6 +50,9 @@ $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
+# The tree code's loops take square roots: without errno they vectorize.
+$(BUILD)/src/aero/uvlm_tree.o: DMF_CFLAGS += -fno-math-errno
+
 # The schema and its migrations ship as src/store/*.sql, embedded as C
 # strings: src/store/NAME.sql becomes dmf_NAME_sql.
 $(BUILD)/gen/%_sql.c: src/store/%.sql scripts/embed.sh
