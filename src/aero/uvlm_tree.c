@@ -21,13 +21,14 @@
  * regularization, EPS2 and TDELTA), so that with every cell opened the sum
  * is the direct one to round-off. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <omp.h>
 #include "dmf/uvlm_tree.h"
 
-#define LEAF_SEGS 16   /* segments in a source leaf */
-#define GROUP_PTS 16   /* evaluation points in a group */
+#define LEAF_SEGS 16
+#define GROUP_PTS 16
 #define MAX_DEPTH 48
 #define NSAMPLE 32     /* points of the coarse pass that sets Vref */
 #define THETA_COARSE 0.5
@@ -329,6 +330,23 @@ static void lists(const dmf_uvlm_tree *t, const double *c, double r, const mac *
 #define CLONES
 #endif
 
+/* 1/sqrt(r2), r2 > 0, in multiply-adds that vectorize (sqrt and division
+ * are the slow part of the direct sum): the bit-level first guess
+ * (relative error < 3.5 %) and four Newton steps (each squares the error,
+ * times 1.5: below 1e-16 after four). */
+static inline __attribute__((always_inline)) double rsqrt(double r2)
+{
+    union { double d; uint64_t u; } b = {r2}; /* type punning through a union (C11 6.5.2.3) */
+    b.u = UINT64_C(0x5fe6eb50c7b537a9) - (b.u >> 1);
+    double y = b.d;
+    const double h = 0.5 * r2;
+    y = y * (1.5 - h * (y * y));
+    y = y * (1.5 - h * (y * y));
+    y = y * (1.5 - h * (y * y));
+    y = y * (1.5 - h * (y * y));
+    return y;
+}
+
 /* Velocity (times 4 pi) at P of the near segments, added to uvw. */
 static inline __attribute__((always_inline)) void
 near_sum(const double *restrict near, int nn, int ms, double core2, double px, double py,
@@ -341,8 +359,8 @@ near_sum(const double *restrict near, int nn, int ms, double core2, double px, d
     for (int i = 0; i < nn; i++) {
         double r1x = px - ax[i], r1y = py - ay[i], r1z = pz - az[i];
         double r2x = px - bx[i], r2y = py - by[i], r2z = pz - bz[i];
-        double ia = 1 / sqrt(r1x * r1x + (r1y * r1y + (r1z * r1z + EPS2)));
-        double ib = 1 / sqrt(r2x * r2x + (r2y * r2y + (r2z * r2z + EPS2)));
+        double ia = rsqrt(r1x * r1x + (r1y * r1y + (r1z * r1z + EPS2)));
+        double ib = rsqrt(r2x * r2x + (r2y * r2y + (r2z * r2z + EPS2)));
         double cx = r1y * r2z - r1z * r2y, cy = r1z * r2x - r1x * r2z, cz = r1x * r2y - r1y * r2x;
         double dot = r1x * r2x + (r1y * r2y + r1z * r2z);
         double iab = ia * ib;
