@@ -28,7 +28,8 @@ SH_TESTS := $(wildcard tests/cli/*.sh tests/validation/*.sh tests/store/*.sh tes
               tests/fuzz/*.sh) \
             scripts/check-layers.sh
 # The slowest first, so that `make -j2 check` runs the others beside them.
-SLOW_TESTS := tests/validation/uvlm.sh $(BUILD)/tests/test_uvlm_unsteady tests/cli/test_interactive.sh
+SLOW_TESTS := tests/validation/uvlm.sh $(BUILD)/tests/test_uvlm_unsteady $(BUILD)/tests/test_uvlm_freewake \
+              tests/cli/test_interactive.sh
 ALL_TESTS := $(SLOW_TESTS) $(filter-out $(SLOW_TESTS),$(UNIT_BIN) $(SH_TESTS)) man/dymoflaps.1
 # T=...: the tests to run instead of all of them, named by path
 # (tests/cli/test_run.sh, build/tests/test_quat, tests/unit/test_quat.c) or

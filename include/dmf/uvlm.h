@@ -57,6 +57,8 @@
  * frame: the seed) and free (points move with the local induced velocity,
  * explicit Euler, Scully vortex core of radius `core` for the wake's own
  * velocities; none at the collocation points, like the wing's matrix).
+ * The free wake's velocities come from the tree code of uvlm_tree.h to the
+ * relative error tree_tol, or the direct sum (tree_tol = 0).
  *
  * Loads (per panel, unsteady Bernoulli, Katz & Plotkin eq. 13.147-13.150):
  *     dp dS = rho [ (V_rel . tau_x) dGamma_x dy + (V_rel . tau_y) dGamma_y dx
@@ -129,6 +131,8 @@ typedef struct {
     double shed_fraction;     /* shedding line at this fraction of U dt behind the TE (0.25) */
     int ddt_order;            /* 1 or 2: backward difference for dPhi/dt (2) */
     double core;              /* free-wake vortex core radius, m (0: c / (10 nx)) */
+    double tree_tol;          /* free wake: the tree code's relative error (uvlm_tree.h) for
+                                 the wake's velocities; 0: the direct sum (1e-4) */
     double ref[3];            /* moment reference point, wing axes, m (origin) */
     int threads;              /* OpenMP threads, 0: the OpenMP default */
     /* The set-up's progress (NULL: none), read by dmf_uvlm_create only:

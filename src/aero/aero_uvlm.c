@@ -54,6 +54,7 @@ typedef struct {
     long rows;                 /* wake rows kept; 0: from nc */
     int suction;               /* dmf_uvlm_suction */
     int farwake;               /* 1: the dropped wake continues to infinity */
+    double tree_tol;           /* free wake: the tree code's relative error; 0: direct sum */
     double massratio;          /* largest wing added mass / vehicle mass allowed (explicit) */
     int coupling;              /* coupling_scheme */
     double settle;             /* s: a flapping input's change reaches the wing in this time */
@@ -86,6 +87,10 @@ static const dmf_param uvlm_params[] = {
     DMF_WING_KINEMATICS_PARAMS("flap.", uvlm_case_config, flap),
     CCHOICE("uvlm.wake", wake, wake_names, "prescribed",
             "option 2: prescribed (wake stays where shed: the seed) or free (roll-up)"),
+    CREAL("uvlm.tree_tol", tree_tol, "", 1e-4, 0, 0.1, 0,
+          "option 2, free wake: relative error of the tree code (Barnes-Hut, multipoles of the "
+          "vortex segments) for the wake's velocities, against the rms velocity; 0: the exact "
+          "direct sum"),
     CCHOICE("uvlm.start", start, start_names, "prerolled",
             "option 2: prerolled (a wake of steady flight at t = 0: the seed) or impulsive"),
     CREAL("uvlm.nc", nc, "", 4, 0, 1000, 1,
@@ -181,6 +186,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     cfg.nc = cc->nc;
     cfg.far_wake = cc->farwake;
     cfg.wake = (dmf_uvlm_wake_model)cc->wake;
+    cfg.tree_tol = cc->tree_tol;
     cfg.start = (dmf_uvlm_start)cc->start;
     cfg.suction = (dmf_uvlm_suction)cc->suction;
     cfg.kin.h0 = cc->flap.h0;

@@ -26,6 +26,7 @@
 #include <lapacke.h>
 #include <omp.h>
 #include "dmf/uvlm.h"
+#include "dmf/uvlm_tree.h"
 #include "dmf/vec.h"
 
 #define MAX_PANELS 4096
@@ -124,6 +125,7 @@ struct dmf_uvlm {
     double *vpx, *vpy, *vpz; /* wake-induced velocity, plate frame */
     double *Sx, *Sy, *Sz; /* shedding line at the evaluation time */
     dmf_uvlm_work *work;
+    dmf_uvlm_tree *tree;  /* free wake with tree_tol > 0 */
     int nthreads;
     dmf_uvlm_stats stats;
     char err[256];
@@ -164,6 +166,7 @@ void dmf_uvlm_defaults(dmf_uvlm_config *cfg)
     cfg->shed_fraction = 0.25;
     cfg->ddt_order = 2;
     cfg->core = 0;
+    cfg->tree_tol = DMF_UVLM_TREE_TOL;
     cfg->threads = 0;
     cfg->kin.pivot = 0.25;
 }
@@ -658,7 +661,15 @@ static void wake_velocities(dmf_uvlm *s)
     dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, s->ll2s, s->ll2c, tot, np1,
                           s->cfg.core * s->cfg.core};
     int npts = (s->nr + 1) * np1;
-    kernel(s, &L, npts, s->wx, s->wy, s->wz, s->vwx, s->vwy, s->vwz);
+    if (!s->tree) {
+        kernel(s, &L, npts, s->wx, s->wy, s->wz, s->vwx, s->vwy, s->vwz);
+        return;
+    }
+    double t0 = omp_get_wtime(); /* the sizes fit by construction (alloc_solver) */
+    dmf_uvlm_tree_induce(s->tree, &L, s->cfg.tree_tol, npts, s->wx, s->wy, s->wz, s->vwx,
+                         s->vwy, s->vwz);
+    s->stats.seconds += omp_get_wtime() - t0;
+    s->stats.calls++;
 }
 
 static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int mode)
@@ -752,6 +763,8 @@ static int check_config(const dmf_uvlm_config *c, const dmf_uvlm_motion *m0, cha
         REFUSE("uvlm: shed_fraction must be in [0, 1] (%g)", c->shed_fraction);
     if (c->ddt_order != 1 && c->ddt_order != 2) REFUSE("uvlm: ddt_order must be 1 or 2 (%d)", c->ddt_order);
     if (!(c->core >= 0) || !isfinite(c->core)) REFUSE("uvlm: the core radius must be >= 0 (%g)", c->core);
+    if (!(c->tree_tol >= 0 && c->tree_tol <= 0.1))
+        REFUSE("uvlm: the tree code's tolerance must be in [0, 0.1] (%g)", c->tree_tol);
     if (c->threads < 0) REFUSE("uvlm: threads must be >= 0 (%d)", c->threads);
     const dmf_uvlm_kinematics *k = &c->kin;
     double kv[6] = {k->h0, k->f, k->theta_m, k->theta0, k->phi, k->pivot};
@@ -786,6 +799,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(*arr[i]);
     free(s->ipiv);
     dmf_uvlm_work_free(s->work);
+    dmf_uvlm_tree_free(s->tree);
     free(s);
 }
 
@@ -904,6 +918,10 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     s->ipiv = calloc((size_t)n, sizeof *s->ipiv);
     s->nthreads = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
     s->work = dmf_uvlm_work_new(s->nthreads, s->maxlat);
+    if (cfg->wake == DMF_UVLM_WAKE_FREE && cfg->tree_tol > 0) {
+        s->tree = dmf_uvlm_tree_new(s->maxlat, (int)wpts, s->nthreads);
+        ok &= s->tree != NULL;
+    }
     if (!ok || !s->ipiv || !s->work) {
         dmf_uvlm_destroy(s);
         snprintf(err, errlen, "uvlm: out of memory for %d panels and %d wake rows", n, N);
