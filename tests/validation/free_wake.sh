@@ -1,0 +1,28 @@
+# tests/validation/free_wake.sh - the free wake (uvlm.wake free) in coupled
+# flight: the drone flapping (h0 0.05 m, 4 Hz) for 0.1 s (154 steps, the
+# 62-row wake full and rolling up) gives the same state with the tree code
+# (uvlm.tree_tol 1e-4, the default) as with the direct sum (0) to 1e-6
+# relative; a tolerance out of range is refused by name.
+. tests/lib.sh
+fly() {
+    run_dmf -q --db :memory: "$TOP/data/drone.dmf" -c "set aero uvlm; set flap.h0 0.05; \
+set flap.f 4; set uvlm.wake free; set uvlm.tree_tol $1; set init.theta 1.66; run 0.1; \
+print uI wI q theta CLw"
+}
+fly 0
+assert_rc "coupled free-wake flight, direct sum" 0
+DIRECT=$(printf '%s\n' "$OUT" | tail -1)
+fly 1e-4
+assert_rc "coupled free-wake flight, tree code" 0
+TREE=$(printf '%s\n' "$OUT" | tail -1)
+i=1
+for name in uI wI q theta CLw; do
+    d=$(printf '%s\n' "$DIRECT" | awk -v i=$i '{ print $i }')
+    t=$(printf '%s\n' "$TREE" | awk -v i=$i '{ print $i }')
+    assert_rel "free wake in coupled flight: $name of the tree code vs the direct sum" "$t" "$d" 1e-6
+    i=$((i + 1))
+done
+run_dmf -q --db :memory: "$TOP/data/drone.dmf" -c 'set uvlm.tree_tol 0.5'
+assert_match "uvlm.tree_tol out of range refused" "$ERR" \
+    "uvlm.tree_tol: 0.5 is out of range; allowed: 0 <= value <= 0.1"
+done_testing
