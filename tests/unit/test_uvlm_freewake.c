@@ -22,6 +22,7 @@ static void fly(dmf_uvlm_wake_model wake, double tol, int nx, int ny, double dt,
     c.dt = dt;
     c.wake = wake;
     c.tree_tol = tol;
+    c.threads = 1; /* cheap on a shared machine; threads change no bit (test_uvlm_tree.c) */
     c.kin.h0 = 0.05;
     c.kin.f = 4;
     c.kin.theta0 = 3 * M_PI / 180;

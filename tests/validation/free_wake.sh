@@ -4,6 +4,8 @@
 # (uvlm.tree_tol 1e-4, the default) as with the direct sum (0) to 1e-6
 # relative; a tolerance out of range is refused by name.
 . tests/lib.sh
+# one thread: cheap on a shared machine (threads change no bit: test_uvlm_tree.c)
+export OMP_NUM_THREADS=1
 fly() {
     run_dmf -q --db :memory: "$TOP/data/drone.dmf" -c "set aero uvlm; set flap.h0 0.05; \
 set flap.f 4; set uvlm.wake free; set uvlm.tree_tol $1; set init.theta 1.66; run 0.1; \
