@@ -34,6 +34,7 @@ aero.h aero
 aero_linear.h aero
 wing.h aero
 uvlm.h aero
+uvlm_tree.h aero
 model.h model
 inputs.h model
 param.h model
