@@ -28,7 +28,8 @@ SH_TESTS := $(wildcard tests/cli/*.sh tests/validation/*.sh tests/store/*.sh tes
               tests/fuzz/*.sh) \
             scripts/check-layers.sh
 # The slowest first, so that `make -j2 check` runs the others beside them.
-SLOW_TESTS := tests/validation/thesis_tables.sh tests/validation/uvlm.sh $(BUILD)/tests/test_uvlm_unsteady tests/cli/test_interactive.sh
+SLOW_TESTS := tests/validation/thesis_tables.sh tests/validation/uvlm.sh $(BUILD)/tests/test_uvlm_unsteady \
+              $(BUILD)/tests/test_uvlm_freewake tests/cli/test_interactive.sh
 ALL_TESTS := $(SLOW_TESTS) $(filter-out $(SLOW_TESTS),$(UNIT_BIN) $(SH_TESTS)) man/dymoflaps.1
 # T=...: the tests to run instead of all of them, named by path
 # (tests/cli/test_run.sh, build/tests/test_quat, tests/unit/test_quat.c) or
@@ -49,6 +50,9 @@ deps:
 $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(DMF_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+# The tree code's loops take square roots: without errno they vectorize.
+$(BUILD)/src/aero/uvlm_tree.o: DMF_CFLAGS += -fno-math-errno
 
 # The schema and its migrations ship as src/store/*.sql, embedded as C
 # strings: src/store/NAME.sql becomes dmf_NAME_sql.
