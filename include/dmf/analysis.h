@@ -67,6 +67,12 @@ int dmf_eigen(const dmf_linmodel *lm, double complex *lambda, double complex *ve
  * full model -- position and heading -- are dropped), or -1. */
 int dmf_modes(const dmf_linmodel *lm, dmf_mode *modes, char *err, size_t errlen);
 
+/* The same from eigenpairs already found (as dmf_eigen gives them, for
+ * lm's system, size and u0; lm->A is not used). */
+int dmf_modes_of_eigen(const dmf_linmodel *lm, const double complex *lambda,
+                       const double complex *vec, dmf_mode *modes);
+/* A mode's zeta, wn, period and t_half from its lambda. */
+void dmf_mode_figures(dmf_mode *m);
 /* Reference state of the vehicle: level stability axes at u0, theta0. */
 void dmf_reference_state(const dmf_vehicle *v, double U[DMF_NSTATE]);
 

@@ -12,7 +12,7 @@
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
-#define DMF_SCHEMA_VERSION 5
+#define DMF_SCHEMA_VERSION 6
 
 typedef struct dmf_store dmf_store;
 
@@ -21,6 +21,7 @@ extern const char dmf_migrate_1_2_sql[]; /* src/store/migrate_1_2.sql */
 extern const char dmf_migrate_2_3_sql[]; /* src/store/migrate_2_3.sql */
 extern const char dmf_migrate_3_4_sql[]; /* src/store/migrate_3_4.sql */
 extern const char dmf_migrate_4_5_sql[]; /* src/store/migrate_4_5.sql */
+extern const char dmf_migrate_5_6_sql[]; /* src/store/migrate_5_6.sql */
 extern const char dmf_sample_values_sql[]; /* src/store/sample_values.sql: the view samples */
 
 /* Open (creating and migrating as needed) the database at path; ":memory:"
@@ -234,6 +235,30 @@ typedef struct {
     char slurm_dir[1024], slurm_jobs[64]; /* "" unless run on Slurm */
     dmf_run_writer writer;        /* the process that runs its workers; a 'running' sweep whose */
 } dmf_sweep_record;               /* writer is gone reads as 'interrupted' */
+
+/* The modes of a trimmed flight (`modes trim`): table mode_sets and its
+ * children (see schema.sql). */
+#define DMF_MODE_VEC_N 12 /* x y z uB vB wB p q r phi theta psi */
+typedef struct {
+    const char *method;              /* jacobian, identified, floquet */
+    double vT, alpha, gamma, theta;  /* m/s, rad */
+    double period;                   /* s; NAN: not periodic */
+    int runs;                        /* perturbation runs; 0: none */
+    double window, fit_residual;     /* s, fraction; NAN: none */
+} dmf_mode_set_record;
+
+typedef struct {
+    const char *name;
+    double re, im, zeta, wn, period, t_half; /* period 0: a real root */
+    double mu_re, mu_im;                      /* the Floquet multiplier; NAN: none */
+    double vec_re[DMF_MODE_VEC_N], vec_im[DMF_MODE_VEC_N]; /* x y z: not stored */
+} dmf_mode_row;
+
+/* Store the n modes of rec, found for vehicle v, case c and settings s;
+ * *id the new mode set's id. */
+int dmf_store_save_modes(dmf_store *st, const dmf_mode_set_record *rec, const dmf_mode_row *modes,
+                         int n, const dmf_vehicle *v, const dmf_case *c, const dmf_settings *s,
+                         int64_t *id, char *err, size_t errlen);
 
 /* A new sweep (rec: uuid ("" for a new one), name, command, vehicle and
  * case names, run_time, points) with its base and its points (points[k]

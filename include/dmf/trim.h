@@ -29,12 +29,14 @@ enum { DMF_TRIM_UB, DMF_TRIM_WB, DMF_TRIM_Q, DMF_TRIM_THETA, DMF_TRIM_NX };
 /* What a trim fixes and frees. */
 typedef enum {
     DMF_TRIM_GLIDE, /* controls as set; free: vT, alpha, gamma */
-    DMF_TRIM_SPEED, /* vT fixed; free: alpha, gamma and the elevator (tail.incidence) */
+    DMF_TRIM_SPEED, /* vT fixed; free: alpha, gamma and the elevator (tail.incidence; option 1: de) */
+    DMF_TRIM_GAMMA, /* gamma fixed; free: vT, alpha and the thrust (input thrust, along the body axis) */
 } dmf_trim_kind;
 
 typedef struct {
     dmf_trim_kind kind;
     double vT;               /* m/s, for DMF_TRIM_SPEED */
+    double gamma;            /* rad, for DMF_TRIM_GAMMA (climb positive) */
 } dmf_trim_request;
 
 #define DMF_TRIM_MAXEQ 4
@@ -94,5 +96,11 @@ int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int nc
  * NULL with err. */
 dmf_sim *dmf_trim_sim(const dmf_trim_result *r, int cycles, double U_start[DMF_NSTATE],
                       char *err, size_t errlen);
+
+/* Fly sim on from its current time t0 for n periods T: it stops at the
+ * first step at or past t0 + n T; U_end receives the state at t0 + n T
+ * exactly (cubic Hermite between the steps around it).  0, or -1 with
+ * sim->err. */
+int dmf_trim_fly_periods(dmf_sim *sim, double T, int n, double U_end[DMF_NSTATE]);
 
 #endif

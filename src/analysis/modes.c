@@ -40,7 +40,7 @@ static int full_mode_is_lat(const double complex *v, double complex lambda, doub
     return lat > lon;
 }
 
-static void figures(dmf_mode *m)
+void dmf_mode_figures(dmf_mode *m)
 {
     double re = creal(m->lambda), im = fabs(cimag(m->lambda));
     m->wn = cabs(m->lambda);
@@ -134,6 +134,12 @@ int dmf_modes(const dmf_linmodel *lm, dmf_mode *modes, char *err, size_t errlen)
 {
     double complex lambda[DMF_FULL_N], vec[DMF_FULL_N * DMF_FULL_N];
     if (dmf_eigen(lm, lambda, vec, err, errlen) != 0) return -1;
+    return dmf_modes_of_eigen(lm, lambda, vec, modes);
+}
+
+int dmf_modes_of_eigen(const dmf_linmodel *lm, const double complex *lambda,
+                       const double complex *vec, dmf_mode *modes)
+{
     double scale = 0;
     for (int k = 0; k < lm->n; k++) scale = fmax(scale, cabs(lambda[k]));
     dmf_mode lon[DMF_MAX_MODES], lat[DMF_MAX_MODES];
@@ -143,7 +149,7 @@ int dmf_modes(const dmf_linmodel *lm, dmf_mode *modes, char *err, size_t errlen)
         if (lm->sys == DMF_FULL && cabs(lambda[k]) < 1e-7 * fmax(scale, 1)) continue; /* neutral */
         dmf_mode m = {.lambda = lambda[k]};
         memcpy(m.vec, &vec[k * DMF_FULL_N], sizeof m.vec);
-        figures(&m);
+        dmf_mode_figures(&m);
         int is_lat = lm->sys == DMF_LAT ||
                      (lm->sys == DMF_FULL && full_mode_is_lat(m.vec, m.lambda, lm->u0));
         if (is_lat) lat[nlat++] = m;

@@ -36,8 +36,7 @@ static const unknown_row unknowns[K_N] = {
                  "beyond attached flow, where neither the linear derivatives nor the vortex "
                  "lattice (no stall) hold"},
     [K_GAMMA] = {"gamma", "deg", 1, -80 * DEG, 80 * DEG, "a vertical dive", "a vertical climb"},
-    [K_CONTROL] = {"control", "deg", 1, 0, 0, "the tail cannot hold this speed",
-                   "the tail cannot hold this speed"},
+    [K_CONTROL] = {"control", "deg", 1, 0, 0, NULL, NULL}, /* unit, bounds and why: its control_row */
     [K_UB] = {"uB", "m/s", 0, -1000, -0.5, "beyond any speed these models hold",
               "the forward speed going to zero"},
     [K_WB] = {"wB", "m/s", 0, -1000, 1000, "beyond any speed", "beyond any speed"},
@@ -55,7 +54,9 @@ struct trim_ctx {
     dmf_vehicle v;           /* working copies: each evaluation writes the unknowns in */
     dmf_case c;
     const dmf_param *control;
+    const char *control_why; /* what its bound means */
     double vT_fixed;         /* m/s, DMF_TRIM_SPEED */
+    double gamma_fixed;      /* rad, DMF_TRIM_GAMMA */
     double period;           /* s, periodic */
     int n;
     unknown_id id[DMF_TRIM_MAXEQ];
@@ -120,14 +121,16 @@ static int fly_fail(dmf_sim *sim, char *err, size_t errlen)
     return -1;
 }
 
-/* Fly sim from t = 0 through ncycles periods T (see dmf_trim_cycle_map;
- * x may be NULL too); it stops at the first step at or past ncycles T,
- * U_end (may be NULL) the state at ncycles T exactly.  -1 with sim->err. */
+/* Fly sim from its current time t0 through ncycles periods T (see
+ * dmf_trim_cycle_map; x may be NULL too); it stops at the first step at or
+ * past t0 + ncycles T, U_end (may be NULL) the state there exactly.  -1
+ * with sim->err. */
 static int fly_cycles(dmf_sim *sim, double T, int ncycles, double (*x)[DMF_TRIM_NX],
                       double (*means)[4], double *U_end)
 {
     if (dmf_sim_current_loads(sim) != 0) return -1;
-    double f_prev[4], t_prev = 0, integral[4] = {0}, unkept[DMF_TRIM_NX];
+    const double start = sim->now.t;
+    double f_prev[4], t_prev = start, integral[4] = {0}, unkept[DMF_TRIM_NX];
     body_of(sim->now.U, x ? x[0] : unkept, f_prev);
     if (U_end) memcpy(U_end, sim->now.U, sizeof(double) * DMF_NSTATE);
     int k = 1;
@@ -139,18 +142,18 @@ static int fly_cycles(dmf_sim *sim, double T, int ncycles, double (*x)[DMF_TRIM_
         if (dmf_sim_current_loads(sim) != 0) return -1;
         double t1 = sim->now.t, xs[DMF_TRIM_NX], f1[4];
         /* Cycle starts within this step: close the cycle's mean there. */
-        while (k <= ncycles && t1 >= k * T) {
-            double UT[DMF_NSTATE], fT[4];
-            hermite(t0, U0, dU0, t1, sim->now.U, sim->dU, k * T, UT);
+        while (k <= ncycles && t1 >= start + k * T) {
+            double UT[DMF_NSTATE], fT[4], tk = start + k * T;
+            hermite(t0, U0, dU0, t1, sim->now.U, sim->dU, tk, UT);
             body_of(UT, x ? x[k] : unkept, fT);
             if (U_end) memcpy(U_end, UT, sizeof UT);
             for (int i = 0; i < 4; i++) {
-                integral[i] += (k * T - t_prev) * (f_prev[i] + fT[i]) / 2;
+                integral[i] += (tk - t_prev) * (f_prev[i] + fT[i]) / 2;
                 if (means) means[k - 1][i] = integral[i] / T;
                 integral[i] = 0;
                 f_prev[i] = fT[i];
             }
-            t_prev = k * T;
+            t_prev = tk;
             k++;
         }
         body_of(sim->now.U, xs, f1);
@@ -161,6 +164,11 @@ static int fly_cycles(dmf_sim *sim, double T, int ncycles, double (*x)[DMF_TRIM_
         t_prev = t1;
     }
     return 0;
+}
+
+int dmf_trim_fly_periods(dmf_sim *sim, double T, int n, double U_end[DMF_NSTATE])
+{
+    return fly_cycles(sim, T, n, NULL, NULL, U_end);
 }
 
 int dmf_trim_cycle_map(const dmf_vehicle *v, const dmf_case *c, double T, int ncycles,
@@ -213,7 +221,7 @@ static int set_control(trim_ctx *t, dmf_vehicle *v, dmf_case *c, double value)
 static int apply_steady(trim_ctx *t, const double *x, dmf_vehicle *v, dmf_case *c)
 {
     double vT = unknown_value(t, x, K_VT, t->vT_fixed), alpha = unknown_value(t, x, K_ALPHA, 0);
-    double gamma = unknown_value(t, x, K_GAMMA, 0);
+    double gamma = unknown_value(t, x, K_GAMMA, t->gamma_fixed);
     double body[DMF_TRIM_NX] = {-vT * cos(alpha), -vT * sin(alpha), 0, alpha + gamma};
     dmf_trim_write_state(c, body);
     return t->control ? set_control(t, v, c, unknown_value(t, x, K_CONTROL, 0)) : 0;
@@ -237,16 +245,20 @@ static int steady_residual(trim_ctx *t, const double *x, double *F)
     return 0;
 }
 
-/* Periodic: what one period changes of the body state. */
+/* Periodic: what the first two periods of a run from x change of the
+ * body state, on average.  The first starts on the prerolled wake, the
+ * second on the wake of the first (periodic): a state one of them gave
+ * back exactly would miss by the whole start error of the prerolled wake
+ * at the other; their mean splits it between them. */
 static int periodic_residual(trim_ctx *t, const double *x, double *F)
 {
     dmf_trim_write_state(&t->c, x);
-    double xs[2][DMF_TRIM_NX], means[1][4];
-    t->evals++;
-    if (dmf_trim_cycle_map(&t->v, &t->c, t->period, 1, xs, means, t->err, sizeof t->err) != 0)
+    double xs[3][DMF_TRIM_NX], means[2][4];
+    t->evals += 2;
+    if (dmf_trim_cycle_map(&t->v, &t->c, t->period, 2, xs, means, t->err, sizeof t->err) != 0)
         return -1;
-    for (int i = 0; i < DMF_TRIM_NX; i++) F[i] = xs[1][i] - x[i];
-    memcpy(t->means, means[0], sizeof t->means);
+    for (int i = 0; i < DMF_TRIM_NX; i++) F[i] = (xs[1][i] + xs[2][i]) / 2 - x[i];
+    for (int i = 0; i < 4; i++) t->means[i] = (means[0][i] + means[1][i]) / 2;
     return 0;
 }
 
@@ -364,13 +376,35 @@ static newton_status newton(trim_ctx *t, double *x, double *F)
 
 /* ---- set-up -------------------------------------------------------------------- */
 
-/* The elevator of each aero model: the parameter `trim vT` frees. */
-static const struct {
-    int aero;
+/* The controls a trim frees: the elevator of each aero model (`trim vT`)
+ * and the thrust (`trim gamma`, any model: it acts on the body); their
+ * Newton step, difference step (SI: rad, or in units of the weight for a
+ * force) and what their bound means. */
+typedef struct {
+    dmf_trim_kind kind;
+    int aero;                /* -1: any */
     const char *param;
-} elevators[] = {
-    {DMF_AERO_ID_uvlm, "tail.incidence"},
+    double max_step, fd;
+    int per_weight;          /* max_step and fd times m g */
+    const char *why;
+} control_row;
+
+static const control_row controls[] = {
+    {DMF_TRIM_SPEED, DMF_AERO_ID_uvlm, "tail.incidence", 3 * DEG, 1e-7, 0, "the tail cannot hold this speed"},
+    {DMF_TRIM_SPEED, DMF_AERO_ID_linear, "de", 3 * DEG, 1e-7, 0, "the elevator cannot hold this speed"},
+    {DMF_TRIM_GAMMA, -1, "thrust", 0.3, 1e-7, 1, "beyond any thrust this vehicle could carry"},
 };
+
+static const control_row *control_for(dmf_trim_kind kind, int aero)
+{
+    for (size_t i = 0; i < sizeof controls / sizeof controls[0]; i++)
+        if (controls[i].kind == kind && (controls[i].aero == aero || controls[i].aero < 0))
+            return &controls[i];
+    return NULL;
+}
+
+/* A control's SI value per unit shown (rad per deg for an angle). */
+static double control_unit(const dmf_param *p) { return p->type == DMF_P_ANGLE ? DEG : 1; }
 
 static void add_unknown(trim_ctx *t, unknown_id k, double lo, double hi, double max_step, double fd)
 {
@@ -434,16 +468,25 @@ static void setup_steady(trim_ctx *t, const dmf_trim_request *rq, double *x)
 {
     double vT, alpha, gamma;
     steady_guess(&t->v, &t->c, &vT, &alpha, &gamma);
-    if (rq->kind == DMF_TRIM_GLIDE) {
+    if (rq->kind != DMF_TRIM_SPEED) {
         add_unknown(t, K_VT, row(K_VT)->lo, row(K_VT)->hi, 0.3 * vT, 1e-7 * vT);
     } else {
         t->vT_fixed = rq->vT;
         vT = rq->vT;
     }
     add_unknown(t, K_ALPHA, row(K_ALPHA)->lo, row(K_ALPHA)->hi, 3 * DEG, 1e-7);
-    add_unknown(t, K_GAMMA, row(K_GAMMA)->lo, row(K_GAMMA)->hi, 5 * DEG, 1e-7);
-    if (t->control)
-        add_unknown(t, K_CONTROL, t->control->lo * DEG, t->control->hi * DEG, 3 * DEG, 1e-7);
+    if (rq->kind != DMF_TRIM_GAMMA)
+        add_unknown(t, K_GAMMA, row(K_GAMMA)->lo, row(K_GAMMA)->hi, 5 * DEG, 1e-7);
+    else
+        gamma = t->gamma_fixed = rq->gamma;
+    if (t->control) {
+        const control_row *cr = control_for(rq->kind, t->c.aero);
+        double scale = cr->per_weight ? t->v.m * (t->c.g > 0 ? t->c.g : 9.81) : 1;
+        double u = control_unit(t->control);
+        add_unknown(t, K_CONTROL, t->control->lo * u, t->control->hi * u, cr->max_step * scale,
+                    cr->fd * scale);
+        t->control_why = cr->why;
+    }
     for (int j = 0; j < t->n; j++) {
         dmf_param_target target = {&t->v, &t->c, NULL};
         x[j] = t->id[j] == K_VT ? vT : t->id[j] == K_ALPHA ? alpha : t->id[j] == K_GAMMA ? gamma
@@ -466,10 +509,10 @@ static void setup_periodic(trim_ctx *t, const double *x0, double *x)
     add_unknown(t, K_Q, row(K_Q)->lo, row(K_Q)->hi, 0.5, 1e-6);
     add_unknown(t, K_THETA, row(K_THETA)->lo, row(K_THETA)->hi, 3 * DEG, 1e-6);
     memcpy(x, x0, sizeof(double) * DMF_TRIM_NX);
-    set_equation(t, 0, "uB(T)-uB(0)", "m/s", 0, vT);
-    set_equation(t, 1, "wB(T)-wB(0)", "m/s", 0, vT);
-    set_equation(t, 2, "q(T)-q(0)", "deg/s", 1, 1 * DEG);
-    set_equation(t, 3, "theta(T)-theta(0)", "deg", 1, 1 * DEG);
+    set_equation(t, 0, "uB(T,2T)-uB(0)", "m/s", 0, vT);
+    set_equation(t, 1, "wB(T,2T)-wB(0)", "m/s", 0, vT);
+    set_equation(t, 2, "q(T,2T)-q(0)", "deg/s", 1, 1 * DEG);
+    set_equation(t, 3, "theta(T,2T)-theta(0)", "deg", 1, 1 * DEG);
     t->tol_ok = 1e-6;
     t->tol_tight = 1e-11;
     t->broyden = 1;
@@ -492,14 +535,37 @@ static int refuse(const dmf_vehicle *v, const dmf_case *c, const dmf_trim_reques
                  "state); trim needs `set motion free`");
         return -1;
     }
-    if (rq->kind != DMF_TRIM_SPEED) return 0;
-    for (size_t i = 0; i < sizeof elevators / sizeof elevators[0]; i++)
-        if (elevators[i].aero == c->aero) *control = dmf_param_find(elevators[i].param);
+    if (rq->kind == DMF_TRIM_GLIDE) return 0;
+    const control_row *cr = control_for(rq->kind, c->aero);
+    if (cr) *control = dmf_param_find(cr->param);
+    if (rq->kind == DMF_TRIM_GAMMA) {
+        if (T > 0) {
+            snprintf(err, errlen, "trim gamma: not for a flapping wing (yet); `trim` finds its "
+                     "periodic flight at the controls as set");
+            return -1;
+        }
+        if (!(fabs(rq->gamma) < unknowns[K_GAMMA].hi)) {
+            snprintf(err, errlen, "trim gamma: %g deg is out of range; allowed: between %g and %g deg",
+                     rq->gamma / DEG, unknowns[K_GAMMA].lo / DEG, unknowns[K_GAMMA].hi / DEG);
+            return -1;
+        }
+        return 0;
+    }
     if (!*control) {
-        snprintf(err, errlen, "trim vT: aero %s has no elevator that trim frees (only aero uvlm's "
-                 "tail.incidence, so far), so nothing can hold another speed; `trim` finds its "
-                 "flight at the controls as set", aero);
+        snprintf(err, errlen, "trim vT: aero %s has no elevator that trim frees (aero uvlm's "
+                 "tail.incidence and aero linear's de), so nothing can hold another speed; `trim` "
+                 "finds its flight at the controls as set", aero);
         return -1;
+    }
+    if (c->aero == DMF_AERO_ID_linear) {
+        const dmf_linear_config *L = dmf_vehicle_linear(v);
+        double Mde = L->dim[DMF_D_Mde];
+        if (!(L->nd[DMF_D_Mde] != 0 || (!isnan(Mde) && Mde != 0))) {
+            snprintf(err, errlen, "trim vT: the vehicle's Cmde is 0, so the elevator de makes no "
+                     "pitching moment and holds no other speed; set Cmde (and Czde, Cxde: per "
+                     "rad, trailing edge down positive) or use `trim`");
+            return -1;
+        }
     }
     if (T > 0) {
         snprintf(err, errlen, "trim vT: not for a flapping wing (yet); `trim` finds its periodic "
@@ -538,7 +604,7 @@ static void flight_of(const trim_ctx *t, const double *x, int periodic, double f
     }
     f[0] = unknown_value(t, x, K_VT, t->vT_fixed);
     f[1] = unknown_value(t, x, K_ALPHA, 0);
-    f[2] = unknown_value(t, x, K_GAMMA, 0);
+    f[2] = unknown_value(t, x, K_GAMMA, t->gamma_fixed);
     f[3] = f[1] + f[2];
     f[4] = 0;
     double b[DMF_TRIM_NX] = {-f[0] * cos(f[1]), -f[0] * sin(f[1]), 0, f[3]};
@@ -578,16 +644,18 @@ static void failure(const trim_ctx *t, newton_status st, const double *x, const 
                  "theta %.4g deg", f[0], f[1] / DEG, f[2] / DEG, f[3] / DEG);
     if (periodic) len = append(err, len, n, ", q %.4g deg/s", f[4] / DEG);
     if (t->control)
-        len = append(err, len, n, ", %s %.4g deg", t->control->name,
-                     unknown_value(t, x, K_CONTROL, 0) / DEG);
+        len = append(err, len, n, ", %s %.4g %s", t->control->name,
+                     unknown_value(t, x, K_CONTROL, 0) / control_unit(t->control), t->control->unit);
     int bound = 0;
     for (int j = 0; j < t->n; j++) {
         if (x[j] != t->lo[j] && x[j] != t->hi[j]) continue;
         const unknown_row *r = row(t->id[j]);
-        const char *name = t->id[j] == K_CONTROL ? t->control->name : r->name;
-        double shown = x[j] / (r->angle ? DEG : 1);
-        len = append(err, len, n, "; %s hit its bound %.4g %s (%s)", name, shown, r->unit,
-                     x[j] == t->lo[j] ? r->why_lo : r->why_hi);
+        int is_control = t->id[j] == K_CONTROL;
+        const char *name = is_control ? t->control->name : r->name;
+        double shown = x[j] / (is_control ? control_unit(t->control) : r->angle ? DEG : 1);
+        const char *why = is_control ? t->control_why : x[j] == t->lo[j] ? r->why_lo : r->why_hi;
+        len = append(err, len, n, "; %s hit its bound %.4g %s (%s)", name, shown,
+                     is_control ? t->control->unit : r->unit, why);
         bound = 1;
     }
     if (!bound && st == NEWTON_STALLED)

@@ -89,27 +89,85 @@ static int print_matrices(dmf_session *S, dmf_linsys sys)
     return CMD_OK;
 }
 
+/* The glide trim of the current vehicle and case and its modes: their
+ * number, or -1 with S->err. */
+static int trim_and_modes(dmf_session *S, dmf_trim_result *tr, dmf_mode *modes, dmf_trim_fit *fit)
+{
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
+    if (dmf_trim(cur_vehicle(S), cur_case(S), &rq, tr, S->err, sizeof S->err) != 0) return -1;
+    return dmf_trim_modes(tr, DMF_TRIM_MODES_WINDOW, modes, fit, S->err, sizeof S->err);
+}
+
+/* Store the modes of `modes trim` (store.runs on): a mode set with the
+ * session's parameters. */
+static int store_trim_modes(dmf_session *S, const dmf_trim_result *tr, const dmf_trim_fit *fit,
+                            const dmf_mode *modes, int n)
+{
+    if (!S->ws.settings.store_runs) return CMD_OK;
+    dmf_store *st = session_store(S);
+    if (!st) return CMD_ERROR;
+    dmf_mode_set_record rec = {fit->floquet ? "floquet" : fit->runs ? "identified" : "jacobian",
+                               tr->vT, tr->alpha, tr->gamma, tr->theta,
+                               fit->floquet ? tr->period : NAN, fit->runs,
+                               fit->runs ? fit->window : NAN, fit->residual};
+    dmf_mode_row rows[DMF_MAX_MODES];
+    for (int k = 0; k < n; k++) {
+        const dmf_mode *m = &modes[k];
+        int resolved = !fit->floquet || cabs(fit->mu[k]) > 0;
+        rows[k] = (dmf_mode_row){m->name, creal(m->lambda), cimag(m->lambda), m->zeta, m->wn,
+                                 m->period, m->t_half, fit->floquet && resolved ? creal(fit->mu[k]) : NAN,
+                                 fit->floquet && resolved ? cimag(fit->mu[k]) : NAN, {0}, {0}};
+        for (int i = 0; i < DMF_MODE_VEC_N; i++) {
+            rows[k].vec_re[i] = creal(m->vec[i]);
+            rows[k].vec_im[i] = cimag(m->vec[i]);
+        }
+    }
+    int64_t id;
+    if (dmf_store_save_modes(st, &rec, rows, n, cur_vehicle(S), cur_case(S), &S->ws.settings, &id,
+                             S->err, sizeof S->err) != 0)
+        return CMD_ERROR;
+    if (!S->quiet) fprintf(stderr, "stored modes as mode set %lld (tables mode_sets, modes, mode_vectors)\n",
+                           (long long)id);
+    return CMD_OK;
+}
+
 /* `modes trim`: trim a copy of the case (the case itself is not changed)
  * and print the modes of that flight. */
 static int modes_of_trim(dmf_session *S)
 {
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
     dmf_trim_result tr;
-    if (dmf_trim(cur_vehicle(S), cur_case(S), &rq, &tr, S->err, sizeof S->err) != 0) return CMD_ERROR;
     dmf_mode modes[DMF_MAX_MODES];
     dmf_trim_fit fit;
-    int n = dmf_trim_modes(&tr, DMF_TRIM_MODES_WINDOW, modes, &fit, S->err, sizeof S->err);
+    int n = trim_and_modes(S, &tr, modes, &fit);
     if (n < 0) return CMD_ERROR;
-    printf("# modes of the trimmed flight (vT = %.6g m/s, alpha = %.6g deg, gamma = %.6g deg), aero %s: ",
-           tr.vT, tr.alpha * 180 / M_PI, tr.gamma * 180 / M_PI, dmf_aero_names[tr.cas.aero]);
-    if (fit.runs == 0) printf("the full model's Jacobian about the trim\n");
-    else
-        printf("identified from %d runs of %.3g s, fit residual %.2g %%\n", fit.runs, fit.window,
-               100 * fit.residual);
+    if (fit.floquet) {
+        printf("# Floquet modes of the periodic trim (period %.6g s; at the cycle start vT = %.6g m/s, "
+               "theta = %.6g deg), aero %s: the monodromy matrix from %d perturbed periods, each "
+               "after %d warm-up cycle%s; exponents ln(mu)/T\n", tr.period, tr.vT,
+               tr.theta * 180 / M_PI, dmf_aero_names[tr.cas.aero], fit.runs, fit.warmup,
+               fit.warmup == 1 ? "" : "s");
+        printf("# %-20s %14s %14s %14s\n", "multiplier", "re(mu)", "im(mu)", "|mu|");
+        for (int i = 0; i < n; i++)
+            if (cabs(fit.mu[i]) >= DMF_FLOQUET_MU_MIN)
+                printf("# %-20s %14.8g %14.8g %14.8g\n", modes[i].name, creal(fit.mu[i]),
+                       cimag(fit.mu[i]), cabs(fit.mu[i]));
+            else
+                printf("# %-20s %14s %14s %14s (below %g: decays faster than its exponent says)\n",
+                       modes[i].name, "-", "-", "-", DMF_FLOQUET_MU_MIN);
+    } else {
+        printf("# modes of the trimmed flight (vT = %.6g m/s, alpha = %.6g deg, gamma = %.6g deg), "
+               "aero %s: ", tr.vT, tr.alpha * 180 / M_PI, tr.gamma * 180 / M_PI,
+               dmf_aero_names[tr.cas.aero]);
+        if (fit.runs == 0) printf("the full model's Jacobian about the trim\n");
+        else
+            printf("identified from %d runs of %.3g s, fit residual %.2g %%\n", fit.runs,
+                   fit.window, 100 * fit.residual);
+    }
     print_mode_header();
     if (n == 0) printf("# no modes: every root is neutral\n");
     for (int i = 0; i < n; i++) print_mode(&modes[i]);
-    return CMD_OK;
+    fflush(stdout);
+    return store_trim_modes(S, &tr, &fit, modes, n);
 }
 
 int cmd_modes(dmf_session *S, int argc, char **argv)
@@ -154,15 +212,47 @@ int cmd_modes(dmf_session *S, int argc, char **argv)
     return CMD_OK;
 }
 
+/* `excite trim MODE`: the trim, then a mode of `modes trim` on it. */
+static int excite_trim(dmf_session *S, const char *name, double amplitude, char **argv)
+{
+    dmf_trim_result tr;
+    dmf_mode modes[DMF_MAX_MODES];
+    dmf_trim_fit fit;
+    int n = trim_and_modes(S, &tr, modes, &fit);
+    if (n < 0) return CMD_ERROR;
+    char names[512] = "";
+    for (int i = 0; i < n; i++) {
+        if (strcmp(modes[i].name, name) != 0) {
+            strncat(names, " ", sizeof names - strlen(names) - 1);
+            strncat(names, modes[i].name, sizeof names - strlen(names) - 1);
+            continue;
+        }
+        dmf_case c;
+        if (dmf_trim_excite(&tr, &modes[i], amplitude, &c, S->err, sizeof S->err) != 0)
+            return CMD_ERROR;
+        *cur_vehicle(S) = tr.vehicle;
+        *cur_case(S) = c;
+        S->excited = 0; /* compare linear's option-1 model is not this flight's */
+        session_changed(S);
+        return cmd_reset(S, 1, argv);
+    }
+    return cli_error(S, "excite trim: no mode named '%.40s'; `modes trim` has:%s", name, names);
+}
+
 int cmd_excite(dmf_session *S, int argc, char **argv)
 {
     double amplitude = 0.01;
-    if (argc == 3) {
+    int on_trim = strcmp(argv[1], "trim") == 0;
+    if (on_trim && argc < 3) return cli_error(S, "usage: excite trim MODE [AMPLITUDE]");
+    if (!on_trim && argc > 3) return cli_error(S, "usage: excite MODE [AMPLITUDE]");
+    if (argc == 3 + on_trim) {
         char *end;
-        amplitude = strtod(argv[2], &end);
-        if (*end || end == argv[2] || !isfinite(amplitude) || fabs(amplitude) > 1)
-            return cli_error(S, "excite: amplitude '%.40s' must be a number from -1 to 1", argv[2]);
+        const char *text = argv[2 + on_trim];
+        amplitude = strtod(text, &end);
+        if (*end || end == text || !isfinite(amplitude) || fabs(amplitude) > 1)
+            return cli_error(S, "excite: amplitude '%.40s' must be a number from -1 to 1", text);
     }
+    if (on_trim) return excite_trim(S, argv[2], amplitude, argv);
     const dmf_linsys systems[2] = {DMF_LONG, DMF_LAT};
     char names[512] = "";
     for (int k = 0; k < 2; k++) {

@@ -13,7 +13,7 @@ static void print_value(const char *name, double value, const char *unit)
     printf("%-18s %16.10g %s\n", name, value, unit);
 }
 
-static void print_trim(dmf_session *S, const dmf_trim_result *r)
+static void print_trim(dmf_session *S, dmf_trim_kind kind, const dmf_trim_result *r)
 {
     const char *aero = dmf_aero_models[cur_case(S)->aero]->name;
     if (r->periodic)
@@ -24,14 +24,20 @@ static void print_trim(dmf_session *S, const dmf_trim_result *r)
     else
         printf("# trim: steady flight of vehicle '%s', case '%s' (aero %s): %s free; "
                "%d iterations, %ld evaluations\n", cur_vehicle(S)->name, cur_case(S)->name, aero,
-               r->control ? "alpha, gamma and the control" : "vT, alpha, gamma", r->iterations,
-               r->evaluations);
+               kind == DMF_TRIM_SPEED ? "alpha, gamma and the control"
+               : kind == DMF_TRIM_GAMMA ? "vT, alpha and the thrust (gamma fixed)" : "vT, alpha, gamma",
+               r->iterations, r->evaluations);
     print_value("vT", r->vT, "m/s");
     print_value("alpha", r->alpha * DEG, "deg");
     print_value("gamma", r->gamma * DEG, "deg");
     print_value("theta", r->theta * DEG, "deg");
     if (r->periodic) print_value("q", r->q * DEG, "deg/s");
-    if (r->control) print_value(r->control->name, r->control_value * DEG, "deg");
+    if (r->control) {
+        dmf_vehicle v = r->vehicle;
+        dmf_case c = r->cas;
+        dmf_param_target target = {&v, &c, NULL};
+        print_value(r->control->name, dmf_param_get(r->control, target), r->control->unit);
+    }
     if (r->periodic) {
         printf("# cycle means\n");
         print_value("mean_vT", r->mean_vT, "m/s");
@@ -47,19 +53,22 @@ static void print_trim(dmf_session *S, const dmf_trim_result *r)
 
 int cmd_trim(dmf_session *S, int argc, char **argv)
 {
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
     if (argc > 1) {
-        if (strcmp(argv[1], "vT") != 0 || argc < 3)
-            return cli_error(S, "trim: '%.40s' is not a trim; usage: trim [vT SPEED [UNIT]]", argv[1]);
+        int speed = strcmp(argv[1], "vT") == 0, gamma = strcmp(argv[1], "gamma") == 0;
+        if (!(speed || gamma) || argc < 3)
+            return cli_error(S, "trim: '%.40s' is not a trim; usage: trim [vT SPEED [UNIT] | "
+                             "gamma ANGLE [UNIT]]", argv[1]);
         char text[128], why[300];
         join_words(text, sizeof text, argc - 2, argv + 2);
-        if (dmf_parse_quantity(text, DMF_P_REAL, "m/s", &rq.vT, why, sizeof why) != 0)
-            return cli_error(S, "trim vT: %s", why);
-        rq.kind = DMF_TRIM_SPEED;
+        if (dmf_parse_quantity(text, speed ? DMF_P_REAL : DMF_P_ANGLE, speed ? "m/s" : "deg",
+                               speed ? &rq.vT : &rq.gamma, why, sizeof why) != 0)
+            return cli_error(S, "trim %s: %s", argv[1], why);
+        rq.kind = speed ? DMF_TRIM_SPEED : DMF_TRIM_GAMMA;
     }
     dmf_trim_result r;
     if (dmf_trim(cur_vehicle(S), cur_case(S), &rq, &r, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    print_trim(S, &r);
+    print_trim(S, rq.kind, &r);
     *cur_vehicle(S) = r.vehicle;
     *cur_case(S) = r.cas;
     if (r.impulsive_start)

@@ -150,31 +150,42 @@ const dmf_command dmf_commands[] = {
      "spiral; else unnamed(STATES)). long and lat always use the option-1 derivatives (a note "
      "says so under another aero model) and ignore CDconst. `trim`: the modes of the trimmed "
      "flight of the case's own model (the Jacobian about the trim for aero linear; for aero "
-     "uvlm identified from 2-s perturbation runs, with the fit residual). `modes long matrices` and "
+     "uvlm identified from 2-s perturbation runs, with the fit residual; for a flapping wing's "
+     "periodic trim the Floquet modes: the multipliers mu of the monodromy matrix, from 9 "
+     "perturbed periods after a warm-up cycle, and the exponents ln(mu)/T, named after the "
+     "modes of the wing held still whose eigenvectors they match; multipliers below 1e-3 are "
+     "unresolved-N). `modes long matrices` and "
      "`modes lat matrices` print A and B of x' = A x + B u, a row per state: the inputs de, thrust "
      "and the wind ug, wg (long), da, dr, vg (lat), SI units and rad, FM axes.",
      COMPLETE({"^", COMP_NONE, "long lat full trim"}, {"^long", COMP_NONE, "matrices"},
               {"^lat", COMP_NONE, "matrices"})},
-    {"trim", NULL, 0, 3, cmd_trim, "trim [vT SPEED [UNIT]]",
+    {"trim", NULL, 0, 3, cmd_trim, "trim [vT SPEED [UNIT] | gamma ANGLE [UNIT]]",
      "find the steady (or periodic) flight of the current vehicle and case and start from it",
      "`trim` finds the steady, wings-level, unaccelerated flight with the controls as set: "
      "vT, alpha and gamma free (an unpowered vehicle glides); `trim vT SPEED` fixes the "
-     "airspeed and frees the elevator instead (tail.incidence, aero uvlm; option 1's de "
-     "is not freed yet: it refuses). Any aero model but none; aero uvlm with the "
+     "airspeed and frees the elevator instead (tail.incidence for aero uvlm, de for aero "
+     "linear when the vehicle has a Cmde); `trim gamma ANGLE` fixes the flight-path angle "
+     "(climb positive) and frees vT, alpha and a constant thrust along the body axis (the "
+     "input thrust, N). Neither is offered for a flapping wing yet. Any aero model but none; aero uvlm with the "
      "prerolled wake of steady flight at the case's dt and wake settings. A flapping wing "
      "(flap.h0 or flap.theta0 non-zero, flap.f > 0) gets its periodic flight: the body state "
-     "(uB, wB, q, theta) at the start of a cycle that one period gives back, by Newton "
+     "(uB, wB, q, theta) at the start of a cycle that the first two periods give back on "
+     "average (the first flies the prerolled wake, the second the periodic one), by Newton "
      "shooting on the one-period map (position free). Prints vT, alpha, gamma, theta, the "
      "freed control (a periodic trim also q and the cycle means) and the residual of each "
      "equation, writes the case's init.* (and the control), and resets: `run` starts from "
      "the trim. When there is none it says which equation could not be satisfied, the "
      "closest point and which unknown hit its bound, and changes nothing.",
-     COMPLETE({"^", COMP_NONE, "vT"})},
-    {"excite", NULL, 1, 2, cmd_excite, "excite MODE [AMPLITUDE]",
-     "start from the reference condition perturbed along a mode",
+     COMPLETE({"^", COMP_NONE, "vT gamma"})},
+    {"excite", NULL, 1, 3, cmd_excite, "excite MODE [AMPLITUDE] | excite trim MODE [AMPLITUDE]",
+     "start from the reference condition (or the trim) perturbed along a mode",
      "Sets the case's initial state to the reference condition plus the mode's eigenvector "
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
-     "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes`.",
+     "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes` (the option-1 "
+     "derivatives). `excite trim MODE` trims (as `trim`: init.* and any freed control "
+     "written) and starts on a mode printed by `modes trim` instead: the trimmed state plus "
+     "that mode's eigenvector, scaled the same way by vT (for a flapping wing a Floquet mode, "
+     "at the cycle start).",
      COMPLETE({"^", COMP_MODE, NULL})},
     {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all] | compare sweep ID",
      "the run against the linear solution, or stored runs side by side",

@@ -106,6 +106,7 @@ static void collect(dmf_comp kind, const dmf_command *cmd, char **words, int nwo
             int n = session_modes(S, (dmf_linsys)sys, modes);
             for (int i = 0; i < n; i++) add_candidate(modes[i].name);
         }
+        add_candidate("trim"); /* excite trim MODE: the modes of `modes trim` */
         break;
     case COMP_SAVED_VEHICLE: add_stored(S, DMF_NAMES_VEHICLES); break;
     case COMP_SAVED_CASE: add_stored(S, DMF_NAMES_CASES); break;

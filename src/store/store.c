@@ -509,7 +509,8 @@ static int move_v3_samples(dmf_store *st, char *err, size_t n)
 /* Forward migrations: migrations[k] takes version k to k + 1.  An empty
  * file (version 0) gets the current schema at once. */
 static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql, dmf_migrate_2_3_sql,
-                                                            dmf_migrate_3_4_sql, dmf_migrate_4_5_sql};
+                                                            dmf_migrate_3_4_sql, dmf_migrate_4_5_sql,
+                                                            dmf_migrate_5_6_sql};
 
 static int migrate_body(dmf_store *st, void *ctx, char *err, size_t n)
 {
@@ -720,6 +721,25 @@ static int insert_params(dmf_store *st, const char *sql, int64_t owner, int with
     return 0;
 }
 
+/* Every parameter (vehicle, case, session) of v, c, s as rows of table
+ * (owner column, scope, name, value, unit, text, si) owned by id. */
+static int insert_snapshot(dmf_store *st, const char *table, const char *owner, int64_t id,
+                           const dmf_vehicle *v0, const dmf_case *c0, const dmf_settings *s0,
+                           char *err, size_t n)
+{
+    dmf_vehicle v = *v0;
+    dmf_case c = *c0;
+    dmf_settings set = *s0;
+    char *sql = sqlite3_mprintf("INSERT INTO %s (%s, scope, name, value, unit, text, si) "
+                                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)", table, owner);
+    if (!sql) return snprintf(err, n, "out of memory"), -1;
+    int rc = 0;
+    for (dmf_scope sc = DMF_SCOPE_VEHICLE; rc == 0 && sc <= DMF_SCOPE_SETTINGS; sc++)
+        rc = insert_params(st, sql, id, 1, sc, target_for(&v, &c, &set), err, n);
+    sqlite3_free(sql);
+    return rc;
+}
+
 /* Apply rows (name, text, si) of a query to a target; unknown names are
  * ignored (a parameter a later version dropped), bad values refused. */
 static int load_params(dmf_store *st, sqlite3_stmt *s, dmf_param_target t, char *err, size_t n)
@@ -911,14 +931,8 @@ static int run_begin_body(dmf_store *st, void *ctx, char *err, size_t n)
     b |= me->start >= 0 ? sqlite3_bind_int64(s, 13, me->start) : sqlite3_bind_null(s, 13);
     if (step_done(st, s, b, err, n, "cannot record the run") != 0) return -1;
     *r->run_id = sqlite3_last_insert_rowid(st->db);
-    dmf_vehicle v = sim->vehicle;
-    dmf_case c = sim->cas;
-    dmf_settings set = *r->settings;
-    const char *sql = "INSERT INTO run_params (run, scope, name, value, unit, text, si) "
-                      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)";
-    for (dmf_scope sc = DMF_SCOPE_VEHICLE; sc <= DMF_SCOPE_SETTINGS; sc++)
-        if (insert_params(st, sql, *r->run_id, 1, sc, target_for(&v, &c, &set), err, n) != 0) return -1;
-    return 0;
+    return insert_snapshot(st, "run_params", "run", *r->run_id, &sim->vehicle, &sim->cas,
+                           r->settings, err, n);
 }
 
 int dmf_store_run_begin(dmf_store *st, const dmf_sim *sim, const dmf_settings *settings,
@@ -1201,16 +1215,102 @@ static int sweep_create_body(dmf_store *st, void *ctx, char *err, size_t n)
     b |= sqlite3_bind_int64(s, 7, r->points);
     if (step_done(st, s, b, err, n, "cannot record the sweep") != 0) return -1;
     int64_t id = sqlite3_last_insert_rowid(st->db);
-    dmf_vehicle v = *w->v;
-    dmf_case c = *w->c;
-    dmf_settings set = *w->s;
-    const char *sql = "INSERT INTO sweep_base (sweep, scope, name, value, unit, text, si) "
-                      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)";
-    for (dmf_scope sc = DMF_SCOPE_VEHICLE; sc <= DMF_SCOPE_SETTINGS; sc++)
-        if (insert_params(st, sql, id, 1, sc, target_for(&v, &c, &set), err, n) != 0) return -1;
+    if (insert_snapshot(st, "sweep_base", "sweep", id, w->v, w->c, w->s, err, n) != 0) return -1;
     if (insert_sweep_points(st, id, w, err, n) != 0) return -1;
     *w->id = id;
     return 0;
+}
+
+/* ---- modes of a trimmed flight ---------------------------------------------------- */
+
+typedef struct {
+    const dmf_mode_set_record *rec;
+    const dmf_mode_row *modes;
+    int n;
+    const dmf_vehicle *v;
+    const dmf_case *c;
+    const dmf_settings *s;
+    int64_t *id;
+} modes_save;
+
+static const char *const mode_vec_states[DMF_MODE_VEC_N] = {
+    NULL, NULL, NULL, "uB", "vB", "wB", "p", "q", "r", "phi", "theta", "psi"};
+
+/* Mode k's row and its eigenvector's, with the prepared inserts m and vs. */
+static int insert_mode(dmf_store *st, sqlite3_stmt *m, sqlite3_stmt *vs, int64_t set, int k,
+                       const dmf_mode_row *r, char *err, size_t n)
+{
+    sqlite3_reset(m);
+    int b = sqlite3_bind_int64(m, 1, set);
+    b |= sqlite3_bind_int(m, 2, k + 1);
+    b |= sqlite3_bind_text(m, 3, r->name, -1, SQLITE_TRANSIENT);
+    double v[] = {r->re, r->im, r->zeta, r->wn, r->period > 0 ? r->period : NAN, r->t_half,
+                  r->mu_re, r->mu_im};
+    for (int j = 0; j < 8; j++) b |= bind_real_or_null(m, 4 + j, v[j]);
+    if (b != SQLITE_OK || sqlite3_step(m) != SQLITE_DONE) return store_fail(st, err, n, "cannot record a mode");
+    for (int i = 0; i < DMF_MODE_VEC_N; i++) {
+        if (!mode_vec_states[i]) continue;
+        sqlite3_reset(vs);
+        b = sqlite3_bind_int64(vs, 1, set);
+        b |= sqlite3_bind_text(vs, 2, r->name, -1, SQLITE_TRANSIENT);
+        b |= sqlite3_bind_text(vs, 3, mode_vec_states[i], -1, SQLITE_STATIC);
+        b |= sqlite3_bind_double(vs, 4, r->vec_re[i]);
+        b |= sqlite3_bind_double(vs, 5, r->vec_im[i]);
+        if (b != SQLITE_OK || sqlite3_step(vs) != SQLITE_DONE)
+            return store_fail(st, err, n, "cannot record a mode's eigenvector");
+    }
+    return 0;
+}
+
+static int save_modes_body(dmf_store *st, void *ctx, char *err, size_t n)
+{
+    const modes_save *w = ctx;
+    const dmf_mode_set_record *r = w->rec;
+    sqlite3_stmt *s, *m, *vs;
+    if (store_prepare(st, "INSERT INTO mode_sets (vehicle_name, case_name, aero, method, vT, alpha, "
+                      "gamma, theta, period, runs, window, fit_residual, version) VALUES (?1, ?2, ?3, "
+                      "?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)", &s, err, n) != 0)
+        return -1;
+    const double deg = 180 / M_PI;
+    int b = sqlite3_bind_text(s, 1, w->v->name, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_text(s, 2, w->c->name, -1, SQLITE_TRANSIENT);
+    b |= sqlite3_bind_text(s, 3, dmf_aero_names[w->c->aero], -1, SQLITE_STATIC);
+    b |= sqlite3_bind_text(s, 4, r->method, -1, SQLITE_STATIC);
+    b |= bind_real_or_null(s, 5, r->vT);
+    b |= bind_real_or_null(s, 6, r->alpha * deg);
+    b |= bind_real_or_null(s, 7, r->gamma * deg);
+    b |= bind_real_or_null(s, 8, r->theta * deg);
+    b |= bind_real_or_null(s, 9, r->period);
+    b |= r->runs > 0 ? sqlite3_bind_int(s, 10, r->runs) : sqlite3_bind_null(s, 10);
+    b |= bind_real_or_null(s, 11, r->window);
+    b |= bind_real_or_null(s, 12, r->fit_residual);
+    b |= sqlite3_bind_text(s, 13, DMF_VERSION, -1, SQLITE_STATIC);
+    if (step_done(st, s, b, err, n, "cannot record the modes") != 0) return -1;
+    int64_t id = sqlite3_last_insert_rowid(st->db);
+    if (insert_snapshot(st, "mode_set_params", "mode_set", id, w->v, w->c, w->s, err, n) != 0) return -1;
+    if (store_prepare(st, "INSERT INTO modes (mode_set, k, name, re, im, zeta, wn, period, t_half, "
+                      "mu_re, mu_im) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)", &m, err,
+                      n) != 0)
+        return -1;
+    if (store_prepare(st, "INSERT INTO mode_vectors (mode_set, name, state, re, im) "
+                      "VALUES (?1, ?2, ?3, ?4, ?5)", &vs, err, n) != 0) {
+        sqlite3_finalize(m);
+        return -1;
+    }
+    int rc = 0;
+    for (int k = 0; rc == 0 && k < w->n; k++) rc = insert_mode(st, m, vs, id, k, &w->modes[k], err, n);
+    sqlite3_finalize(m);
+    sqlite3_finalize(vs);
+    if (rc == 0) *w->id = id;
+    return rc;
+}
+
+int dmf_store_save_modes(dmf_store *st, const dmf_mode_set_record *rec, const dmf_mode_row *modes,
+                         int n, const dmf_vehicle *v, const dmf_case *c, const dmf_settings *s,
+                         int64_t *id, char *err, size_t errlen)
+{
+    modes_save w = {rec, modes, n, v, c, s, id};
+    return write_tx(st, save_modes_body, &w, err, errlen);
 }
 
 int dmf_store_sweep_create(dmf_store *st, const dmf_sweep_record *rec, const dmf_vehicle *v,

@@ -27,7 +27,7 @@ int main(void)
         fprintf(stderr, "bench_trim: %s\n", err);
         return 1;
     }
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
     dmf_trim_result r;
     double t0 = bench_now();
     if (dmf_trim(&v, &c, &rq, &r, err, sizeof err) != 0) {

@@ -68,9 +68,48 @@ assert_match "periodic: the header" "$OUT" "^# trim: periodic flight of vehicle 
 assert_match "periodic: q at the cycle start" "$OUT" "^q +[-0-9.e]+ deg/s$"
 assert_match "periodic: the cycle means" "$OUT" "^mean_vT +[0-9.]+ m/s$"
 assert_match "periodic: mean_gamma" "$OUT" "^mean_gamma +-[0-9.]+ deg$"
-assert_match "periodic: the residual of one period" "$OUT" "^theta\(T\)-theta\(0\) +[-0-9.e]+ deg$"
+assert_match "periodic: the residual of one period" "$OUT" "^theta\(T,2T\)-theta\(0\) +[-0-9.e]+ deg$"
 q=$(printf '%s\n' "$OUT" | awk '$1 == "q" { print $2 }')
 assert_close "periodic: init.q is the cycle start's q" "$(printf '%s\n' "$OUT" | tail -1)" "$q" 1e-8
+
+# trim gamma: the flight-path angle fixed, the thrust (input thrust, along
+# the body axis) free; option 1, the drone climbing less steeply than its
+# glide: a 20-s run keeps gamma to 1e-6 deg.
+run_dmf -q data/drone.dmf -c 'set store.runs off; trim gamma -3; show thrust; print gamma vT; run 20; print gamma vT'
+assert_rc "trim gamma -3" 0
+assert_match "trim gamma: vT, alpha and the thrust free" "$OUT" "vT, alpha and the thrust \(gamma fixed\) free"
+assert_match "trim gamma: the thrust in N" "$OUT" "^thrust +[0-9.]+ N$"
+assert_match "trim gamma: written into the case's input" "$OUT" "^thrust = [0-9.]+ N"
+at0=$(printf '%s\n' "$OUT" | grep -v '^[#a-zA-Z]' | sed -n 1p)
+at20=$(printf '%s\n' "$OUT" | grep -v '^[#a-zA-Z]' | sed -n 2p)
+assert_close "trim gamma: print shows gamma -3 deg" "$(field 1 "$at0")" -3 1e-9
+assert_close "trim gamma: 20 s later gamma is the same to 1e-6 deg" "$(field 1 "$at20")" -3 1e-6
+assert_rel "trim gamma: and vT to 1e-6" "$(field 2 "$at20")" "$(field 2 "$at0")" 1e-6
+
+# trim vT on option 1 frees the elevator de when the vehicle has a Cmde.
+run_dmf -q data/drone.dmf -c 'set store.runs off; set Cmde -0.5; set Czde -0.3; trim vT 22; show de; print vT; run 20; print vT'
+assert_rc "option 1, trim vT 22 with a Cmde" 0
+assert_match "trim vT: de printed" "$OUT" "^de +-?[0-9.]+ deg$"
+assert_match "trim vT: de written" "$OUT" "^de = -?[0-9.]+ deg"
+assert_rel "trim vT: print shows 22 m/s" "$(printf '%s\n' "$OUT" | grep -v '^[#a-zA-Z]' | sed -n 1p)" 22 1e-12
+assert_rel "trim vT: 20 s later vT is 22 m/s to 1e-6" "$(printf '%s\n' "$OUT" | grep -v '^[#a-zA-Z]' | sed -n 2p)" 22 1e-6
+
+# excite trim: the trimmed flight started on a mode of `modes trim` (the
+# option-1 drone: its phugoid, 13.57 s, damping 0.150): a 120-s run swings
+# at that period and damping (period_uB, zeta_uB from its peaks).
+run_dmf -q data/drone.dmf -c 'set store.runs off; modes trim'
+period=$(printf '%s\n' "$OUT" | awk '$1 == "phugoid" { print $6 }')
+zeta=$(printf '%s\n' "$OUT" | awk '$1 == "phugoid" { print $4 }')
+run_dmf -q --db "$TMPD/excite.db" data/drone.dmf -c 'excite trim phugoid 0.01; run 120; metrics uB'
+assert_rc "excite trim phugoid" 0
+line=$(printf '%s\n' "$OUT" | awk '$1 == "uB"')
+assert_rel "excite trim phugoid: the run's period_uB is the mode's (0.1 %)" "$(field 9 "$line")" "$period" 0.001
+assert_rel "excite trim phugoid: its zeta_uB is the mode's (1 %)" "$(field 11 "$line")" "$zeta" 0.01
+run_dmf -q data/drone.dmf -c 'excite trim nosuch'
+assert_match "excite trim: an unknown mode names those there are" "$ERR" \
+    "^-c:1: excite trim: no mode named 'nosuch'; \`modes trim\` has: short-period phugoid"
+run_dmf -q data/drone.dmf -c 'excite trim'
+assert_match "excite trim: the usage without a mode" "$ERR" "usage: excite trim MODE \[AMPLITUDE\]"
 
 # Impossible trims: one line each naming the reason, exit status 1 (that
 # the case is unchanged is tested in tests/unit/test_trim.c: a script
@@ -83,15 +122,19 @@ impossible() { # NAME SETUP TRIM REGEX
 }
 impossible "aero none" "set aero none" "trim" \
     "^-c:[0-9]+: trim: aero none makes no aerodynamic force, so nothing holds the weight"
-impossible "option 1 has no elevator" "set aero linear" "trim vT 15" \
-    "trim vT: aero linear has no elevator that trim frees \(only aero uvlm's tail.incidence, so far\)"
+impossible "option 1 without a Cmde" "set aero linear" "trim vT 15" \
+    "trim vT: the vehicle's Cmde is 0, so the elevator de makes no pitching moment"
+impossible "a vertical flight path" "set aero linear" "trim gamma 85" \
+    "trim gamma: 85 deg is out of range; allowed: between -80 and 80 deg"
+impossible "trim gamma of a flapping wing" "set aero uvlm; set flap.h0 0.1; set flap.f 1" "trim gamma 0" \
+    "trim gamma: not for a flapping wing \(yet\)"
 impossible "drag beyond the weight" "set CDconst 10" "trim" \
     "trim: no steady flight: duB/dt = 0 could not be satisfied \(residual .* m/s\^2\); closest point: vT .* m/s, alpha .* deg, gamma -80 deg, theta .*; gamma hit its bound -80 deg \(a vertical dive\)"
 impossible "the tail cannot hold 5 m/s" "set aero uvlm; set wing.spacing uniform; set dt 0.002" "trim vT 5" \
     "trim: no steady flight: dq/dt = 0 could not be satisfied .*; closest point: vT 5 m/s, alpha 15 deg, .*tail\.incidence .* deg; alpha hit its bound 15 deg \(beyond attached flow"
 impossible "a captive case" "set motion captive" "trim" "trim needs \`set motion free\`"
 run_dmf -q data/drone.dmf -c 'trim speed 3'
-assert_match "a bad argument names the usage" "$ERR" "trim: 'speed' is not a trim; usage: trim \[vT SPEED \[UNIT\]\]"
+assert_match "a bad argument names the usage" "$ERR" "trim: 'speed' is not a trim; usage: trim \[vT SPEED \[UNIT\] \| gamma ANGLE \[UNIT\]\]"
 run_dmf -q data/drone.dmf -c 'set aero uvlm; trim vT 3 kg'
 assert_match "a bad speed names the unit" "$ERR" "trim vT: .*unit 'kg' cannot be converted to m/s"
 done_testing

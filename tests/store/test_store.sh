@@ -94,7 +94,7 @@ rows=$(($(wc -l < "$TMPD/sp.csv") - 1))
 assert_close "CSV: one row per sample (5000 steps every 10: 501)" "$rows" 501 0
 run_dmf --db "$DB" -c 'db delete run 2; db vacuum; db info'
 assert_match "db info: file" "$OUT" "^file .*runs.db$"
-assert_match "db info: schema version" "$OUT" "^schema version 5$"
+assert_match "db info: schema version" "$OUT" "^schema version 6$"
 assert_match "db info: two runs left" "$OUT" "^runs 2$"
 n=$(sqlite3 "$DB" "SELECT count(*) FROM samples WHERE run = 2")
 assert_close "db delete run: its samples go too" "$n" 0 0
@@ -106,7 +106,7 @@ vars=$("$DMF" -c 'help variables' | awk '{ print $1 }' | sort | tr '\n' ' ')
 cols=$(sqlite3 "$DB" "SELECT name FROM pragma_table_info('samples') WHERE name NOT IN ('run', 'step')" | sort | tr '\n' ' ')
 assert_match "samples has one column per variable, and no other" "$cols" "^$vars$"
 v=$(sqlite3 "$DB" "PRAGMA user_version")
-assert_close "PRAGMA user_version is the schema version" "$v" 5 0
+assert_close "PRAGMA user_version is the schema version" "$v" 6 0
 jm=$(sqlite3 "$DB" "PRAGMA journal_mode")
 assert_match "WAL journal" "$jm" "^wal$"
 
@@ -125,13 +125,13 @@ ok "commands that store nothing run without a database"
 # of version 1); a newer database is refused and left untouched.
 : > "$TMPD/v0.db"
 run_dmf --db "$TMPD/v0.db" -c 'db info'
-assert_match "migration 0 -> 5" "$OUT" "^schema version 5$"
+assert_match "migration 0 -> 6" "$OUT" "^schema version 6$"
 sqlite3 "$TMPD/v1.db" < tests/store/schema_v1.sql && sqlite3 "$TMPD/v1.db" "PRAGMA user_version = 1;
     INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
     VALUES (1, 'old', 'old', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');
     INSERT INTO samples (run, step, t, x) VALUES (1, 10, 1.0, -3.5);"
 run_dmf --db "$TMPD/v1.db" "$J" -c 'run 1; db info'
-assert_match "migration 1 -> 5: the database is at version 5" "$OUT" "^schema version 5$"
+assert_match "migration 1 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
 assert_match "migration 1 -> 2: the old run is kept and a new one stored" "$OUT" "^runs 2$"
 assert_match "migration 1 -> 2: old samples intact, new columns empty" \
     "$(sqlite3 "$TMPD/v1.db" "SELECT t, x, CLw IS NULL FROM samples WHERE run = 1")" "^1.0\|-3.5\|1$"
@@ -154,7 +154,7 @@ sqlite3 "$TMPD/v2.db" < tests/store/schema_v2.sql && sqlite3 "$TMPD/v2.db" "PRAG
     INSERT INTO metrics (run, name, value, unit) VALUES (2, 'final_t', 1.0, 's');
     INSERT INTO run_state (run, i, value) VALUES (2, 0, 7.5);"
 run_dmf --db "$TMPD/v2.db" -c 'db delete run 2; db info'
-assert_match "migration 2 -> 5: the database is at version 5" "$OUT" "^schema version 5$"
+assert_match "migration 2 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
 assert_eq "migration 2 -> 3: the other run and its rows are kept" \
     "$(sqlite3 "$TMPD/v2.db" "SELECT r.id, s.x, length(r.uuid) FROM runs r JOIN samples s ON s.run = r.id")" "1|-3.5|32"
 assert_eq "migration 2 -> 3: the deleted run's rows went with it (foreign keys on again)" \
@@ -170,17 +170,42 @@ sqlite3 "$TMPD/v4.db" < tests/store/schema_v4.sql && sqlite3 "$TMPD/v4.db" "PRAG
     INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
     VALUES (1, 'a', 'a', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');"
 run_dmf --db "$TMPD/v4.db" -c 'db info; sweeps'
-assert_match "migration 4 -> 5: the database is at version 5" "$OUT" "^schema version 5$"
+assert_match "migration 4 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
 assert_match "migration 4 -> 5: the run is kept" "$OUT" "^runs 1$"
 assert_match "migration 4 -> 5: sweeps works on it (none yet)" "$OUT" "^# \(none\)$"
 assert_eq "migration 4 -> 5: the same tables and views as a new database" \
     "$(sqlite3 "$TMPD/v4.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \
     "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")"
+# Version 5 -> 6: the tables of `modes trim` added, the runs kept (tests/store/schema_v5.sql).
+sqlite3 "$TMPD/v5.db" < tests/store/schema_v5.sql && sqlite3 "$TMPD/v5.db" "PRAGMA user_version = 5;
+    INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
+    VALUES (1, 'a', 'a', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');"
+run_dmf --db "$TMPD/v5.db" "$TOP/data/drone.dmf" -c 'db info; modes trim'
+assert_match "migration 5 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
+assert_match "migration 5 -> 6: the run is kept" "$OUT" "^runs 1$"
+assert_match "migration 5 -> 6: modes trim stores its modes there" "$ERR" "^stored modes as mode set 1 "
+assert_eq "migration 5 -> 6: the same tables and views as a new database" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \
+    "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")"
+# The stored modes are the printed ones: the drone's phugoid, its
+# eigenvector (9 states), the trim and the parameters it was found for.
+phugoid_re=$(printf '%s\n' "$OUT" | awk '$1 == "phugoid" { print $2 }')
+assert_rel "modes: the phugoid's re as printed" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT re FROM modes WHERE mode_set = 1 AND name = 'phugoid'")" "$phugoid_re" 1e-5
+assert_eq "modes: the mode set says how and for what" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT vehicle_name, case_name, aero, method, printf('%.4f', vT) FROM mode_sets")" \
+    "drone|drone-glide|linear|jacobian|19.9340"
+assert_eq "modes: 9 eigenvector components per mode" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT count(*) FROM mode_vectors WHERE mode_set = 1 AND name = 'phugoid'")" 9
+assert_eq "modes: the parameters as a run's (CDconst)" \
+    "$(sqlite3 "$TMPD/v5.db" "SELECT scope FROM mode_set_params WHERE mode_set = 1 AND name = 'CDconst'")" "vehicle"
+run_dmf --db "$TMPD/v5.db" "$TOP/data/drone.dmf" -c 'set store.runs off; modes trim'
+assert_eq "modes: store.runs off stores none" "$(sqlite3 "$TMPD/v5.db" "SELECT count(*) FROM mode_sets")" 1
 sqlite3 "$TMPD/new.db" "CREATE TABLE future(x); PRAGMA user_version = 9"
 before=$(cksum < "$TMPD/new.db")
 run_dmf --db "$TMPD/new.db" -c 'db info'
 assert_rc "a newer database is refused" 1
-assert_match "newer database: one line naming file and versions" "$ERR" "new.db has schema version 9, newer than this dymoflaps knows \(5\)"
+assert_match "newer database: one line naming file and versions" "$ERR" "new.db has schema version 9, newer than this dymoflaps knows \(6\)"
 [ "$before" = "$(cksum < "$TMPD/new.db")" ] && ok "newer database left untouched" || not_ok "newer database left untouched"
 
 # Broken databases: one line naming the file and the cause; the session goes on.
@@ -202,9 +227,10 @@ assert_close "full disk (ulimit -f): the script exits 1, the run not stored" "$R
 assert_match "full disk: the state is there" "$(cat "$TMPD/out")" "^30$"
 assert_match "full disk: one line naming the file" "$(cat "$TMPD/err")" "^warning: run (1 not brought up to date|not stored): database .*full.db: .*(disk I/O error|database or disk is full)"
 # Room for the run's row and some chunks, not for all its samples: the row
-# says so (status error, the reason), the chunks written are kept (2400
-# blocks: the empty file of schema 5 takes some 100 kB of them).
-( ulimit -f 2400; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
+# says so (status error, the reason), the chunks written are kept (2800
+# blocks of 512 bytes: the empty file of schema 6 takes 36 pages of 16 kB,
+# 590 kB, of them).
+( ulimit -f 2800; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
 assert_eq "full disk mid-run: the script exits 1, the state is there" "$RC $(cat "$TMPD/out")" "1 30"
 # (Marking it needs one more page in the -wal: when even that does not fit,
 # the run stays 'running' until the next session finds its writer gone.)

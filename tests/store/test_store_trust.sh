@@ -36,7 +36,7 @@ sqlite3 "$v3" "PRAGMA user_version = 3; ALTER TABLE samples ADD COLUMN Fconst RE
     UPDATE samples SET Xother = step * 0.5 WHERE run = 3;"
 cp "$v3" "$TMPD/v3-before.db"
 run_dmf --db "$v3" -c 'db info'
-assert_match "migration 3 -> 5: the database is at version 5" "$OUT" "^schema version 5$"
+assert_match "migration 3 -> 6: the database is at version 6" "$OUT" "^schema version 6$"
 assert_eq "migration 3 -> 4: every sample kept" \
     "$(sqlite3 "$v3" 'SELECT count(*) FROM samples')" "$(sqlite3 "$TMPD/v3-before.db" 'SELECT count(*) FROM samples')"
 assert_eq "migration 3 -> 4: samples is a view, sample_state and no samples_v3 tables" \

@@ -23,7 +23,7 @@ static void trim_script(const char *vehicle, const char *cas, dmf_vehicle *v, dm
                         dmf_trim_result *r)
 {
     char err[512];
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
     test_load_script(vehicle, v, c);
     if (cas) test_apply_script(cas, v, c);
     if (dmf_trim(v, c, &rq, r, err, sizeof err) != 0) fail_msg("%s", err);
@@ -117,7 +117,7 @@ static void test_speed_frees_the_tail(void **state)
     dmf_case c;
     test_load_script("data/drone.dmf", &v, &c);
     test_apply_script("scripts/thesis/case3.dmf", &v, &c);
-    dmf_trim_request rq = {DMF_TRIM_SPEED, 16};
+    dmf_trim_request rq = {DMF_TRIM_SPEED, 16, 0};
     dmf_trim_result r;
     char err[512];
     if (dmf_trim(&v, &c, &rq, &r, err, sizeof err) != 0) fail_msg("%s", err);
@@ -166,15 +166,12 @@ static void body_at(const dmf_trace *tr, double t, double x[4], double *qmax)
 
 /* The flapping case of the thesis' chapter 4 (scripts/thesis/case5.dmf:
  * h0/c = 0.5, f = 0.25 Hz): after trim, the body state at the start of each
- * of the next two cycles of a run repeats the trimmed one (velocity relative
- * to vT, q relative to its largest value in the cycles, theta in deg).
- * The first cycle is the one-period map the trim solved: 1e-6 (the test's
- * linear interpolation between the steps around kT).  The second
- * starts with the wake of the first instead of the prerolled one; the
- * difference is the start error of the prerolled wake (it has the steady
- * circulation, the periodic wake the history of the last 0.05 s), measured
- * at 1.7e-6 in uB, 1e-5 in q and 1.27e-4 deg in theta: above the issue's
- * 1e-4 deg in theta, so theta is held to 2e-4 deg here (see dymoflaps(1),
+ * of the next two cycles of a run repeats the trimmed one to the issue's
+ * 1e-4 (velocity relative to vT, q relative to its largest value in the
+ * cycles) and 1e-4 deg in theta.  The first cycle starts on the prerolled
+ * wake, the second on the periodic one; they differ by the prerolled
+ * wake's start error (1.2e-4 deg in theta when the trim gave the first
+ * back exactly), which the trim splits between the two (dymoflaps(1),
  * Periodic trim). */
 static void test_flapping_periodic(void **state)
 {
@@ -193,12 +190,11 @@ static void test_flapping_periodic(void **state)
         print_message("cycle %d: duB/vT %.3g, dwB/vT %.3g, dq/qmax %.3g, dtheta %.3g deg\n", k,
                       (x[0] - r.x[0]) / r.vT, (x[1] - r.x[1]) / r.vT, (x[2] - r.x[2]) / qmax,
                       (x[3] - r.x[3]) * 180 / M_PI);
-        double tol = k == 1 ? 1e-6 : 1e-4; /* 1: the interpolation error */
-        assert_true(fabs(x[0] - r.x[0]) < tol * r.vT);
-        assert_true(fabs(x[1] - r.x[1]) < tol * r.vT);
+        assert_true(fabs(x[0] - r.x[0]) < 1e-4 * r.vT);
+        assert_true(fabs(x[1] - r.x[1]) < 1e-4 * r.vT);
         assert_true(qmax > 0);
-        assert_true(fabs(x[2] - r.x[2]) < tol * qmax);
-        assert_true(fabs(x[3] - r.x[3]) * 180 / M_PI < (k == 1 ? 1e-6 : 2e-4));
+        assert_true(fabs(x[2] - r.x[2]) < 1e-4 * qmax);
+        assert_true(fabs(x[3] - r.x[3]) * 180 / M_PI < 1e-4);
     }
     dmf_sim_free(sim);
     /* The cycle means lie between the extremes of the cycle. */
@@ -221,7 +217,7 @@ static void test_trim_sim_at_cycle_start(void **state)
     dmf_settings_defaults(&s);
     dmf_param_target t = {&v, &c, &s};
     if (dmf_param_set(dmf_param_find("flap.f"), t, "1", err, sizeof err) != 0) fail_msg("%s", err);
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
     dmf_trim_result r;
     if (dmf_trim(&v, &c, &rq, &r, err, sizeof err) != 0) fail_msg("%s", err);
     assert_true(r.periodic);
@@ -254,16 +250,28 @@ static void test_impossible(void **state)
     L->CDconst = 10; /* drag far above the weight at any glide */
     dmf_vehicle v0 = v;
     dmf_case c0 = c;
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0};
+    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
     dmf_trim_result r;
     char err[512];
     assert_int_equal(dmf_trim(&v, &c, &rq, &r, err, sizeof err), -1);
     assert_non_null(strstr(err, "gamma hit its bound -80 deg"));
     assert_memory_equal(&v, &v0, sizeof v);
     assert_memory_equal(&c, &c0, sizeof c);
-    rq = (dmf_trim_request){DMF_TRIM_SPEED, 15};
+    rq = (dmf_trim_request){DMF_TRIM_SPEED, 15, 0};
     assert_int_equal(dmf_trim(&v, &c, &rq, &r, err, sizeof err), -1);
-    assert_non_null(strstr(err, "no elevator"));
+    assert_non_null(strstr(err, "Cmde is 0"));
+    rq = (dmf_trim_request){DMF_TRIM_GAMMA, 0, 85 * M_PI / 180};
+    assert_int_equal(dmf_trim(&v, &c, &rq, &r, err, sizeof err), -1);
+    assert_non_null(strstr(err, "trim gamma: 85 deg is out of range"));
+    /* Level flight (CDconst back at 0): the thrust freed, positive, and
+     * written into the result only. */
+    rq = (dmf_trim_request){DMF_TRIM_GAMMA, 0, 0};
+    L->CDconst = 0;
+    v0 = v;
+    assert_int_equal(dmf_trim(&v, &c, &rq, &r, err, sizeof err), 0);
+    assert_true(r.control && strcmp(r.control->name, "thrust") == 0 && r.control_value > 0);
+    assert_memory_equal(&v, &v0, sizeof v);
+    assert_memory_equal(&c, &c0, sizeof c);
 }
 
 int main(void)

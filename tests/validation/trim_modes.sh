@@ -56,4 +56,30 @@ fit=$(printf '%s\n' "$OUT" | awk -v pi=$PI '
 echo "# modes trim: phugoid period $period s, zeta $zeta; the run: $fit (period, zeta, crossings, peaks)"
 assert_rel "case 3: the identified phugoid period is the run's (2 %)" "$period" "$(field 1 "$fit")" 0.02
 assert_rel "case 3: the identified phugoid damping ratio is the run's (15 %)" "$zeta" "$(field 2 "$fit")" 0.15
+
+# A flapping wing, the thesis' case 5 (scripts/thesis/case5.dmf: h0/c = 0.5,
+# f = 0.25 Hz) at dt = 0.0025 s instead of its 0.00065 s, to be quick: the
+# Floquet modes of the periodic trim.  The exponent continuing the phugoid
+# against the metrics of an 80-s run from the trim with a pitch-rate kick
+# of 0.5 deg/s (period_theta, zeta_theta: of theta's moving average over a
+# flapping period).  The wing's phugoid period (9.4 s) is longer than 2 T,
+# so here the branch of ln(mu) is not what the test exercises; the name is.
+C5='case copy drone-glide c5; set aero uvlm; set init.theta 1.66; set tail.incidence -2.58
+set flap.h0 0.1; set flap.f 0.25; set dt 0.0025'
+run_dmf -q --db :memory: "$TOP/data/drone.dmf" -c "$C5; modes trim"
+assert_rc "case 5, flapping: modes trim runs" 0
+assert_match "Floquet: the method said" "$OUT" \
+    "^# Floquet modes of the periodic trim \(period 4 s; .*the monodromy matrix from 9 perturbed periods, each after 1 warm-up cycle; exponents ln\(mu\)/T$"
+assert_match "Floquet: the phugoid's multiplier printed" "$OUT" "^# phugoid +[-0-9.e]+ +[-0-9.e]+ +0\.[0-9]+$"
+assert_match "Floquet: a lateral mode continued too" "$OUT" "^dutch-roll "
+mu=$(printf '%s\n' "$OUT" | awk '$1 == "#" && $2 == "phugoid" { print $5 }')
+re=$(mode_of "$OUT" phugoid 2)
+assert_rel "Floquet: the exponent's re is ln|mu|/T" "$re" "$(awk -v m="$mu" 'BEGIN { print log(m) / 4 }')" 1e-6
+period=$(mode_of "$OUT" phugoid 6) zeta=$(mode_of "$OUT" phugoid 4)
+run_dmf -q --db "$TMPD/c5.db" "$TOP/data/drone.dmf" -c "$C5; trim; set init.q 0.5; run 80; metrics theta"
+assert_rc "case 5 from the trim, kicked, 80 s" 0
+line=$(printf '%s\n' "$OUT" | awk '$1 == "theta"')
+echo "# Floquet phugoid: period $period s, zeta $zeta; the run's metrics: $line"
+assert_rel "case 5: the Floquet phugoid's period is the run's period_theta (3 %)" "$period" "$(field 9 "$line")" 0.03
+assert_rel "case 5: its damping ratio is the run's zeta_theta (15 %)" "$zeta" "$(field 11 "$line")" 0.15
 done_testing
