@@ -105,7 +105,10 @@ static int store_trim_modes(dmf_session *S, const dmf_trim_result *tr, const dmf
 {
     if (!S->ws.settings.store_runs) return CMD_OK;
     dmf_store *st = session_store(S);
-    if (!st) return CMD_ERROR;
+    if (!st) { /* as a run that cannot be stored: the modes are printed all the same */
+        fprintf(stderr, "warning: modes not stored: %s\n", S->err);
+        return CMD_OK;
+    }
     dmf_mode_set_record rec = {fit->floquet ? "floquet" : fit->runs ? "identified" : "jacobian",
                                tr->vT, tr->alpha, tr->gamma, tr->theta,
                                fit->floquet ? tr->period : NAN, fit->runs,
@@ -124,8 +127,10 @@ static int store_trim_modes(dmf_session *S, const dmf_trim_result *tr, const dmf
     }
     int64_t id;
     if (dmf_store_save_modes(st, &rec, rows, n, cur_vehicle(S), cur_case(S), &S->ws.settings, &id,
-                             S->err, sizeof S->err) != 0)
-        return CMD_ERROR;
+                             S->err, sizeof S->err) != 0) {
+        fprintf(stderr, "warning: modes not stored: %s\n", S->err);
+        return CMD_OK;
+    }
     if (!S->quiet) fprintf(stderr, "stored modes as mode set %lld (tables mode_sets, modes, mode_vectors)\n",
                            (long long)id);
     return CMD_OK;
