@@ -203,7 +203,9 @@ static void test_flapping_periodic(void **state)
 
 /* dmf_trim_sim: the run at a cycle start (for `modes trim`): after one
  * period it stands within a step past T, and the state at T exactly is the
- * trimmed one.  A coarse flapping case (dt 0.002 s, f = 1 Hz) to be quick. */
+ * one-period map's (dmf_trim_cycle_map: the first cycle start of a run from
+ * the trim, which returns to the trim only to half the prerolled wake's
+ * start error).  A coarse flapping case (dt 0.002 s, f = 1 Hz) to be quick. */
 static void test_trim_sim_at_cycle_start(void **state)
 {
     (void)state;
@@ -226,11 +228,13 @@ static void test_trim_sim_at_cycle_start(void **state)
     dmf_sim *sim = dmf_trim_sim(&r, 1, U, err, sizeof err);
     if (!sim) fail_msg("%s", err);
     assert_true(sim->now.t >= r.period && sim->now.t < r.period + r.cas.dt);
-    double x[4];
+    double x[4], map[2][DMF_TRIM_NX];
     body_state(U, x);
-    for (int i = 0; i < 2; i++) assert_close(x[i], r.x[i], 1e-9 * r.vT);
-    assert_close(x[2], r.x[2], 1e-9);
-    assert_close(x[3], r.x[3], 1e-9);
+    if (dmf_trim_cycle_map(&r.vehicle, &r.cas, r.period, 1, map, NULL, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    for (int i = 0; i < 2; i++) assert_close(x[i], map[1][i], 1e-9 * r.vT);
+    assert_close(x[2], map[1][2], 1e-9);
+    assert_close(x[3], map[1][3], 1e-9);
     dmf_sim_free(sim);
     sim = dmf_trim_sim(&r, 0, U, err, sizeof err);
     if (!sim) fail_msg("%s", err);
@@ -247,6 +251,7 @@ static void test_impossible(void **state)
     dmf_case c;
     test_load_script("data/drone.dmf", &v, &c);
     dmf_linear_config *L = dmf_vehicle_linear(&v);
+    const double CDconst = L->CDconst;
     L->CDconst = 10; /* drag far above the weight at any glide */
     dmf_vehicle v0 = v;
     dmf_case c0 = c;
@@ -263,10 +268,10 @@ static void test_impossible(void **state)
     rq = (dmf_trim_request){DMF_TRIM_GAMMA, 0, 85 * M_PI / 180};
     assert_int_equal(dmf_trim(&v, &c, &rq, &r, err, sizeof err), -1);
     assert_non_null(strstr(err, "trim gamma: 85 deg is out of range"));
-    /* Level flight (CDconst back at 0): the thrust freed, positive, and
-     * written into the result only. */
+    /* Level flight (the drone's own CDconst again): the thrust freed,
+     * positive (it holds the constant drag), and written into the result only. */
     rq = (dmf_trim_request){DMF_TRIM_GAMMA, 0, 0};
-    L->CDconst = 0;
+    L->CDconst = CDconst;
     v0 = v;
     assert_int_equal(dmf_trim(&v, &c, &rq, &r, err, sizeof err), 0);
     assert_true(r.control && strcmp(r.control->name, "thrust") == 0 && r.control_value > 0);
