@@ -78,7 +78,7 @@ assert_rel "Floquet: the exponent's re is ln|mu|/T" "$re" "$(awk -v m="$mu" 'BEG
 period=$(mode_of "$OUT" phugoid 6) zeta=$(mode_of "$OUT" phugoid 4)
 run_dmf -q --db "$TMPD/c5.db" "$TOP/data/drone.dmf" -c "$C5; trim; set init.q 0.5; run 80; metrics theta"
 assert_rc "case 5 from the trim, kicked, 80 s" 0
-line=$(printf '%s\n' "$OUT" | awk '$1 == "theta"')
+line=$(printf '%s\n' "$OUT" | awk '$1 == "theta" && $2 == "deg"') # the metrics row, not trim's theta
 echo "# Floquet phugoid: period $period s, zeta $zeta; the run's metrics: $line"
 assert_rel "case 5: the Floquet phugoid's period is the run's period_theta (3 %)" "$period" "$(field 9 "$line")" 0.03
 assert_rel "case 5: its damping ratio is the run's zeta_theta (15 %)" "$zeta" "$(field 11 "$line")" 0.15
