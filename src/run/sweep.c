@@ -214,7 +214,7 @@ static const char *const status_name[] = {
 
 int dmf_sweep_trim(dmf_vehicle *v, dmf_case *c, char *err, size_t n)
 {
-    const dmf_trim_request glide = {DMF_TRIM_GLIDE, 0};
+    const dmf_trim_request glide = {.kind = DMF_TRIM_GLIDE};
     dmf_trim_result r;
     if (dmf_trim(v, c, &glide, &r, err, n) != 0) return -1; /* its message names the trim */
     *v = r.vehicle;

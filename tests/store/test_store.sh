@@ -217,6 +217,31 @@ assert_eq "migration 6 -> 7: the same tables and views as a new database" \
 assert_eq "migration 6 -> 7: runs has the columns of a new database" \
     "$(sqlite3 "$TMPD/v6.db" "SELECT group_concat(name) FROM pragma_table_info('runs')")" \
     "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM pragma_table_info('runs')")"
+# Version 7 -> 8: the tables of `modes trim` added, the runs kept (tests/store/schema_v7.sql).
+sqlite3 "$TMPD/v7.db" < tests/store/schema_v7.sql && sqlite3 "$TMPD/v7.db" "PRAGMA user_version = 7;
+    INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
+    VALUES (1, 'a', 'a', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', '0.1.0');"
+run_dmf --db "$TMPD/v7.db" "$TOP/data/drone.dmf" -c 'db info; modes trim'
+assert_match "migration 7 -> now: the database is at version $SCHEMA_VERSION" "$OUT" "^schema version $SCHEMA_VERSION$"
+assert_match "migration 7 -> 8: the run is kept" "$OUT" "^runs 1$"
+assert_match "migration 7 -> 8: modes trim stores its modes there" "$ERR" "^stored modes as mode set 1 "
+assert_eq "migration 7 -> 8: the same tables and views as a new database" \
+    "$(sqlite3 "$TMPD/v7.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \
+    "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")"
+# The stored modes are the printed ones: the drone's phugoid, its
+# eigenvector (9 states), the trim and the parameters it was found for.
+phugoid_re=$(printf '%s\n' "$OUT" | awk '$1 == "phugoid" { print $2 }')
+assert_rel "modes: the phugoid's re as printed" \
+    "$(sqlite3 "$TMPD/v7.db" "SELECT re FROM modes WHERE mode_set = 1 AND name = 'phugoid'")" "$phugoid_re" 1e-5
+assert_eq "modes: the mode set says how and for what" \
+    "$(sqlite3 "$TMPD/v7.db" "SELECT vehicle_name, case_name, aero, method, printf('%.4f', vT) FROM mode_sets")" \
+    "drone|drone-glide|linear|jacobian|19.9340"
+assert_eq "modes: 9 eigenvector components per mode" \
+    "$(sqlite3 "$TMPD/v7.db" "SELECT count(*) FROM mode_vectors WHERE mode_set = 1 AND name = 'phugoid'")" 9
+assert_eq "modes: the parameters as a run's (CDconst)" \
+    "$(sqlite3 "$TMPD/v7.db" "SELECT scope FROM mode_set_params WHERE mode_set = 1 AND name = 'CDconst'")" "vehicle"
+run_dmf --db "$TMPD/v7.db" "$TOP/data/drone.dmf" -c 'set store.runs off; modes trim'
+assert_eq "modes: store.runs off stores none" "$(sqlite3 "$TMPD/v7.db" "SELECT count(*) FROM mode_sets")" 1
 sqlite3 "$TMPD/new.db" "CREATE TABLE future(x); PRAGMA user_version = 9"
 before=$(cksum < "$TMPD/new.db")
 run_dmf --db "$TMPD/new.db" -c 'db info'
