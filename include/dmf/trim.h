@@ -71,8 +71,6 @@ typedef struct {
 int dmf_trim(const dmf_vehicle *v, const dmf_case *c, const dmf_trim_request *rq,
              dmf_trim_result *out, char *err, size_t errlen);
 
-/* Does case c flap its wing (a periodic trim)?  The period (s) or 0. */
-double dmf_trim_period(const dmf_vehicle *v, const dmf_case *c);
 
 /* Write a wings-level body state x into c's init.uI, init.wI, init.q and
  * init.theta (init.vI, init.p, init.r and init.phi to 0; heading and

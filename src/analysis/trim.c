@@ -13,6 +13,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include "dmf/metrics.h"
 #include "dmf/trim.h"
 
 #define DEG (M_PI / 180)
@@ -192,14 +193,6 @@ dmf_sim *dmf_trim_sim(const dmf_trim_result *r, int cycles, double U_start[DMF_N
         return NULL;
     }
     return sim;
-}
-
-double dmf_trim_period(const dmf_vehicle *v, const dmf_case *c)
-{
-    const dmf_aero_type *aero = dmf_aero_models[c->aero];
-    if (!aero->motion_period) return 0;
-    dmf_aero_setup setup = dmf_aero_setup_of(v, c);
-    return aero->motion_period(&setup);
 }
 
 /* ---- residuals ----------------------------------------------------------------- */
@@ -696,7 +689,7 @@ int dmf_trim(const dmf_vehicle *v, const dmf_case *c, const dmf_trim_request *rq
 {
     trim_ctx t = {0};
     memset(out, 0, sizeof *out);
-    double T = dmf_trim_period(v, c);
+    double T = dmf_flap_period(v, c); /* 0: a steady trim */
     if (refuse(v, c, rq, T, &t.control, err, errlen) != 0) return -1;
     t.v = *v;
     t.c = *c;

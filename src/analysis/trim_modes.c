@@ -357,7 +357,7 @@ static int held_wing_modes(const dmf_trim_result *tr, dmf_mode *modes, char *err
     static const char *const held[] = {"flap.h0", "flap.theta0"};
     for (size_t i = 0; i < sizeof held / sizeof held[0]; i++)
         if (dmf_param_set_si(dmf_param_find(held[i]), target, 0, err, errlen) != 0) return -1;
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
+    dmf_trim_request rq = {.kind = DMF_TRIM_GLIDE};
     dmf_trim_result still;
     if (dmf_trim(&v, &c, &rq, &still, err, errlen) != 0) return -1;
     dmf_trim_fit fit;

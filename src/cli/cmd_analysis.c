@@ -93,7 +93,7 @@ static int print_matrices(dmf_session *S, dmf_linsys sys)
  * number, or -1 with S->err. */
 static int trim_and_modes(dmf_session *S, dmf_trim_result *tr, dmf_mode *modes, dmf_trim_fit *fit)
 {
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
+    dmf_trim_request rq = {.kind = DMF_TRIM_GLIDE};
     if (dmf_trim(cur_vehicle(S), cur_case(S), &rq, tr, S->err, sizeof S->err) != 0) return -1;
     return dmf_trim_modes(tr, DMF_TRIM_MODES_WINDOW, modes, fit, S->err, sizeof S->err);
 }

@@ -217,13 +217,13 @@ static long compare_table(dmf_session *S, const char *label, char **words, int n
 }
 
 /* compare ID ID... METRIC...: the metrics named, in that order, side by side. */
-static int compare_named_metrics(dmf_session *S, char **ids_words, int nruns, const int64_t *ids,
-                                 char **names, int nnames)
+static int compare_named_metrics(dmf_session *S, dmf_store *st, char **ids_words, int nruns,
+                                 const int64_t *ids, char **names, int nnames)
 {
     dmf_compare_row *rows, *picked = malloc((size_t)nnames * sizeof *picked);
     size_t n;
     if (!picked) return cli_error(S, "out of memory");
-    if (dmf_store_compare_metrics(S->ws.store, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) {
+    if (dmf_store_compare_metrics(st, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) {
         free(picked);
         return CMD_ERROR;
     }
@@ -263,7 +263,7 @@ int compare_runs(dmf_session *S, int argc, char **argv)
         snprintf(idtext[i], sizeof idtext[i], "%lld", (long long)ids[i]);
         idwords[i] = idtext[i];
     }
-    if (nnames > 0) return compare_named_metrics(S, idwords, nruns, ids, argv + 1 + nruns, nnames);
+    if (nnames > 0) return compare_named_metrics(S, st, idwords, nruns, ids, argv + 1 + nruns, nnames);
     dmf_compare_row *rows;
     size_t n;
     if (dmf_store_compare_params(st, ids, nruns, &rows, &n, S->err, sizeof S->err) != 0) return CMD_ERROR;

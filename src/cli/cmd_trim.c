@@ -53,7 +53,7 @@ static void print_trim(dmf_session *S, dmf_trim_kind kind, const dmf_trim_result
 
 int cmd_trim(dmf_session *S, int argc, char **argv)
 {
-    dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
+    dmf_trim_request rq = {.kind = DMF_TRIM_GLIDE};
     if (argc > 1) {
         int speed = strcmp(argv[1], "vT") == 0, gamma = strcmp(argv[1], "gamma") == 0;
         if (!(speed || gamma) || argc < 3)
