@@ -163,6 +163,7 @@ typedef struct {
     /* 1 (the default): solve half the span with its mirror image while the
      * flight is symmetric (see Symmetry above); 0: always the full span. */
     int symmetry;
+    int precision;            /* DMF_UVLM_PRECISION_*: the kernel's terms (uvlm_kernel.c) */
     /* The set-up's progress (NULL: none), read by dmf_uvlm_create only:
      * reported by stage (the influence matrix, its LU factors, the
      * prerolled wake's influence, ...) several times a second on a large
@@ -194,6 +195,8 @@ typedef struct {
     int wake_rows;   /* rings of wake the wing sees: the new row, the kept rows, the far row */
     double travel;   /* largest distance a shedding-line point moved in this step, chords */
 } dmf_uvlm_forces;
+
+enum { DMF_UVLM_PRECISION_DOUBLE, DMF_UVLM_PRECISION_MIXED };
 
 typedef struct dmf_uvlm dmf_uvlm;
 
@@ -294,6 +297,7 @@ typedef struct {
     const double *l2s, *l2c; /* NULL when core2 == 0 */
     int nrows, ncols;
     double core2;
+    int mixed; /* 1: single-precision terms summed in double (uvlm.precision mixed) */
 } dmf_uvlm_lattice;
 
 typedef struct dmf_uvlm_work dmf_uvlm_work;

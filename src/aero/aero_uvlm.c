@@ -30,6 +30,7 @@ static const char *const wake_names[] = {[DMF_UVLM_WAKE_PRESCRIBED] = "prescribe
 static const char *const start_names[] = {[DMF_UVLM_START_PREROLLED] = "prerolled",
                                           [DMF_UVLM_START_IMPULSIVE] = "impulsive", NULL};
 static const char *const symmetry_names[] = {"off", "auto", NULL}; /* cfg.symmetry 0, 1 */
+static const char *const precision_names[] = {"double", "mixed", NULL}; /* DMF_UVLM_PRECISION_* */
 static const char *const suction_names[] = {[DMF_UVLM_SUCTION_KP] = "kp",
                                             [DMF_UVLM_SUCTION_FULL] = "full",
                                             [DMF_UVLM_SUCTION_NONE] = "none", NULL};
@@ -60,6 +61,7 @@ typedef struct {
     int coupling;              /* coupling_scheme */
     double settle;             /* s: a flapping input's change reaches the wing in this time */
     int symmetry;              /* 1 (auto): the half span while the flight is symmetric */
+    int precision;             /* DMF_UVLM_PRECISION_*: the Biot-Savart terms' */
 } uvlm_case_config;
 DMF_MODEL_CFG_FITS(uvlm_case_config);
 
@@ -115,6 +117,9 @@ static const dmf_param uvlm_params[] = {
             "option 2: auto (solve half the span with its mirror image while the flight is "
             "symmetric: no sideslip, roll or yaw rate, a symmetric wind; the same loads to "
             "round-off at half the cost) or off (always the full span)"),
+    CCHOICE("uvlm.precision", precision, precision_names, "double",
+            "option 2: the Biot-Savart terms in double or mixed precision (single-precision "
+            "terms summed in double: about twice as fast, the error in the man page)"),
     CCHOICE("uvlm.coupling", coupling, coupling_names, "explicit",
             "option 2: explicit (loads handed over once per step, the seed) or partitioned (the "
             "wing's heave added mass moved to the body's side: stable for light vehicles)"),
@@ -196,6 +201,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     cfg.start = (dmf_uvlm_start)cc->start;
     cfg.suction = (dmf_uvlm_suction)cc->suction;
     cfg.symmetry = cc->symmetry;
+    cfg.precision = cc->precision;
     cfg.kin.h0 = cc->flap.h0;
     cfg.kin.f = cc->flap.f;
     cfg.kin.theta_m = cc->flap.thetaM + vc->wing.incidence;

@@ -475,6 +475,8 @@ static int solve_threads(dmf_uvlm *s, int npts, int *probing)
     return *probing == 2 ? s->nthreads : 1;
 }
 
+static int mixed(const dmf_uvlm *s) { return s->cfg.precision == DMF_UVLM_PRECISION_MIXED; }
+
 static void kernel(dmf_uvlm *s, const dmf_uvlm_lattice *L, int npts, const double *px,
                    const double *py, const double *pz, double *u, double *v, double *w)
 {
@@ -592,7 +594,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
         strengths(s, npr, cored);
         dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, cored ? s->ll2s : NULL,
                               cored ? s->ll2c : NULL, npr, s->np1,
-                              cored ? s->cfg.core * s->cfg.core : 0};
+                              cored ? s->cfg.core * s->cfg.core : 0, mixed(s)};
         kernel(s, &L, nsolve, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
         for (int i = 0; i < nx; i++)
             for (int j = 0; j < ncol; j++) {
@@ -746,7 +748,7 @@ static void wake_velocities(dmf_uvlm *s)
     int tot = nx + npr;
     strengths(s, tot, 1);
     dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, s->ll2s, s->ll2c, tot, np1,
-                          s->cfg.core * s->cfg.core};
+                          s->cfg.core * s->cfg.core, mixed(s)};
     int npts = (s->nr + 1) * np1;
     if (!s->tree) {
         kernel(s, &L, npts, s->wx, s->wy, s->wz, s->vwx, s->vwy, s->vwz);
@@ -1207,7 +1209,7 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
         for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
         int nrings, npr = wake_lattice(s, P0, 0, 0, &nrings);
         strengths(s, npr, 0);
-        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0};
+        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0, mixed(s)};
         dmf_uvlm_induce(s->work, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
         for (int k = 0; k < n; k++)
             Wv[(size_t)jj * n + k] = m3_tmul_v(&P0->Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;

@@ -1,0 +1,152 @@
+/* test_uvlm_precision.c - uvlm.precision mixed (uvlm_kernel.c): the
+ * single-precision terms against the double-precision kernel.
+ *
+ * The bounds: a float carries 6e-8 relative; each term of the sum is good
+ * to a few of those, and terms of both signs cancel in a wake (the sides of
+ * a ring), so the sum may lose a factor of ten or so: 1e-6 of the rms
+ * velocity is the bound on the lattice.  The solver keeps the nearest wake
+ * rows in double, where the largest terms are, so its circulations are
+ * closer, 1e-8 relative (measured: 2e-9), and its loads 5e-8 (measured:
+ * 1e-8; the load is a difference of the circulation's rate and the wake's
+ * velocities, which gives back part of the gain). */
+#include <stdlib.h>
+#include <string.h>
+#include "testutil.h"
+#include "rolledwake.h"
+#include "uvlmtest.h"
+
+#define DEG (M_PI / 180)
+
+static void induce(const dmf_uvlm_lattice *L, int threads, int npts, const double *px,
+                   const double *py, const double *pz, double *u, double *v, double *w)
+{
+    dmf_uvlm_work *wk = dmf_uvlm_work_new(threads, L->nrows * L->ncols);
+    assert_non_null(wk);
+    dmf_uvlm_induce(wk, L, npts, px, py, pz, u, v, w);
+    dmf_uvlm_work_free(wk);
+}
+
+/* max error / rms of mixed against double on T, shifted by (X, 0, 0). */
+static double mixed_error(lattice *T, double X)
+{
+    static double u0[MAXP], v0[MAXP], w0[MAXP], u[MAXP], v[MAXP], w[MAXP];
+    const int np = T->L.nrows * T->L.ncols;
+    for (int q = 0; q < np; q++) T->x[q] += X;
+    for (int i = 0; i < T->npts; i++) T->px[i] += X;
+    dmf_uvlm_lattice L = T->L;
+    induce(&L, 1, T->npts, T->px, T->py, T->pz, u0, v0, w0);
+    L.mixed = 1;
+    induce(&L, 1, T->npts, T->px, T->py, T->pz, u, v, w);
+    for (int q = 0; q < np; q++) T->x[q] -= X;
+    for (int i = 0; i < T->npts; i++) T->px[i] -= X;
+    return max_error(T->npts, u0, v0, w0, u, v, w);
+}
+
+/* Collocation points of the 4 x 20 wing in the drone's rolled wake (no
+ * core): within 1e-6, and as close 10 km from the origin (the distances
+ * are formed in double; coordinates rounded to float there would leave
+ * 1e-3 m).  The wake of the rolled lattice starts at row 4, so this is the
+ * single-precision sum of the whole wake. */
+static void test_mixed_kernel_within_bound(void **state)
+{
+    (void)state;
+    static lattice T;
+    rolled_wake(&T);
+    T.L.core2 = 0;
+    T.npts = 0;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 20; j++, T.npts++) {
+            int q = i * 21 + j;
+            T.px[T.npts] = 0.5 * (T.x[q] + T.x[q + 21]);
+            T.py[T.npts] = 0.5 * (T.y[q] + T.y[q + 1]);
+            T.pz[T.npts] = 0;
+        }
+    double e0 = mixed_error(&T, 0), e1 = mixed_error(&T, 1e4);
+    print_message("mixed error %.3g (at the origin), %.3g (10 km away)\n", e0, e1);
+    assert_true(e0 < 1e-6);
+    assert_true(e1 < 1e-6);
+    assert_true(e0 > 0); /* the single-precision path ran */
+}
+
+/* The free wake's lattice (a core) is summed in double whatever the
+ * setting: the free wake's points lie on its own segments' lines, where
+ * single precision loses the small distances. */
+static void test_cored_lattice_stays_double(void **state)
+{
+    (void)state;
+    static lattice T;
+    rolled_wake(&T);
+    assert_true(T.L.core2 > 0);
+    assert_true(mixed_error(&T, 0) == 0);
+}
+
+static dmf_uvlm *pitching_wing(int precision, int threads, int symmetry, dmf_uvlm_forces *f)
+{
+    dmf_uvlm_config c;
+    dmf_uvlm_defaults(&c);
+    c.spacing = DMF_UVLM_SPACING_COSINE;
+    c.precision = precision;
+    c.threads = threads;
+    c.symmetry = symmetry;
+    dmf_uvlm_motion m = {{-20 * cos(2 * DEG), 0, -20 * sin(2 * DEG)}, {0, 0, 0}, NULL};
+    dmf_uvlm *s = make(&c, &m);
+    for (int k = 1; k <= 1500; k++) {
+        m.omega[1] = 0.1 * sin(0.01 * k);
+        assert_int_equal(dmf_uvlm_advance(s, k * c.dt, &m, f), 0);
+    }
+    return s;
+}
+
+/* The drone's wing pitching for 1500 steps (62 wake rows): the loads and
+ * circulations of mixed precision within 1e-8 of double's. */
+static void test_mixed_solver_close_to_double(void **state)
+{
+    (void)state;
+    for (int symmetry = 0; symmetry < 2; symmetry++) {
+        dmf_uvlm_forces fd, fm;
+        dmf_uvlm *sd = pitching_wing(DMF_UVLM_PRECISION_DOUBLE, 1, symmetry, &fd);
+        dmf_uvlm *sm = pitching_wing(DMF_UVLM_PRECISION_MIXED, 1, symmetry, &fm);
+        int nx, ny;
+        dmf_uvlm_panels(sd, &nx, &ny);
+        const double *gd = dmf_uvlm_gamma(sd), *gm = dmf_uvlm_gamma(sm);
+        double gmax = 0, emax = 0;
+        for (int k = 0; k < nx * ny; k++) {
+            gmax = fmax(gmax, fabs(gd[k]));
+            emax = fmax(emax, fabs(gm[k] - gd[k]));
+        }
+        print_message("symmetry %d: CL %.12f / %.12f, Gamma error %.3g relative\n", symmetry, fd.CL,
+                      fm.CL, emax / gmax);
+        assert_true(emax > 0);
+        assert_true(emax < 1e-8 * gmax);
+        assert_rel(fm.CL, fd.CL, 5e-8);
+        assert_close(fm.CM, fd.CM, 5e-8 * fabs(fd.CL)); /* CM is small about this reference */
+        assert_rel(fm.F[0], fd.F[0], 5e-8);
+        dmf_uvlm_destroy(sd);
+        dmf_uvlm_destroy(sm);
+    }
+}
+
+/* Mixed precision is as reproducible as double: one thread or two, the
+ * same bits. */
+static void test_mixed_threads_change_no_bit(void **state)
+{
+    (void)state;
+    dmf_uvlm_forces f1, f2;
+    dmf_uvlm *s1 = pitching_wing(DMF_UVLM_PRECISION_MIXED, 1, 0, &f1);
+    dmf_uvlm *s2 = pitching_wing(DMF_UVLM_PRECISION_MIXED, 2, 0, &f2);
+    assert_memory_equal(&f1, &f2, sizeof f1);
+    assert_memory_equal(dmf_uvlm_gamma(s1), dmf_uvlm_gamma(s2), 80 * sizeof(double));
+    dmf_uvlm_destroy(s1);
+    dmf_uvlm_destroy(s2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mixed_kernel_within_bound),
+        cmocka_unit_test(test_cored_lattice_stays_double),
+        cmocka_unit_test(test_mixed_solver_close_to_double),
+        cmocka_unit_test(test_mixed_threads_change_no_bit),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
