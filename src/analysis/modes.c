@@ -197,7 +197,7 @@ int dmf_excite(const dmf_vehicle *v, const dmf_mode *mode, dmf_linsys sys, doubl
     c->phi = -phi_fm; c->theta = theta; c->psi = 0;
     mat3 R = dmf_quat_to_dcm(dmf_quat_from_euler(c->phi, c->theta, c->psi));
     vec3 vI = m3_tmul_v(&R, dmf_fm_to_body(v_fm)), wB = dmf_fm_to_body(w_fm);
-    c->x = c->y = c->z = 0;
+    c->x = c->y = 0; /* init.z stays: the altitude (the air, the ground) */
     c->uI = vI.x; c->vI = vI.y; c->wI = vI.z;
     c->p = wB.x; c->q = wB.y; c->r = wB.z;
     return 0;

@@ -91,7 +91,8 @@ const dmf_command dmf_commands[] = {
      "variables in their units (deg, deg/s) with < <= > >= == !=, joined by and/or, as in `run "
      "until z < 0 or abs(phi) > 60 max 200`; the run is stored with the status stopped and the "
      "condition. With stop.ground on (the default) a run stops, with the status ground, at the "
-     "first step below z = 0 when its case starts above it (init.z > 0). "
+     "first step below z = 0 unless its case starts below it (init.z < 0); the default case "
+     "starts at z = 0 and so stops as it falls (`set init.z` gives it an altitude). "
      "With store.runs on, the run is stored while it goes on (one sample per store.dt of "
      "flight, or every store.every-th step, and the last), every half second of wall time "
      "and after each run or step, until `reset` starts a new one (so does making another "
@@ -190,7 +191,7 @@ const dmf_command dmf_commands[] = {
      "start from the reference condition (or the trim) perturbed along a mode",
      "Sets the case's initial state to the reference condition plus the mode's eigenvector "
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
-     "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes` (the option-1 "
+     "AMPLITUDE (default 0.01), then resets; x and y go to 0, init.z (the altitude) stays. MODE is a name printed by `modes` (the option-1 "
      "derivatives). `excite trim MODE` trims (as `trim`: init.* and any freed control "
      "written) and starts on a mode printed by `modes trim` instead: the trimmed state plus "
      "that mode's eigenvector, scaled the same way by vT (for a flapping wing a Floquet mode, "

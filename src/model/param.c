@@ -69,7 +69,7 @@ static const dmf_param core_params[] = {
                      "Atmosphere at the CG's altitude z (-5 km to 80 km; rho, Tair, pair, a)"),
     DMF_PARAM_CHOICE("stop.ground", DMF_SCOPE_CASE, dmf_case, stop_ground, dmf_onoff_names, "on",
                      "on: `run` stops, with the status ground, at the first step that takes z below 0 "
-                     "when the case starts above it (init.z > 0)"),
+                     "unless the case starts below it (init.z < 0)"),
     /* session settings */
     SCHOICE("store.runs", store_runs, dmf_onoff_names, "on", "store every run in the database"),
     DMF_PARAM_AUTO("store.dt", DMF_SCOPE_SETTINGS, dmf_settings, store_dt, "s", 0, 1e6, 1,

@@ -55,9 +55,9 @@ dmf_sim *dmf_ws_build_sim(dmf_workspace *w, const dmf_vehicle *v, const dmf_case
     catch_stop_signals(old);
     dmf_progress watched = {&w->setup_progress, setup_report};
     dmf_sim *sim = dmf_sim_create_reporting(v, c, recording, &watched, err, n);
-    /* Armed for a case that starts above the ground: one at z = 0 (no
-     * altitude given, or put there by `excite`) or below it flies on. */
-    if (sim) sim->stop.ground = c->stop_ground && c->z > 0;
+    /* Armed for a case that starts on or above the ground; one that starts
+     * below it flies on (it was put there on purpose). */
+    if (sim) sim->stop.ground = c->stop_ground && c->z >= 0;
     release_stop_signals(old);
     dmf_progress_report(&w->setup_progress, NULL, 1); /* the end: the display goes */
     w->setup_signal = interrupted;

@@ -226,9 +226,12 @@ static int stop_due(dmf_sim *sim)
 {
     if (sim->stop.ground && sim->now.U[DMF_Z] < 0) {
         sim->stopped = DMF_STOP_GROUND;
+        /* A case that starts at z = 0 was most likely given no altitude. */
         snprintf(sim->stop_msg, sizeof sim->stop_msg, "reached the ground at t = %.6g s (z = %.3g m "
-                 "after the step); `set stop.ground off` and `reset` fly on below z = 0",
-                 sim->now.t, sim->now.U[DMF_Z]);
+                 "after the step); %s", sim->now.t, sim->now.U[DMF_Z],
+                 sim->cas.z == 0 ? "the case started at z = 0 m: `set init.z` gives it an altitude, "
+                                   "`set stop.ground off` flies on (then `reset`)"
+                                 : "`set stop.ground off` and `reset` fly on below z = 0");
         return 1;
     }
     if (!sim->stop.until || dmf_sim_current_loads(sim) != 0) return 0; /* the loop reports a failure */

@@ -75,8 +75,26 @@ assert_eq "stop.ground: stored with the status ground" \
     "$(sqlite3 "$DB" "SELECT status FROM runs ORDER BY id DESC LIMIT 1")" "ground"
 run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z 10; set stop.ground off; run 10; print t'
 assert_match "stop.ground off: flies on below 0" "$OUT" "^10\.0"
-run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z 0; run 1; print t'
-assert_match "a case that starts at z = 0 (no altitude given) flies on" "$OUT" "^1\.0"
+# A case that starts at z = 0 (the default case: no altitude given) stops
+# too.  Let go from rest with aero none and ab2: the Euler first step
+# leaves z at 0 (z' = wI = 0), the second takes it to 1.5 dt (-g dt) =
+# -1.5 g dt^2 = -1.4715e-05 m at dt = 0.001 s; the line says why and what to do.
+run_dmf -q --db "$DB" -c 'run 1; print t z; set init.z 100; reset; run 1; print t z' \
+    -c 'set init.z 0; set stop.ground off; reset; run 1; print t z'
+assert_rc "a case that starts at z = 0: ran" 0
+assert_close "a case that starts at z = 0: stops after two steps" "$(cell 1 1)" 0.002 1e-15
+assert_close "a case that starts at z = 0: z = -1.5 g dt^2" "$(cell 1 2)" "$(awk 'BEGIN { print -1.5 * 9.81 * 1e-6 }')" 1e-15
+assert_eq "a case that starts at z = 0: the line says it started there and what to do" "$(printf '%s\n' "$ERR" | head -1)" \
+    "reached the ground at t = 0.002 s (z = -1.47e-05 m after the step); the case started at z = 0 m: \`set init.z\` gives it an altitude, \`set stop.ground off\` flies on (then \`reset\`)"
+assert_eq "a case that starts at z = 0: stored with the status ground and the line" \
+    "$(sqlite3 "$DB" "SELECT status, message LIKE '%the case started at z = 0 m%' FROM runs ORDER BY id DESC LIMIT 1 OFFSET 2")" "ground|1"
+assert_close "after it, set init.z and reset: the run flies 1 s" "$(cell 2 1)" 1 1e-12
+assert_close "... from 100 m: z = 100 - g t^2/2 + g dt^2/2 (ab2)" "$(cell 2 2)" \
+    "$(awk 'BEGIN { printf "%.17g", 100 - 9.81 / 2 + 9.81 * 1e-6 / 2 }')" 1e-9
+assert_close "after it, set stop.ground off and reset: the run flies 1 s" "$(cell 3 1)" 1 1e-12
+assert_close "... below z = 0: z = -g t^2/2 + g dt^2/2" "$(cell 3 2)" \
+    "$(awk 'BEGIN { printf "%.17g", -9.81 / 2 + 9.81 * 1e-6 / 2 }')" 1e-9
+assert_eq "only the first stopped: one line on stderr" "$(printf '%s\n' "$ERR" | grep -c '')" 1
 run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z -10; run 1; print t'
 assert_match "a case that starts below 0 flies on" "$OUT" "^1\.0"
 

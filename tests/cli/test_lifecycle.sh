@@ -19,6 +19,7 @@ assert_eq "each with its own vehicle and case" \
     "drone/drone-glide/1539 jetstar/jetstar-cruise/1000 "
 
 # Each way of switching: the next run is new (t = 1 after `run 1`, not 2).
+# (A new case falls from z = 0: stop.ground off, the point is the switch.)
 i=0
 for switch in 'vehicle new v2' 'vehicle copy default v3' 'vehicle use other' \
               'case new c2' 'case copy default c3' 'case use otherc' \
@@ -26,7 +27,7 @@ for switch in 'vehicle new v2' 'vehicle copy default v3' 'vehicle use other' \
     i=$((i + 1))
     db="$TMPD/w$i.db"
     run_dmf --db "$db" -c "vehicle new other; case new otherc; save vehicle saved; save case savedc
-vehicle use default; case use default; set g 0; run 1; $switch; run 1; print t"
+vehicle use default; case use default; set g 0; run 1; $switch; set stop.ground off; run 1; print t"
     assert_close "$switch: the next run starts afresh (t = 1 s)" "$(printf '%s\n' "$OUT" | tail -1)" 1 1e-12
     assert_eq "$switch: a second run is stored" "$(runs_in "$db")" 2
 done

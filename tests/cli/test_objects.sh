@@ -78,7 +78,7 @@ assert_eq "vehicles and cases have separate names" "$OUT" "  default${NL}* same$
 # --- show ---------------------------------------------------------------------------
 run_dmf -c 'show'
 assert_eq "show: current vehicle and case" "$OUT" "vehicle default, case default"
-run_dmf -c 'vehicle new v; case new c; step 3; show'
+run_dmf -c 'vehicle new v; case new c; set stop.ground off; step 3; show'
 assert_eq "show: with a run, its time and steps" "$OUT" "vehicle v, case c, t = 0.003 s after 3 steps"
 run_dmf -c "show m dt $EVERY init.theta stepper Zw"
 assert_rc "show NAME...: exit status 0" 0

@@ -12,27 +12,29 @@ EVERY=$("$DMF" -c 'help parameters' | awk '$1 ~ /^(record|store)\.every$/ { prin
 calc() { awk "BEGIN { printf \"%.17g\", $1 }"; }
 
 # --- step, print, run, reset ----------------------------------------------------
-run_dmf -c 'set init.uI 3; set dt 0.1; step 10; print t x'
+# The default case starts at z = 0 and falls: stop.ground off where the
+# point is the steps, not the ground (which would stop the run at once).
+run_dmf -c 'set stop.ground off; set init.uI 3; set dt 0.1; step 10; print t x'
 assert_rc "step 10: exit status 0" 0
 assert_eq "step 10, dt 0.1, aero none, uI 3: t = 1 and x = 3 exactly, tab-separated" "$OUT" "1${TAB}3"
 run_dmf -c 'set init.uI 0.1; print uI t; print t uI t'
 assert_eq "print: 17 significant digits, in the order given, repeats allowed" "$OUT" \
     "0.10000000000000001${TAB}0${NL}0${TAB}0.10000000000000001${TAB}0"
-run_dmf -c 'set dt 0.25; step; print t; step; step 2; print t'
+run_dmf -c 'set stop.ground off; set dt 0.25; step; print t; step; step 2; print t'
 assert_eq "step without N takes one step" "$OUT" "0.25${NL}1"
-run_dmf -c 'set dt 0.1; set tend 2; run; print t; show'
+run_dmf -c 'set stop.ground off; set dt 0.1; set tend 2; run; print t; show'
 assert_eq "run without TIME goes to tend" "$OUT" "2${NL}vehicle default, case default, t = 2 s after 20 steps"
-run_dmf -c 'set dt 0.1; set tend 2; run; run'
+run_dmf -c 'set stop.ground off; set dt 0.1; set tend 2; run; run'
 assert_rc "run at tend: exit status 0" 0
 assert_eq "run at tend: says so and does nothing" "$OUT" \
     "t = 2 s is already at tend = 2 s (\`run TIME\` goes further)"
-run_dmf -c 'set dt 0.1; set tend 2; run 0.5; run 0.3 s; print t; run 0; print t; run; print t'
+run_dmf -c 'set stop.ground off; set dt 0.1; set tend 2; run 0.5; run 0.3 s; print t; run 0; print t; run; print t'
 assert_eq "run TIME advances by TIME (also with s); run 0 does nothing; run goes on to tend" "$OUT" \
     "0.80000000000000004${NL}0.80000000000000004${NL}2"
 run_dmf -c "source data/drone.dmf; set $EVERY 0; run; show"
 assert_eq "run: 200 s at 0.00065 s is 307 693 steps (the last ends just past tend)" "$OUT" \
     "vehicle drone, case drone-glide, t = 200.00045 s after 307693 steps"
-run_dmf -c 'set dt 0.001; run 10; show'
+run_dmf -c 'set stop.ground off; set dt 0.001; run 10; show'
 assert_eq "run: 10 s at 0.001 s is exactly 10 000 steps" "$OUT" \
     "vehicle default, case default, t = 10 s after 10000 steps"
 run_dmf -c 'set init.z 5; set dt 0.1; step 7; reset; print t z wI; show'
@@ -47,8 +49,8 @@ assert_eq "reset applies edits made during the run" "$OUT" "0${TAB}7"
 # the only error is the Euler first step (eq. 2.20), which misses -g dt^2/2:
 #   z(t) = -g t^2/2 + g dt^2/2      (dt = 0.01: 4.905e-4 above -g t^2/2).
 # Rounding over 200 steps stays below 1e-11, so 1e-9 tells the two apart
-# by a factor of 5e5.
-run_dmf -c 'set aero none; set dt 0.01; set tend 2; set init.uI 3; run; print t x z uI wI'
+# by a factor of 5e5.  (stop.ground off: the fall from z = 0 goes below it.)
+run_dmf -c 'set stop.ground off; set aero none; set dt 0.01; set tend 2; set init.uI 3; run; print t x z uI wI'
 assert_rc "ballistic ab2: exit status 0" 0
 assert_close "ballistic ab2: t" "$(field 1 "$OUT")" 2 1e-12
 assert_close "ballistic ab2: x = uI t" "$(field 2 "$OUT")" 6 1e-9
@@ -56,11 +58,11 @@ assert_close "ballistic ab2: z = -g t^2/2 + g dt^2/2" "$(field 3 "$OUT")" "$(cal
 assert_close "ballistic ab2: uI stays" "$(field 4 "$OUT")" 3 1e-12
 assert_close "ballistic ab2: wI = -g t" "$(field 5 "$OUT")" -19.62 1e-9
 # Euler: z_n = -g dt^2 n (n - 1)/2 = -g t^2/2 + g t dt/2.
-run_dmf -c 'set stepper euler; set dt 0.01; run 2; print z'
+run_dmf -c 'set stop.ground off; set stepper euler; set dt 0.01; run 2; print z'
 assert_close "ballistic euler: z = -g t^2/2 + g t dt/2" "$OUT" "$(calc '-9.81 * 4 / 2 + 9.81 * 2 * 0.01 / 2')" 1e-9
 # RK4, and AB3/AB4 started with RK4, integrate a quadratic exactly.
 for s in rk4 ab3 ab4; do
-    run_dmf -c "set stepper $s; set dt 0.01; run 2; print z wI"
+    run_dmf -c "set stop.ground off; set stepper $s; set dt 0.01; run 2; print z wI"
     assert_rc "ballistic $s: exit status 0" 0
     assert_close "ballistic $s: z = -g t^2/2" "$(field 1 "$OUT")" -19.62 1e-9
     assert_close "ballistic $s: wI = -g t" "$(field 2 "$OUT")" -19.62 1e-9
@@ -78,7 +80,7 @@ for ax in p:phi q:theta r:psi; do
 done
 
 # --- show of the state ---------------------------------------------------------
-run_dmf -c 'set init.uI 3; set dt 0.1; step 10; show state'
+run_dmf -c 'set stop.ground off; set init.uI 3; set dt 0.1; step 10; show state'
 assert_eq "show state" "$OUT" "t = 1 s  (step 10, dt = 0.1 s)
 position  x = 3  y = 0  z = -4.85595 m (inertial)
 velocity  uI = 3  vI = 0  wI = -9.81 m/s (inertial)
@@ -124,7 +126,7 @@ assert_rel "print CL = m g / (rho vT^2 S / 2)" "$(field 1 "$vals")" "$(calc '2 *
 assert_close "print CD = CDconst" "$(field 2 "$vals")" 0.0141 1e-15
 
 # --- watch ----------------------------------------------------------------------
-run_dmf -c 'set dt 0.1; set init.uI 2; watch t x z every 3; step 10; step 2'
+run_dmf -c 'set stop.ground off; set dt 0.1; set init.uI 2; watch t x z every 3; step 10; step 2'
 assert_rc "watch: exit status 0" 0
 assert_eq "watch every 3: header, t = 0, every 3rd step and the last one" "$OUT" "# t[s]${TAB}x[m]${TAB}z[m]
 0${TAB}0${TAB}0
@@ -133,16 +135,16 @@ assert_eq "watch every 3: header, t = 0, every 3rd step and the last one" "$OUT"
 0.9${TAB}1.8${TAB}-3.924
 1${TAB}2${TAB}-4.85595
 1.2${TAB}2.4${TAB}-7.01415"
-run_dmf -c 'set dt 0.001; watch t every 100; run 1'
+run_dmf -c 'set stop.ground off; set dt 0.001; watch t every 100; run 1'
 assert_eq "watch during run: header plus 11 lines (0, 0.1, ... 1)" "$(printf '%s\n' "$OUT" | grep -c '')" 12
 assert_eq "watch during run: the last line is t = 1" "$(printf '%s\n' "$OUT" | tail -1)" "1"
 run_dmf -c 'set dt 0.5; watch t q CL alpha; step 2'
 assert_eq "watch: header units, none for coefficients" "$(printf '%s\n' "$OUT" | head -1)" \
     "# t[s]${TAB}q[deg/s]${TAB}CL${TAB}alpha[deg]"
 assert_lines "watch every 1: header, t = 0 and each step" "$OUT" 4
-run_dmf -c 'set dt 0.1; watch t; step 2; watch off; step 3; print t'
+run_dmf -c 'set stop.ground off; set dt 0.1; watch t; step 2; watch off; step 3; print t'
 assert_eq "watch off: no more lines" "$OUT" "# t[s]${NL}0${NL}0.1${NL}0.2${NL}0.5"
-run_dmf -c 'set dt 0.1; watch t; step 1; watch x t every 2; step 4'
+run_dmf -c 'set stop.ground off; set dt 0.1; watch t; step 1; watch x t every 2; step 4'
 assert_eq "a new watch replaces the old one, with a new header" "$OUT" \
     "# t[s]${NL}0${NL}0.1${NL}# x[m]${TAB}t[s]${NL}0${TAB}0.2${NL}0${TAB}0.4${NL}0${TAB}0.5"
 run_dmf -c 'set dt 0.1; watch t; step 2; reset; step 1'
@@ -236,6 +238,11 @@ assert_rc "excite: exit status 0" 0
 assert_close "excite short-period: resets to t = 0" "$(field 1 "$OUT")" 0 0
 assert_close "excite short-period (default 0.01): w = 0.01 u0, the largest part" "$(field 2 "$OUT")" -1.3633 1e-9
 assert_match "excite: the run restarts" "$OUT" "t = 0 s after 0 steps$"
+# excite keeps init.z, the altitude: the Jetstar's 2000 m, where the 1976
+# standard atmosphere (geometric 2000 m) has rho = 1.0066 kg/m^3.
+run_dmf -q --db :memory: -c 'source data/jetstar.dmf; set atmosphere isa; excite phugoid; print x y z rho'
+assert_eq "excite: x = y = 0, z stays the case's altitude" "$(field 1 "$OUT") $(field 2 "$OUT") $(field 3 "$OUT")" "0 0 2000"
+assert_close "excite: the air is that of the altitude (1976 standard, 2000 m)" "$(field 4 "$OUT")" 1.0066 1e-4
 run_dmf -c 'source data/jetstar.dmf; excite phugoid 0.05; print theta'
 assert_close "excite phugoid 0.05: theta = 0.05 rad" "$OUT" "$(calc "0.05 * 180 / $PI")" 1e-9
 run_dmf -c 'source data/jetstar.dmf; excite dutch-roll 0.02; print phi'

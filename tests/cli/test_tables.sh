@@ -47,8 +47,9 @@ aligned() {
                   *) ok "$1" ;; esac
 }
 
-# Two runs that differ in dt and in a setting that changes no number.
-run_dmf -q --db "$DB" -c 'set dt 0.0001; run 1' -c 'set plot.width 900; set dt 0.1; reset; run 0.2'
+# Two runs that differ in dt and in a setting that changes no number (the
+# default case falls from z = 0: stop.ground off, the point is the tables).
+run_dmf -q --db "$DB" -c 'set stop.ground off; set dt 0.0001; run 1' -c 'set plot.width 900; set dt 0.1; reset; run 0.2'
 assert_rc "two runs stored" 0
 
 # --- runs ---------------------------------------------------------------------------
@@ -95,7 +96,7 @@ assert_eq "compare on a terminal: aligned, numbers right-aligned" "$(printf '%s\
   session.plot.width  px       800    900            100
   case.dt             s     0.0001    0.1         0.0999"
 # Three runs: the difference is the largest minus the smallest.
-run_dmf -q --db "$DB" -c 'set plot.width 700; set dt 0.1; run 0.2; compare 1 2 3'
+run_dmf -q --db "$DB" -c 'set stop.ground off; set plot.width 700; set dt 0.1; run 0.2; compare 1 2 3'
 assert_match "compare of three runs: a max - min column" "$OUT" "^# parameter${TAB}unit${TAB}run 1${TAB}run 2${TAB}run 3${TAB}max - min$"
 assert_match "compare of three runs: max - min of 800, 900, 700" "$OUT" "^  session.plot.width${TAB}px${TAB}800${TAB}900${TAB}700${TAB}200$"
 run_dmf -q --db "$DB" -c 'compare 1 all'
@@ -147,7 +148,7 @@ aligned "show derivatives on a terminal: units left-aligned" 5 START "$T"
 assert_match "show derivatives on a terminal: a row as printed" "$OUT" "^  Cmq +-0\.82  Mq +-19133\.763  kg m\^2/s  computed$"
 
 # --- watch ---------------------------------------------------------------------------------
-on_tty -c 'set dt 0.1; set init.uI -12.5; watch t x uI every 5; step 10'
+on_tty -c 'set stop.ground off; set dt 0.1; set init.uI -12.5; watch t x uI every 5; step 10'
 W=$OUT
 assert_no_match "watch on a terminal: no tabs" "$W" "$TAB"
 assert_lines "watch on a terminal: header and 3 lines" "$W" 4

@@ -56,7 +56,7 @@ assert_eq "not an integer: said so" "$ERR" \
     "-c:1: store.every: 2.5 is not an integer; allowed: 0 <= value <= 1000000000 (an integer)"
 
 # --- a time with a unit: run ----------------------------------------------------------
-run_dmf -c 'set dt 0.01; run 0.5 min; print t'
+run_dmf -c 'set stop.ground off; set dt 0.01; run 0.5 min; print t'
 assert_close "run 0.5 min runs 30 s" "$OUT" 30 1e-9
 
 # --- did you mean -------------------------------------------------------------------------

@@ -13,11 +13,12 @@ D="$TOP/data/drone.dmf"
 # now, then copied into a file of the version-3 schema (its samples table
 # has every variable, as dymoflaps 0.1 wrote them: the view's values are
 # dymoflaps's, tests/unit/test_store_view.c) with an output column of a
-# model this program lacks.  Opening it migrates it.
+# model this program lacks.  Opening it migrates it.  (The box falls from
+# z = 0 with stop.ground off, as version 3 knew no ground: status complete.)
 src=$TMPD/src.db
 run_dmf --db "$src" "$J" -c 'set store.every 7; excite phugoid 0.01; run 20'
 run_dmf --db "$src" "$D" -c 'set store.every 1; set aero uvlm; run 0.02'
-run_dmf --db "$src" -c 'vehicle new box; case new fall; set aero constant; set constant.Fx 3; set store.every 1; set init.uI -5; run 1'
+run_dmf --db "$src" -c 'vehicle new box; case new fall; set aero constant; set constant.Fx 3; set store.every 1; set init.uI -5; set stop.ground off; run 1'
 assert_eq "three source runs" "$(sqlite3 "$src" 'SELECT count(*) FROM runs')" 3
 v3=$TMPD/v3.db
 sqlite3 "$v3" < tests/store/schema_v3.sql
