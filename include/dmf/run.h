@@ -158,8 +158,11 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
 /* Rebuild stored run `id` from its snapshot at t = 0 as the current run,
  * to be advanced by *nsteps (its step count) and stored as a new run; or
  * make its final state current (load: continuing it is not stored).  The
- * workspace's vehicles and cases are not touched. */
-int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n);
+ * workspace's vehicles and cases are not touched.  until (n_until bytes)
+ * gets the condition of a run that stopped on it (status stopped: the
+ * rerun arms it, so that it stops, and is stored, as the run did), else "". */
+int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *until, size_t n_until,
+                         char *err, size_t n);
 int dmf_ws_load_run(dmf_workspace *w, int64_t id, dmf_stored_run *out, char *err, size_t n);
 
 /* A look at the clock from a sink called after every step, about every

@@ -86,6 +86,7 @@ typedef struct {
     long steps;
     double U[DMF_NSTATE];
     char status[16];
+    char stop_condition[256];   /* of its last `run until`, as given ("": none) */
 } dmf_stored_run;
 int dmf_store_load_run(dmf_store *st, int64_t run_id, dmf_stored_run *out, char *err,
                        size_t errlen);

@@ -156,6 +156,8 @@ int compare_runs(dmf_session *S, int argc, char **argv);
 /* Advance the current run with the prompt's sinks (watch, live plot,
  * progress) and report how it went. */
 int session_advance(dmf_session *S, long nsteps);
+/* Stored run id again from t = 0, stored as a new run (rerun ID). */
+int session_rerun(dmf_session *S, int64_t id);
 /* The aero model's set-up shows its progress on stderr (a terminal, not -q). */
 void session_show_setup(dmf_session *S);
 /* A command stopped by signal sig (its message in S->err): the code it

@@ -295,6 +295,28 @@ static int var_lookup(void *ctx, const char *name)
 
 static int until_holds(void *ctx, const double *var) { return dmf_expr_eval(ctx, var) != 0; }
 
+/* The condition cond compiled, or NULL after one line that `what` begins. */
+static dmf_expr *until_compile(dmf_session *S, const char *what, const char *cond)
+{
+    char why[512];
+    dmf_expr *e = dmf_expr_compile(cond, 1, var_lookup, NULL, why, sizeof why);
+    if (!e) cli_error(S, "%s: %s", what, why);
+    return e;
+}
+
+/* Up to nsteps steps that stop after the first at which e (the condition
+ * cond) holds; e is this advance's only, freed here. */
+static int advance_until(dmf_session *S, dmf_sim *sim, dmf_expr *e, const char *cond, long nsteps)
+{
+    sim->stop.until = until_holds;
+    sim->stop.ctx = e;
+    snprintf(sim->stop.text, sizeof sim->stop.text, "%s", cond);
+    int rc = nsteps > 0 ? session_advance(S, nsteps) : CMD_OK;
+    if (S->ws.sim == sim) sim->stop.until = NULL;
+    dmf_expr_free(e);
+    return rc;
+}
+
 /* run until COND [max TIME]: the condition is the words between `until`
  * and the last `max`. */
 static int run_until(dmf_session *S, dmf_sim *sim, int argc, char **argv)
@@ -308,9 +330,8 @@ static int run_until(dmf_session *S, dmf_sim *sim, int argc, char **argv)
         len += (size_t)snprintf(cond + len, len < sizeof cond ? sizeof cond - len : 0, "%s%s", i > 2 ? " " : "", argv[i]);
     if (len >= sizeof cond) return cli_error(S, "run until: the condition is too long (at most %zu characters)", sizeof cond - 1);
     if (!cond[0]) return cli_error(S, "run until: a condition is expected, such as `run until z < 0 max 60`");
-    char why[512];
-    dmf_expr *e = dmf_expr_compile(cond, 1, var_lookup, NULL, why, sizeof why);
-    if (!e) return cli_error(S, "run until: %s", why);
+    dmf_expr *e = until_compile(S, "run until", cond);
+    if (!e) return CMD_ERROR;
     long nsteps = 0;
     double dt = sim->cas.dt, T;
     char text[128];
@@ -327,15 +348,9 @@ static int run_until(dmf_session *S, dmf_sim *sim, int argc, char **argv)
         dmf_expr_free(e);
         return CMD_ERROR;
     }
-    sim->stop.until = until_holds;
-    sim->stop.ctx = e;
-    snprintf(sim->stop.text, sizeof sim->stop.text, "%s", cond);
-    rc = nsteps > 0 ? session_advance(S, nsteps) : CMD_OK;
     if (nsteps <= 0) printf("t = %.6g s is already at tend = %.6g s (`run until COND max TIME` goes further)\n",
                             sim->now.t, sim->cas.tend);
-    if (S->ws.sim == sim) sim->stop.until = NULL; /* this command's only */
-    dmf_expr_free(e);
-    return rc;
+    return advance_until(S, sim, e, cond, nsteps);
 }
 
 int cmd_run(dmf_session *S, int argc, char **argv)
@@ -373,14 +388,34 @@ int cmd_run(dmf_session *S, int argc, char **argv)
     return session_advance(S, nsteps);
 }
 
+int session_rerun(dmf_session *S, int64_t id)
+{
+    long nsteps = 0;
+    char until[sizeof ((dmf_stop_rules *)0)->text];
+    if (dmf_ws_rerun_prepare(&S->ws, id, &nsteps, until, sizeof until, S->err, sizeof S->err) != 0)
+        return CMD_ERROR;
+    if (!until[0]) return session_advance(S, nsteps); /* the ground, if it stopped there, is in the snapshot */
+    /* A stopped run: its condition again, and its steps as the max. */
+    char what[64];
+    snprintf(what, sizeof what, "rerun: run %lld's condition", (long long)id);
+    dmf_expr *e = until_compile(S, what, until);
+    if (!e) return CMD_ERROR;
+    dmf_sim *sim = S->ws.sim;
+    int rc = advance_until(S, sim, e, until, nsteps);
+    /* Earlier only if the run's `run until` began after other steps. */
+    if (rc == CMD_OK && S->ws.sim == sim && sim->step < nsteps)
+        fprintf(stderr, "warning: rerun of run %lld stopped at step %ld, before the run's %ld: its `run "
+                "until %s` began after other steps, a rerun arms it from t = 0\n", (long long)id,
+                sim->step, nsteps, until);
+    return rc;
+}
+
 int cmd_rerun(dmf_session *S, int argc, char **argv)
 {
     (void)argc;
     int64_t id;
-    long nsteps = 0;
     if (parse_run_id(S, argv[1], &id) != 0) return CMD_ERROR;
-    if (dmf_ws_rerun_prepare(&S->ws, id, &nsteps, S->err, sizeof S->err) != 0) return CMD_ERROR;
-    return session_advance(S, nsteps);
+    return session_rerun(S, id);
 }
 
 int cmd_step(dmf_session *S, int argc, char **argv)

@@ -512,11 +512,7 @@ int sweep_rerun(dmf_session *S, const char *idword)
     int64_t *ids;
     int n, rc = CMD_OK;
     if (sweep_run_ids(S, idword, &ids, &n) != 0) return CMD_ERROR;
-    for (int k = 0; k < n && rc == CMD_OK; k++) {
-        long nsteps;
-        if (dmf_ws_rerun_prepare(&S->ws, ids[k], &nsteps, S->err, sizeof S->err) != 0) rc = CMD_ERROR;
-        else rc = session_advance(S, nsteps);
-    }
+    for (int k = 0; k < n && rc == CMD_OK; k++) rc = session_rerun(S, ids[k]);
     free(ids);
     return rc;
 }

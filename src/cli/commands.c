@@ -239,7 +239,9 @@ const dmf_command dmf_commands[] = {
     {"rerun", NULL, 1, 2, cmd_rerun_runs, "rerun ID | rerun sweep ID", "run a stored run again from its snapshot",
      "Rebuilds the vehicle, case and settings the run started from and runs as many steps "
      "again; with store.runs on the result is stored as a new run, bit-identical to the "
-     "old one. The session's own vehicles and cases are not touched. A run stored without "
+     "old one; a run that stopped (`run until`) stops again on its stored condition, with "
+     "its steps as the max, and one that reached the ground stops there again: the same "
+     "status and step. The session's own vehicles and cases are not touched. A run stored without "
      "a single step (its process was killed before) cannot be run again: an error says so. "
      "`rerun sweep ID` runs every run of a sweep again, in point order.",
      COMPLETE({"^sweep", COMP_NONE, NULL}, {"^", COMP_RUN_ID, "sweep"})},

@@ -263,7 +263,8 @@ static int sim_from_run(dmf_workspace *w, int64_t id, const dmf_stored_run *r, c
     return 0;
 }
 
-int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n)
+int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *until, size_t n_until,
+                         char *err, size_t n)
 {
     dmf_stored_run r;
     if (load_stored(w, id, &r, err, n) != 0) return -1;
@@ -275,6 +276,7 @@ int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, 
     if (sim_from_run(w, id, &r, err, n) != 0) return -1;
     w->sim_detached = 0; /* a rerun starts at t = 0: it is stored as a new run */
     *nsteps = r.steps;
+    snprintf(until, n_until, "%s", strcmp(r.status, "stopped") == 0 ? r.stop_condition : "");
     return 0;
 }
 

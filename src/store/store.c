@@ -1080,8 +1080,8 @@ int dmf_store_run_failed(dmf_store *st, int64_t run, const char *message, char *
 int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *err, size_t n)
 {
     sqlite3_stmt *s;
-    if (store_prepare(st, "SELECT case_name, vehicle_name, t_end, steps, status FROM runs WHERE id = ?1",
-                &s, err, n) != 0)
+    if (store_prepare(st, "SELECT case_name, vehicle_name, t_end, steps, status, coalesce(stop_condition, '') "
+                      "FROM runs WHERE id = ?1", &s, err, n) != 0)
         return -1;
     if (bind_failed(st, s, sqlite3_bind_int64(s, 1, run), err, n) != 0) return -1;
     int rc = sqlite3_step(s);
@@ -1097,6 +1097,7 @@ int dmf_store_load_run(dmf_store *st, int64_t run, dmf_stored_run *out, char *er
     out->t = sqlite3_column_double(s, 2);
     out->steps = (long)sqlite3_column_int64(s, 3);
     snprintf(out->status, sizeof out->status, "%s", (const char *)sqlite3_column_text(s, 4));
+    snprintf(out->stop_condition, sizeof out->stop_condition, "%s", (const char *)sqlite3_column_text(s, 5));
     sqlite3_finalize(s);
     if (store_prepare(st, "SELECT name, text, si FROM run_params WHERE run = ?1", &s, err, n) != 0) return -1;
     if (bind_failed(st, s, sqlite3_bind_int64(s, 1, run), err, n) != 0) return -1;

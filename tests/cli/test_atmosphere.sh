@@ -98,6 +98,39 @@ assert_eq "only the first stopped: one line on stderr" "$(printf '%s\n' "$ERR" |
 run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z -10; run 1; print t'
 assert_match "a case that starts below 0 flies on" "$OUT" "^1\.0"
 
+# rerun: a stopped run arms its condition again (its steps the max), a run
+# that reached the ground stops there again (stop.ground is in its
+# snapshot): the same status, steps, samples and final state, bit for bit.
+RDB=$TMPD/rerun.db
+record() { sqlite3 "$RDB" "SELECT status, steps, t_end, stop_condition, message FROM runs WHERE id = $1"; }
+# rerun_same WHAT ID SCRIPT STATUS: SCRIPT stores run ID with STATUS (a
+# pattern of its record), `rerun ID` stores ID + 1: the same record, every
+# sample in every column (SQL compares REALs exactly) and the final state.
+rerun_same() {
+    run_dmf -q --db "$RDB" "$DRONE" -c "set store.every 50; $3" -c "rerun $2"
+    assert_rc "rerun of $1: ran" 0
+    assert_match "$1: stored as such" "$(record "$2")" "$4"
+    assert_eq "rerun of $1: the same status, steps, t_end, condition and message" "$(record $(($2 + 1)))" "$(record "$2")"
+    _eq=$(sqlite3 "$RDB" "SELECT group_concat(printf('a.\"%s\" IS b.\"%s\"', name, name), ' AND ')
+        FROM pragma_table_info('sample_state') WHERE name <> 'run'")
+    _n=$(sqlite3 "$RDB" "SELECT count(*) FROM sample_state WHERE run = $2")
+    assert_lt "$1: samples stored" 0 "$_n"
+    assert_eq "rerun of $1: every sample and the final state the same, bit for bit" \
+        "$(sqlite3 "$RDB" "SELECT (SELECT count(*) FROM sample_state WHERE run = $(($2 + 1))),
+            (SELECT count(*) FROM sample_state a JOIN sample_state b ON a.step = b.step WHERE a.run = $2 AND b.run = $(($2 + 1)) AND $_eq),
+            (SELECT count(*) FROM run_state a JOIN run_state b ON a.i = b.i WHERE a.run = $2 AND b.run = $(($2 + 1)) AND a.value IS b.value)")" \
+        "$_n|$_n|13"
+    assert_eq "rerun of $1: its line again" "$(printf '%s\n' "$ERR" | sed -n 2p)" "$(printf '%s\n' "$ERR" | sed -n 1p)"
+}
+rerun_same "a stopped run" 1 'set init.z 100; run until z < 95 or abs(phi) > 60 max 60 s' \
+    "^stopped\|[0-9]+\|[0-9.]+\|z < 95 or abs\(phi\) > 60\|stopped at t = "
+rerun_same "a run that reached the ground" 3 'set init.uI 0; set init.z 10; run 10' "^ground\|[0-9]+\|[0-9.]+\|\|reached the ground at t = "
+# A `run until` after other steps: a rerun arms it from t = 0, so it may stop sooner, and says so.
+run_dmf -q --db "$RDB" "$DRONE" -c 'set init.z 100; run 1; run until t > 0.5' -c 'rerun 5'
+assert_eq "run until that holds at once after other steps: stopped, no step more" "$(record 5 | cut -d'|' -f1,2)" "stopped|1539"
+assert_match "its rerun stops sooner and says why" "$ERR" \
+    "^warning: rerun of run 5 stopped at step 770, before the run's 1539: its \`run until t > 0.5\` began after other steps, a rerun arms it from t = 0$"
+
 # Bad inputs: one line each.
 for c in 'run until z <|a number, a variable or .\(. expected at the end of .z <.' \
          'run until foo > 1|.foo. in .foo > 1. is neither a variable' \

@@ -41,7 +41,8 @@ static void test_advance_stores_the_run(void **state)
     double U[DMF_NSTATE];
     memcpy(U, w.sim->now.U, sizeof U);
     long nsteps;
-    assert_int_equal(dmf_ws_rerun_prepare(&w, id, &nsteps, err, sizeof err), 0);
+    char until[256];
+    assert_int_equal(dmf_ws_rerun_prepare(&w, id, &nsteps, until, sizeof until, err, sizeof err), 0);
     assert_int_equal(nsteps, 1500);
     assert_int_equal(dmf_ws_advance(&w, nsteps, NULL, 0, NULL, &res), 0);
     assert_true(w.run_id != id);
