@@ -154,6 +154,10 @@ typedef struct {
  * 0, or -1 when the run could not start (res->message says why). */
 int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsinks,
                    const dmf_run_hooks *hooks, dmf_run_result *res);
+/* The status an advance stores for its run (and a sweep for its point):
+ * complete, interrupted, diverged, error, or stopped / ground when sim's
+ * stop rules ended it; *message why (NULL for complete). */
+const char *dmf_run_outcome(const dmf_run_result *res, const dmf_sim *sim, const char **message);
 
 /* Rebuild stored run `id` from its snapshot at t = 0 as the current run,
  * to be advanced by *nsteps (its step count) and stored as a new run; or

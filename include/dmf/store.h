@@ -12,7 +12,7 @@
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
-#define DMF_SCHEMA_VERSION 8
+#define DMF_SCHEMA_VERSION 9
 
 typedef struct dmf_store dmf_store;
 
@@ -24,6 +24,7 @@ extern const char dmf_migrate_4_5_sql[]; /* src/store/migrate_4_5.sql */
 extern const char dmf_migrate_5_6_sql[]; /* src/store/migrate_5_6.sql */
 extern const char dmf_migrate_6_7_sql[]; /* src/store/migrate_6_7.sql */
 extern const char dmf_migrate_7_8_sql[]; /* src/store/migrate_7_8.sql */
+extern const char dmf_migrate_8_9_sql[]; /* src/store/migrate_8_9.sql */
 extern const char dmf_sample_values_sql[]; /* src/store/sample_values.sql: the view samples */
 
 /* Open (creating and migrating as needed) the database at path; ":memory:"
@@ -220,7 +221,7 @@ typedef struct {
 typedef struct {
     long point;                   /* from 1 */
     int64_t run;                  /* 0: none */
-    char status[16];              /* pending running complete interrupted diverged error killed */
+    char status[16];              /* pending running complete interrupted diverged error killed stopped ground */
     char message[512];
     int nvalues;
     dmf_sweep_value values[DMF_SWEEP_MAX_PARAMS];
@@ -235,7 +236,8 @@ typedef struct {
     long points;
     char status[16];              /* running complete interrupted */
     char started_at[32], finished_at[32];
-    long complete, failed, missing; /* failed: diverged, error; missing: the points `sweep resume` runs */
+    long complete, failed, missing; /* complete: finished (complete, stopped, ground); failed: diverged,
+                                     * error; missing: the points `sweep resume` runs */
     char slurm_dir[1024], slurm_jobs[64]; /* "" unless run on Slurm */
     dmf_run_writer writer;        /* the process that runs its workers; a 'running' sweep whose */
 } dmf_sweep_record;               /* writer is gone reads as 'interrupted' */
@@ -293,6 +295,9 @@ int dmf_store_sweep_slurm(dmf_store *st, int64_t id, const char *dir, const char
 int dmf_store_sweep_by_uuid(dmf_store *st, const char *uuid, int64_t *id, char *err, size_t errlen);
 /* 1 when a point's status means `sweep resume` runs it again. */
 int dmf_sweep_point_missing(const char *status);
+/* 1 when its run went to its end or stopped where it should (complete,
+ * stopped, ground): neither missing nor failed. */
+int dmf_sweep_point_finished(const char *status);
 
 /* Merge the runs (samples, state, parameters, metrics), saved vehicles and
  * cases, and sweeps of the database files paths[0..n-1] into st, in one

@@ -359,7 +359,7 @@ static int data_over_sweep(dmf_session *S, const plot_request *p, dmf_plot_spec 
     int ncurves = 0, rc = 0;
     long used = 0;
     for (size_t k = 0; k < npts && rc == 0; k++) {
-        if (pts[k].run <= 0 || strcmp(pts[k].status, "complete") != 0) continue;
+        if (pts[k].run <= 0 || !dmf_sweep_point_finished(pts[k].status)) continue;
         char key[320];
         point_key(&pts[k], p->param, key, sizeof key);
         int c;

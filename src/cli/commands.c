@@ -260,7 +260,8 @@ const dmf_command dmf_commands[] = {
      "The points run in N worker processes (default: one per core), each with cores / N "
      "vortex-lattice threads; a progress line on a terminal says how far it is. A point that "
      "fails (its values are refused, it diverges) is stored with its error and the others go "
-     "on; a worker that dies is reported and its point marked killed. Ctrl-C stops the "
+     "on; a worker that dies is reported and its point marked killed; a point whose run "
+     "reached the ground (stop.ground) has its run's status, ground. Ctrl-C stops the "
      "workers, keeps the finished points and marks the sweep interrupted; `sweep resume ID` "
      "runs the points that are missing (not run, interrupted, killed). `sweep show ID "
      "[METRIC...]` prints one line per point: its values, status, run and the metrics named "
@@ -271,7 +272,8 @@ const dmf_command dmf_commands[] = {
      COMPLETE({"^", COMP_PARAM, "resume show status"})},
     {"sweeps", NULL, 0, 0, cmd_sweeps, "sweeps", "list the stored sweeps",
      "A table of the sweeps in the database, oldest first: id, name, points, how many are "
-     "complete, failed and missing, status, vehicle, case, start time and the command.",
+     "complete (with those whose runs stopped: ground, stopped), failed and missing, status, "
+     "vehicle, case, start time and the command. A point's status is its run's.",
      COMPLETE({"^", COMP_NONE, NULL})},
     {"save", save_subs, 1, 2, cmd_save, "save vehicle|case [NAME]",
      "save the current vehicle or case in the database",

@@ -163,22 +163,28 @@ static int store_chunk_sink(void *ctx, dmf_sim *sim)
     return 0;
 }
 
-/* After an advance: the new samples, state, metrics and status in one transaction. */
-static void store_update(dmf_workspace *w, double wall, dmf_run_result *res,
-                         const dmf_run_hooks *hooks)
+const char *dmf_run_outcome(const dmf_run_result *res, const dmf_sim *sim, const char **message)
 {
     static const char *const status_name[] = {
         [DMF_RUN_OK] = "complete", [DMF_RUN_INTERRUPTED] = "interrupted",
         [DMF_RUN_DIVERGED] = "diverged", [DMF_RUN_ERROR] = "error"};
     static const char *const stopped_name[] = {[DMF_STOP_CONDITION] = "stopped", [DMF_STOP_GROUND] = "ground"};
+    if (res->status == DMF_RUN_OK && sim && sim->stopped != DMF_STOP_NONE) {
+        *message = sim->stop_msg;
+        return stopped_name[sim->stopped];
+    }
+    *message = res->status == DMF_RUN_OK ? NULL : res->message;
+    return status_name[res->status];
+}
+
+/* After an advance: the new samples, state, metrics and status in one transaction. */
+static void store_update(dmf_workspace *w, double wall, dmf_run_result *res,
+                         const dmf_run_hooks *hooks)
+{
     if (w->run_id == 0 || !w->store) return;
     char err[1024];
-    const char *message = res->status == DMF_RUN_OK ? NULL : res->message;
-    const char *status = status_name[res->status];
-    if (res->status == DMF_RUN_OK && w->sim->stopped != DMF_STOP_NONE) {
-        status = stopped_name[w->sim->stopped];
-        message = w->sim->stop_msg;
-    }
+    const char *message;
+    const char *status = dmf_run_outcome(res, w->sim, &message);
     if (dmf_store_run_update(w->store, w->run_id, w->sim, &w->run_written, status,
                              message, wall, err, sizeof err) != 0) {
         warn(res, hooks, "run %lld not brought up to date: %s", (long long)w->run_id, err);

@@ -208,10 +208,6 @@ int dmf_sweep_create(dmf_workspace *w, const dmf_sweep_spec *spec, const dmf_swe
 
 /* ---- one point, in a worker ----------------------------------------------------- */
 
-static const char *const status_name[] = {
-    [DMF_RUN_OK] = "complete", [DMF_RUN_INTERRUPTED] = "interrupted",
-    [DMF_RUN_DIVERGED] = "diverged", [DMF_RUN_ERROR] = "error"};
-
 int dmf_sweep_trim(dmf_vehicle *v, dmf_case *c, char *err, size_t n)
 {
     const dmf_trim_request glide = {.kind = DMF_TRIM_GLIDE};
@@ -274,8 +270,8 @@ dmf_run_status dmf_sweep_run_point(dmf_workspace *w, int64_t sweep, long point, 
         return DMF_RUN_ERROR;
     }
     snprintf(err, n, "%s", res.message);
-    if (dmf_store_sweep_point_set(st, sweep, point, res.stored_run, 0, status_name[res.status],
-                                  res.status == DMF_RUN_OK ? NULL : res.message, why, sizeof why) != 0) {
+    const char *message, *status = dmf_run_outcome(&res, w->sim, &message); /* the point's is its run's */
+    if (dmf_store_sweep_point_set(st, sweep, point, res.stored_run, 0, status, message, why, sizeof why) != 0) {
         snprintf(err, n, "%s", why);
         return DMF_RUN_ERROR;
     }
@@ -401,7 +397,7 @@ int dmf_sweep_execute(dmf_workspace *w, int64_t sweep, int jobs, long first, lon
         int missing = dmf_sweep_point_missing(pts[k].status);
         if (missing && chosen) todo[ntodo++] = pts[k].point;
         done += !missing;
-        failed += !missing && strcmp(pts[k].status, "complete") != 0;
+        failed += !missing && !dmf_sweep_point_finished(pts[k].status);
     }
     free(pts);
     dmf_sweep_progress *pr = &out->last;

@@ -1,4 +1,4 @@
--- dymoflaps database schema, version 8 (PRAGMA user_version = 8): what a new
+-- dymoflaps database schema, version 9 (PRAGMA user_version = 9): what a new
 -- database gets.  An older one is brought here by src/store/migrate_*.sql.
 -- Written for people who query it with sqlite3: parameters are rows with a
 -- value and a unit, the view samples has one REAL column per variable.
@@ -164,13 +164,14 @@ CREATE TABLE sweep_base (
 );
 
 -- One row per point: its run (NULL until it has one, or when its values
--- were refused) and how it ended.  'killed': its worker process died.
+-- were refused) and how it ended.  'killed': its worker process died;
+-- 'stopped', 'ground': its run's status (it stopped on a condition, at the ground).
 CREATE TABLE sweep_points (
     sweep     INTEGER NOT NULL REFERENCES sweeps(id) ON DELETE CASCADE,
     point     INTEGER NOT NULL,   -- 1 .. points, the first parameter varying slowest
     run       INTEGER REFERENCES runs(id) ON DELETE SET NULL,
     status    TEXT NOT NULL CHECK (status IN ('pending', 'running', 'complete', 'interrupted',
-                                              'diverged', 'error', 'killed')),
+                                              'diverged', 'error', 'killed', 'stopped', 'ground')),
     message   TEXT,               -- why it did not complete
     PRIMARY KEY (sweep, point)
 );

@@ -525,9 +525,14 @@ int dmf_sweep_point_missing(const char *status)
            !strcmp(status, "killed");
 }
 
+int dmf_sweep_point_finished(const char *status)
+{
+    return !strcmp(status, "complete") || !strcmp(status, "stopped") || !strcmp(status, "ground");
+}
+
 #define SWEEP_COLUMNS "id, uuid, name, command, vehicle_name, case_name, run_time, points, status, " \
     "started_at, finished_at, " \
-    "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status = 'complete'), " \
+    "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status IN ('complete', 'stopped', 'ground')), " \
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND p.status IN ('diverged', 'error')), " \
     "(SELECT count(*) FROM sweep_points p WHERE p.sweep = w.id AND " \
     "p.status IN ('pending', 'running', 'interrupted', 'killed')), slurm_dir, slurm_jobs, " \

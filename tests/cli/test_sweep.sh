@@ -271,4 +271,20 @@ err "sweep show of an unknown sweep" "sweep show 99" "has no sweep 99 \(\`sweeps
 err "sweep show of an unknown metric" "sweep show 1 final_nothing" "no run of sweep 1 has a metric 'final_nothing'"
 err "a bad sweep id" "sweep resume x" "'x' is not a sweep id"
 err "plot runs of an unknown sweep" "plot runs final_gamma vs CDconst sweep 99 to $TMPD/x.txt" "has no sweep 99"
+
+# ---- a point whose run stopped: the point says what its run says ----------------
+# The drone glides down: from init.z 0 its run reaches the ground at once
+# (stop.ground), from 100 m it flies the 1 s.
+GDB="$TMPD/ground.db"
+run_dmf -q --db "$GDB" -c "source drone.dmf; sweep init.z 0,100 run 1 jobs 2"
+assert_rc "sweep init.z 0,100: ran" 0
+assert_eq "the point whose run reached the ground is ground, the other complete; each its run's status" \
+    "$(sqlite3 "$GDB" "SELECT group_concat(p.point || ' ' || p.status || ' ' || r.status, ', ') FROM
+        (SELECT * FROM sweep_points ORDER BY point) p JOIN runs r ON r.id = p.run")" "1 ground ground, 2 complete complete"
+assert_eq "the ground point has its run's message" \
+    "$(sqlite3 "$GDB" "SELECT p.message = r.message AND p.message LIKE 'reached the ground at t = %' FROM sweep_points p JOIN runs r ON r.id = p.run WHERE p.point = 1")" 1
+run_dmf -q --db "$GDB" -c "sweep show 1; sweeps; sweep resume 1"
+assert_match "sweep show: the point's status ground" "$OUT" "^  1	0	ground	[0-9]+	reached the ground at t = "
+assert_match "sweeps: a ground point is neither failed nor missing (2 complete, 0, 0)" "$OUT" "^  1	-	2	2	0	0	complete	"
+assert_match "sweep resume: nothing to run again" "$OUT" "has no missing points \(2 complete, 0 failed\)"
 done_testing

@@ -55,7 +55,7 @@ assert_rc "a file of schema 4 merges" 0
 assert_eq "its run and sample are there" "$(q "$D/c.db" "SELECT r.case_name, s.x FROM runs r JOIN sample_state s ON s.run = r.id WHERE r.case_name = 'old'")" "old|-3.5"
 cp "$D/c.db" "$D/keep.db"
 before=$(counts "$D/c.db")
-sqlite3 "$D/new.db" "CREATE TABLE future(x); PRAGMA user_version = 9"
+sqlite3 "$D/new.db" "CREATE TABLE future(x); PRAGMA user_version = $((SCHEMA_VERSION + 1))"
 head -c 20000 /dev/urandom > "$D/junk.db"
 cp "$D/a.db" "$D/trunc.db" && truncate -s 40000 "$D/trunc.db"
 "$DMF" -q --db "$D/d.db" -c "source drone.dmf; run 2"

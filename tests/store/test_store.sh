@@ -242,11 +242,41 @@ assert_eq "modes: the parameters as a run's (CDconst)" \
     "$(sqlite3 "$TMPD/v7.db" "SELECT scope FROM mode_set_params WHERE mode_set = 1 AND name = 'CDconst'")" "vehicle"
 run_dmf --db "$TMPD/v7.db" "$TOP/data/drone.dmf" -c 'set store.runs off; modes trim'
 assert_eq "modes: store.runs off stores none" "$(sqlite3 "$TMPD/v7.db" "SELECT count(*) FROM mode_sets")" 1
-sqlite3 "$TMPD/new.db" "CREATE TABLE future(x); PRAGMA user_version = 9"
+# Version 8 -> 9: sweep_points rebuilt for the statuses 'stopped' and
+# 'ground'; a point stored as complete whose run stopped takes the run's
+# status and message (tests/store/schema_v8.sql).
+sqlite3 "$TMPD/v8.db" < tests/store/schema_v8.sql && sqlite3 "$TMPD/v8.db" "PRAGMA user_version = 8;
+    INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, message, version)
+    VALUES (1, 'a', 'a', 'ab2', 'none', 0.1, 0.2, 2, 1, 'ground', 'reached the ground at t = 0.2 s', '0.1.0'),
+           (2, 'a', 'a', 'ab2', 'none', 0.1, 1, 10, 1, 'complete', NULL, '0.1.0');
+    INSERT INTO sweeps (id, command, vehicle_name, case_name, points, status) VALUES (1, 'sweep init.z 0,100', 'a', 'a', 3, 'complete');
+    INSERT INTO sweep_points (sweep, point, run, status, message) VALUES (1, 1, 1, 'complete', NULL),
+        (1, 2, 2, 'complete', NULL), (1, 3, NULL, 'error', 'init.z: refused');"
+run_dmf --db "$TMPD/v8.db" -c 'db info'
+assert_match "migration 8 -> now: the database is at version $SCHEMA_VERSION" "$OUT" "^schema version $SCHEMA_VERSION$"
+assert_eq "migration 8 -> 9: the point whose run reached the ground says so, with its message; the others kept" \
+    "$(sqlite3 "$TMPD/v8.db" "SELECT group_concat(point || ' ' || status || ' ' || coalesce(run, '-') || ' ' || coalesce(message, '-'), ', ')
+        FROM (SELECT * FROM sweep_points ORDER BY point)")" \
+    "1 ground 1 reached the ground at t = 0.2 s, 2 complete 2 -, 3 error - init.z: refused"
+assert_eq "migration 8 -> 9: sweep_table reads the points again" \
+    "$(sqlite3 "$TMPD/v8.db" "SELECT count(*) FROM sweep_table")" 0
+assert_eq "migration 8 -> 9: a point may be stored as stopped" \
+    "$(sqlite3 "$TMPD/v8.db" "UPDATE sweep_points SET status = 'stopped' WHERE point = 2; SELECT status FROM sweep_points WHERE point = 2")" stopped
+assert_eq "migration 8 -> 9: integrity ok" "$(sqlite3 "$TMPD/v8.db" 'PRAGMA integrity_check; PRAGMA foreign_key_check')" "ok"
+assert_eq "migration 8 -> 9: the same tables and views as a new database" \
+    "$(sqlite3 "$TMPD/v8.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \
+    "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")"
+pts_cols="SELECT group_concat(name || ' ' || type || ' ' || \"notnull\" || ' ' || pk, ', ') FROM pragma_table_info('sweep_points')"
+assert_eq "migration 8 -> 9: sweep_points has the columns of a new database" \
+    "$(sqlite3 "$TMPD/v8.db" "$pts_cols")" "$(sqlite3 "$TMPD/v0.db" "$pts_cols")"
+assert_match "migration 8 -> 9: and still refuses a status it does not know" \
+    "$(sqlite3 "$TMPD/v8.db" "UPDATE sweep_points SET status = 'landed' WHERE point = 2" 2>&1)" "CHECK constraint failed"
+newer=$((SCHEMA_VERSION + 1))
+sqlite3 "$TMPD/new.db" "CREATE TABLE future(x); PRAGMA user_version = $newer"
 before=$(cksum < "$TMPD/new.db")
 run_dmf --db "$TMPD/new.db" -c 'db info'
 assert_rc "a newer database is refused" 1
-assert_match "newer database: one line naming file and versions" "$ERR" "new.db has schema version 9, newer than this dymoflaps knows \($SCHEMA_VERSION\)"
+assert_match "newer database: one line naming file and versions" "$ERR" "new.db has schema version $newer, newer than this dymoflaps knows \($SCHEMA_VERSION\)"
 [ "$before" = "$(cksum < "$TMPD/new.db")" ] && ok "newer database left untouched" || not_ok "newer database left untouched"
 
 # Broken databases: one line naming the file and the cause; the session goes on.
