@@ -191,11 +191,11 @@ const dmf_command dmf_commands[] = {
      "start from the reference condition (or the trim) perturbed along a mode",
      "Sets the case's initial state to the reference condition plus the mode's eigenvector "
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
-     "AMPLITUDE (default 0.01), then resets; x and y go to 0, init.z (the altitude) stays. MODE is a name printed by `modes` (the option-1 "
-     "derivatives). `excite trim MODE` trims (as `trim`: init.* and any freed control "
-     "written) and starts on a mode printed by `modes trim` instead: the trimmed state plus "
-     "that mode's eigenvector, scaled the same way by vT (for a flapping wing a Floquet mode, "
-     "at the cycle start).",
+     "AMPLITUDE (default 0.01), then resets; x and y go to 0, init.z (the altitude) stays. "
+     "MODE is a name printed by `modes` (the option-1 derivatives). `excite trim MODE` trims "
+     "(as `trim`: init.* and any freed control written) and starts on a mode printed by "
+     "`modes trim` instead: the trimmed state plus that mode's eigenvector, scaled the same "
+     "way by vT (for a flapping wing a Floquet mode, at the cycle start).",
      COMPLETE({"^", COMP_MODE, NULL})},
     {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all | METRIC...] | compare sweep ID",
      "the run against the linear solution, or stored runs side by side",
