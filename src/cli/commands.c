@@ -91,7 +91,8 @@ const dmf_command dmf_commands[] = {
      "variables in their units (deg, deg/s) with < <= > >= == !=, joined by and/or, as in `run "
      "until z < 0 or abs(phi) > 60 max 200`; the run is stored with the status stopped and the "
      "condition. With stop.ground on (the default) a run stops, with the status ground, at the "
-     "first step below z = 0 when its case starts above it (init.z > 0). "
+     "first step below z = 0 unless its case starts below it (init.z < 0); the default case "
+     "starts at z = 0 and so stops as it falls (`set init.z` gives it an altitude). "
      "With store.runs on, the run is stored while it goes on (one sample per store.dt of "
      "flight, or every store.every-th step, and the last), every half second of wall time "
      "and after each run or step, until `reset` starts a new one (so does making another "
@@ -190,11 +191,11 @@ const dmf_command dmf_commands[] = {
      "start from the reference condition (or the trim) perturbed along a mode",
      "Sets the case's initial state to the reference condition plus the mode's eigenvector "
      "scaled so that the largest of du/u0, w/u0, v/u0 and the angles (rad) equals "
-     "AMPLITUDE (default 0.01), then resets. MODE is a name printed by `modes` (the option-1 "
-     "derivatives). `excite trim MODE` trims (as `trim`: init.* and any freed control "
-     "written) and starts on a mode printed by `modes trim` instead: the trimmed state plus "
-     "that mode's eigenvector, scaled the same way by vT (for a flapping wing a Floquet mode, "
-     "at the cycle start).",
+     "AMPLITUDE (default 0.01), then resets; x and y go to 0, init.z (the altitude) stays. "
+     "MODE is a name printed by `modes` (the option-1 derivatives). `excite trim MODE` trims "
+     "(as `trim`: init.* and any freed control written) and starts on a mode printed by "
+     "`modes trim` instead: the trimmed state plus that mode's eigenvector, scaled the same "
+     "way by vT (for a flapping wing a Floquet mode, at the cycle start).",
      COMPLETE({"^", COMP_MODE, NULL})},
     {"compare", NULL, 1, 16, cmd_compare, "compare linear [long|lat] [to FILE] | compare ID ID... [all | METRIC...] | compare sweep ID",
      "the run against the linear solution, or stored runs side by side",
@@ -238,7 +239,9 @@ const dmf_command dmf_commands[] = {
     {"rerun", NULL, 1, 2, cmd_rerun_runs, "rerun ID | rerun sweep ID", "run a stored run again from its snapshot",
      "Rebuilds the vehicle, case and settings the run started from and runs as many steps "
      "again; with store.runs on the result is stored as a new run, bit-identical to the "
-     "old one. The session's own vehicles and cases are not touched. A run stored without "
+     "old one; a run that stopped (`run until`) stops again on its stored condition, with "
+     "its steps as the max, and one that reached the ground stops there again: the same "
+     "status and step. The session's own vehicles and cases are not touched. A run stored without "
      "a single step (its process was killed before) cannot be run again: an error says so. "
      "`rerun sweep ID` runs every run of a sweep again, in point order.",
      COMPLETE({"^sweep", COMP_NONE, NULL}, {"^", COMP_RUN_ID, "sweep"})},
@@ -257,7 +260,8 @@ const dmf_command dmf_commands[] = {
      "The points run in N worker processes (default: one per core), each with cores / N "
      "vortex-lattice threads; a progress line on a terminal says how far it is. A point that "
      "fails (its values are refused, it diverges) is stored with its error and the others go "
-     "on; a worker that dies is reported and its point marked killed. Ctrl-C stops the "
+     "on; a worker that dies is reported and its point marked killed; a point whose run "
+     "reached the ground (stop.ground) has its run's status, ground. Ctrl-C stops the "
      "workers, keeps the finished points and marks the sweep interrupted; `sweep resume ID` "
      "runs the points that are missing (not run, interrupted, killed). `sweep show ID "
      "[METRIC...]` prints one line per point: its values, status, run and the metrics named "
@@ -268,7 +272,8 @@ const dmf_command dmf_commands[] = {
      COMPLETE({"^", COMP_PARAM, "resume show status"})},
     {"sweeps", NULL, 0, 0, cmd_sweeps, "sweeps", "list the stored sweeps",
      "A table of the sweeps in the database, oldest first: id, name, points, how many are "
-     "complete, failed and missing, status, vehicle, case, start time and the command.",
+     "complete (with those whose runs stopped: ground, stopped), failed and missing, status, "
+     "vehicle, case, start time and the command. A point's status is its run's.",
      COMPLETE({"^", COMP_NONE, NULL})},
     {"save", save_subs, 1, 2, cmd_save, "save vehicle|case [NAME]",
      "save the current vehicle or case in the database",

@@ -55,9 +55,9 @@ dmf_sim *dmf_ws_build_sim(dmf_workspace *w, const dmf_vehicle *v, const dmf_case
     catch_stop_signals(old);
     dmf_progress watched = {&w->setup_progress, setup_report};
     dmf_sim *sim = dmf_sim_create_reporting(v, c, recording, &watched, err, n);
-    /* Armed for a case that starts above the ground: one at z = 0 (no
-     * altitude given, or put there by `excite`) or below it flies on. */
-    if (sim) sim->stop.ground = c->stop_ground && c->z > 0;
+    /* Armed for a case that starts on or above the ground; one that starts
+     * below it flies on (it was put there on purpose). */
+    if (sim) sim->stop.ground = c->stop_ground && c->z >= 0;
     release_stop_signals(old);
     dmf_progress_report(&w->setup_progress, NULL, 1); /* the end: the display goes */
     w->setup_signal = interrupted;
@@ -163,22 +163,28 @@ static int store_chunk_sink(void *ctx, dmf_sim *sim)
     return 0;
 }
 
-/* After an advance: the new samples, state, metrics and status in one transaction. */
-static void store_update(dmf_workspace *w, double wall, dmf_run_result *res,
-                         const dmf_run_hooks *hooks)
+const char *dmf_run_outcome(const dmf_run_result *res, const dmf_sim *sim, const char **message)
 {
     static const char *const status_name[] = {
         [DMF_RUN_OK] = "complete", [DMF_RUN_INTERRUPTED] = "interrupted",
         [DMF_RUN_DIVERGED] = "diverged", [DMF_RUN_ERROR] = "error"};
     static const char *const stopped_name[] = {[DMF_STOP_CONDITION] = "stopped", [DMF_STOP_GROUND] = "ground"};
+    if (res->status == DMF_RUN_OK && sim && sim->stopped != DMF_STOP_NONE) {
+        *message = sim->stop_msg;
+        return stopped_name[sim->stopped];
+    }
+    *message = res->status == DMF_RUN_OK ? NULL : res->message;
+    return status_name[res->status];
+}
+
+/* After an advance: the new samples, state, metrics and status in one transaction. */
+static void store_update(dmf_workspace *w, double wall, dmf_run_result *res,
+                         const dmf_run_hooks *hooks)
+{
     if (w->run_id == 0 || !w->store) return;
     char err[1024];
-    const char *message = res->status == DMF_RUN_OK ? NULL : res->message;
-    const char *status = status_name[res->status];
-    if (res->status == DMF_RUN_OK && w->sim->stopped != DMF_STOP_NONE) {
-        status = stopped_name[w->sim->stopped];
-        message = w->sim->stop_msg;
-    }
+    const char *message;
+    const char *status = dmf_run_outcome(res, w->sim, &message);
     if (dmf_store_run_update(w->store, w->run_id, w->sim, &w->run_written, status,
                              message, wall, err, sizeof err) != 0) {
         warn(res, hooks, "run %lld not brought up to date: %s", (long long)w->run_id, err);
@@ -263,7 +269,8 @@ static int sim_from_run(dmf_workspace *w, int64_t id, const dmf_stored_run *r, c
     return 0;
 }
 
-int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, size_t n)
+int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *until, size_t n_until,
+                         char *err, size_t n)
 {
     dmf_stored_run r;
     if (load_stored(w, id, &r, err, n) != 0) return -1;
@@ -275,6 +282,7 @@ int dmf_ws_rerun_prepare(dmf_workspace *w, int64_t id, long *nsteps, char *err, 
     if (sim_from_run(w, id, &r, err, n) != 0) return -1;
     w->sim_detached = 0; /* a rerun starts at t = 0: it is stored as a new run */
     *nsteps = r.steps;
+    snprintf(until, n_until, "%s", strcmp(r.status, "stopped") == 0 ? r.stop_condition : "");
     return 0;
 }
 

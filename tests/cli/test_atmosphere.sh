@@ -75,10 +75,61 @@ assert_eq "stop.ground: stored with the status ground" \
     "$(sqlite3 "$DB" "SELECT status FROM runs ORDER BY id DESC LIMIT 1")" "ground"
 run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z 10; set stop.ground off; run 10; print t'
 assert_match "stop.ground off: flies on below 0" "$OUT" "^10\.0"
-run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z 0; run 1; print t'
-assert_match "a case that starts at z = 0 (no altitude given) flies on" "$OUT" "^1\.0"
+# A case that starts at z = 0 (the default case: no altitude given) stops
+# too.  Let go from rest with aero none and ab2: the Euler first step
+# leaves z at 0 (z' = wI = 0), the second takes it to 1.5 dt (-g dt) =
+# -1.5 g dt^2 = -1.4715e-05 m at dt = 0.001 s; the line says why and what to do.
+run_dmf -q --db "$DB" -c 'run 1; print t z; set init.z 100; reset; run 1; print t z' \
+    -c 'set init.z 0; set stop.ground off; reset; run 1; print t z'
+assert_rc "a case that starts at z = 0: ran" 0
+assert_close "a case that starts at z = 0: stops after two steps" "$(cell 1 1)" 0.002 1e-15
+assert_close "a case that starts at z = 0: z = -1.5 g dt^2" "$(cell 1 2)" "$(awk 'BEGIN { print -1.5 * 9.81 * 1e-6 }')" 1e-15
+assert_eq "a case that starts at z = 0: the line says it started there and what to do" "$(printf '%s\n' "$ERR" | head -1)" \
+    "reached the ground at t = 0.002 s (z = -1.47e-05 m after the step); the case started at z = 0 m: \`set init.z\` gives it an altitude, \`set stop.ground off\` flies on (then \`reset\`)"
+assert_eq "a case that starts at z = 0: stored with the status ground and the line" \
+    "$(sqlite3 "$DB" "SELECT status, message LIKE '%the case started at z = 0 m%' FROM runs ORDER BY id DESC LIMIT 1 OFFSET 2")" "ground|1"
+assert_close "after it, set init.z and reset: the run flies 1 s" "$(cell 2 1)" 1 1e-12
+assert_close "... from 100 m: z = 100 - g t^2/2 + g dt^2/2 (ab2)" "$(cell 2 2)" \
+    "$(awk 'BEGIN { printf "%.17g", 100 - 9.81 / 2 + 9.81 * 1e-6 / 2 }')" 1e-9
+assert_close "after it, set stop.ground off and reset: the run flies 1 s" "$(cell 3 1)" 1 1e-12
+assert_close "... below z = 0: z = -g t^2/2 + g dt^2/2" "$(cell 3 2)" \
+    "$(awk 'BEGIN { printf "%.17g", -9.81 / 2 + 9.81 * 1e-6 / 2 }')" 1e-9
+assert_eq "only the first stopped: one line on stderr" "$(printf '%s\n' "$ERR" | grep -c '')" 1
 run_dmf -q --db :memory: "$DRONE" -c 'set init.uI 0; set init.z -10; run 1; print t'
 assert_match "a case that starts below 0 flies on" "$OUT" "^1\.0"
+
+# rerun: a stopped run arms its condition again (its steps the max), a run
+# that reached the ground stops there again (stop.ground is in its
+# snapshot): the same status, steps, samples and final state, bit for bit.
+RDB=$TMPD/rerun.db
+record() { sqlite3 "$RDB" "SELECT status, steps, t_end, stop_condition, message FROM runs WHERE id = $1"; }
+# rerun_same WHAT ID SCRIPT STATUS: SCRIPT stores run ID with STATUS (a
+# pattern of its record), `rerun ID` stores ID + 1: the same record, every
+# sample in every column (SQL compares REALs exactly) and the final state.
+rerun_same() {
+    run_dmf -q --db "$RDB" "$DRONE" -c "set store.every 50; $3" -c "rerun $2"
+    assert_rc "rerun of $1: ran" 0
+    assert_match "$1: stored as such" "$(record "$2")" "$4"
+    assert_eq "rerun of $1: the same status, steps, t_end, condition and message" "$(record $(($2 + 1)))" "$(record "$2")"
+    _eq=$(sqlite3 "$RDB" "SELECT group_concat(printf('a.\"%s\" IS b.\"%s\"', name, name), ' AND ')
+        FROM pragma_table_info('sample_state') WHERE name <> 'run'")
+    _n=$(sqlite3 "$RDB" "SELECT count(*) FROM sample_state WHERE run = $2")
+    assert_lt "$1: samples stored" 0 "$_n"
+    assert_eq "rerun of $1: every sample and the final state the same, bit for bit" \
+        "$(sqlite3 "$RDB" "SELECT (SELECT count(*) FROM sample_state WHERE run = $(($2 + 1))),
+            (SELECT count(*) FROM sample_state a JOIN sample_state b ON a.step = b.step WHERE a.run = $2 AND b.run = $(($2 + 1)) AND $_eq),
+            (SELECT count(*) FROM run_state a JOIN run_state b ON a.i = b.i WHERE a.run = $2 AND b.run = $(($2 + 1)) AND a.value IS b.value)")" \
+        "$_n|$_n|13"
+    assert_eq "rerun of $1: its line again" "$(printf '%s\n' "$ERR" | sed -n 2p)" "$(printf '%s\n' "$ERR" | sed -n 1p)"
+}
+rerun_same "a stopped run" 1 'set init.z 100; run until z < 95 or abs(phi) > 60 max 60 s' \
+    "^stopped\|[0-9]+\|[0-9.]+\|z < 95 or abs\(phi\) > 60\|stopped at t = "
+rerun_same "a run that reached the ground" 3 'set init.uI 0; set init.z 10; run 10' "^ground\|[0-9]+\|[0-9.]+\|\|reached the ground at t = "
+# A `run until` after other steps: a rerun arms it from t = 0, so it may stop sooner, and says so.
+run_dmf -q --db "$RDB" "$DRONE" -c 'set init.z 100; run 1; run until t > 0.5' -c 'rerun 5'
+assert_eq "run until that holds at once after other steps: stopped, no step more" "$(record 5 | cut -d'|' -f1,2)" "stopped|1539"
+assert_match "its rerun stops sooner and says why" "$ERR" \
+    "^warning: rerun of run 5 stopped at step 770, before the run's 1539: its \`run until t > 0.5\` began after other steps, a rerun arms it from t = 0$"
 
 # Bad inputs: one line each.
 for c in 'run until z <|a number, a variable or .\(. expected at the end of .z <.' \
