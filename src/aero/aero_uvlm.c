@@ -117,7 +117,7 @@ static const dmf_param uvlm_params[] = {
             "option 2: auto (solve half the span with its mirror image while the flight is "
             "symmetric: no sideslip, roll or yaw rate, a symmetric wind; the same loads to "
             "round-off at half the cost) or off (always the full span)"),
-    CCHOICE("uvlm.precision", precision, precision_names, "double",
+    CCHOICE("uvlm.precision", precision, precision_names, "mixed",
             "option 2: the Biot-Savart terms in double or mixed precision (single-precision "
             "terms summed in double: about twice as fast, the error in the man page)"),
     CCHOICE("uvlm.coupling", coupling, coupling_names, "explicit",

@@ -6,7 +6,9 @@
  * and 2 threads (wall and CPU time: on a shared machine the CPU time is the
  * fairer figure), on the half span of the symmetric flight and on the full
  * span, against Katz & Plotkin's Program 16 (1.59 ms per step here,
- * gfortran -O2, frozen wake, the same rows); then the 200-s flight. */
+ * gfortran -O2, frozen wake, the same rows), in mixed precision (the
+ * default) and in double; then the 200-s flight in both, and how far apart
+ * their final states are (the mixed kernel's cost in accuracy). */
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
@@ -28,11 +30,13 @@ static double cpu_now(void)
 
 /* ms per committed step (wall, CPU) of the drone's wing at 20 m/s and
  * 2.7 deg, pitching gently (a symmetric flight), over nsteps steps. */
-static int solver_ms(int threads, int symmetry, int nsteps, double *wall_ms, double *cpu_ms)
+static int solver_ms(int precision, int threads, int symmetry, int nsteps, double *wall_ms,
+                     double *cpu_ms)
 {
     dmf_uvlm_config c;
     dmf_uvlm_defaults(&c);
     c.spacing = DMF_UVLM_SPACING_COSINE;
+    c.precision = precision;
     c.threads = threads;
     c.symmetry = symmetry;
     double a = 2.7 * M_PI / 180;
@@ -60,34 +64,66 @@ static int solver_ms(int threads, int symmetry, int nsteps, double *wall_ms, dou
     return 0;
 }
 
+/* The 200-s flight at uvlm.precision `precision`; its final state in U.
+ * Returns the wall time (s), or -1. */
+static double flight(const char *precision, double U[DMF_NSTATE], long *steps, double *cpu)
+{
+    dmf_vehicle v;
+    dmf_case c;
+    if (bench_load_drone(&v, &c) != 0) return -1;
+    char err[256];
+    dmf_settings s;
+    dmf_settings_defaults(&s);
+    dmf_param_target t = {&v, &c, &s};
+    if (dmf_param_set(dmf_param_find("aero"), t, "uvlm", err, sizeof err) != 0 ||
+        dmf_param_set(dmf_param_find("init.theta"), t, "1.66", err, sizeof err) != 0 || /* 4.2.1 */
+        dmf_param_set(dmf_param_find("uvlm.precision"), t, precision, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_option2: %s\n", err);
+        return -1;
+    }
+    double c0 = cpu_now();
+    double wall = bench_flight(&v, &c, steps, U);
+    *cpu = cpu_now() - c0;
+    if (wall >= 0)
+        printf("option 2, drone, fixed wing, 200 s at dt = %g s, uvlm.precision %s, %d OpenMP threads: "
+               "%ld steps, %.1f s wall (%.1f s CPU), %.1f us/step  [seed: about 3 days; target < 10 s]\n",
+               c.dt, precision, omp_get_max_threads(), *steps, wall, *cpu, 1e6 * wall / *steps);
+    return wall;
+}
+
+/* |a - b| / |b| over the components [k0, k1) of the state. */
+static double rel_diff(const double *a, const double *b, int k0, int k1)
+{
+    double d = 0, n = 0;
+    for (int k = k0; k < k1; k++) {
+        d += (a[k] - b[k]) * (a[k] - b[k]);
+        n += b[k] * b[k];
+    }
+    return n > 0 ? sqrt(d / n) : sqrt(d);
+}
+
 int main(void)
 {
     printf("option 2 solver, drone 4 x 20 cosine, 62 wake rows, ms per step (wall / CPU)  "
            "[K&P Program 16: %.2f ms]\n", KP_PROGRAM16_MS);
-    for (int symmetry = 1; symmetry >= 0; symmetry--)
-        for (int threads = 1; threads <= 2; threads++) {
-            double wall, cpu;
-            if (solver_ms(threads, symmetry, 4000, &wall, &cpu) != 0) return 1;
-            printf("  %-9s %d thread%s: %.4f / %.4f ms  (Program 16 / this: %.1fx wall, %.1fx CPU)\n",
-                   symmetry ? "half span" : "full span", threads, threads > 1 ? "s" : " ", wall, cpu,
-                   KP_PROGRAM16_MS / wall, KP_PROGRAM16_MS / cpu);
-        }
+    for (int precision = DMF_UVLM_PRECISION_MIXED; precision >= DMF_UVLM_PRECISION_DOUBLE; precision--)
+        for (int symmetry = 1; symmetry >= 0; symmetry--)
+            for (int threads = 1; threads <= 2; threads++) {
+                double wall, cpu;
+                if (solver_ms(precision, threads, symmetry, 4000, &wall, &cpu) != 0) return 1;
+                printf("  %-6s %-9s %d thread%s: %.4f / %.4f ms  (Program 16 / this: %.1fx wall, %.1fx CPU)\n",
+                       precision == DMF_UVLM_PRECISION_MIXED ? "mixed" : "double",
+                       symmetry ? "half span" : "full span", threads, threads > 1 ? "s" : " ", wall, cpu,
+                       KP_PROGRAM16_MS / wall, KP_PROGRAM16_MS / cpu);
+            }
 
-    dmf_vehicle v;
-    dmf_case c;
-    if (bench_load_drone(&v, &c) != 0) return 1;
-    c.aero = 0;
-    while (dmf_aero_models[c.aero] && dmf_aero_models[c.aero] != dmf_aero_find("uvlm")) c.aero++;
-    c.theta = 1.66 * M_PI / 180; /* seed section 4.2.1 */
     long steps;
-    double U[DMF_NSTATE];
-    double c0 = cpu_now();
-    double wall = bench_flight(&v, &c, &steps, U);
-    if (wall < 0) return 1;
-    printf("option 2, drone, fixed wing, 200 s at dt = %g s, %d OpenMP threads: %ld steps, %.1f s "
-           "wall (%.1f s CPU), %.1f us/step  [seed: about 3 days; target < 10 s]\n", c.dt,
-           omp_get_max_threads(), steps, wall, cpu_now() - c0, 1e6 * wall / steps);
-    printf("  final state: x = %.10g m, z = %.10g m, uI = %.10g m/s, wI = %.10g m/s\n", U[DMF_X],
-           U[DMF_Z], U[DMF_U], U[DMF_W]);
+    double Um[DMF_NSTATE], Ud[DMF_NSTATE], cpu;
+    if (flight("mixed", Um, &steps, &cpu) < 0 || flight("double", Ud, &steps, &cpu) < 0) return 1;
+    printf("  final state (mixed): x = %.10g m, z = %.10g m, uI = %.10g m/s, wI = %.10g m/s\n", Um[DMF_X],
+           Um[DMF_Z], Um[DMF_U], Um[DMF_W]);
+    printf("  mixed against double, relative: position %.2g, velocity %.2g, quaternion %.2g  "
+           "[target <= 1e-6]\n", rel_diff(Um, Ud, DMF_X, DMF_X + 3), rel_diff(Um, Ud, DMF_U, DMF_U + 3),
+           rel_diff(Um, Ud, DMF_Q1, DMF_Q1 + 4));
     return 0;
 }

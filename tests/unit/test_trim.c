@@ -95,17 +95,32 @@ static void test_jetstar_reference(void **state)
 static void test_case3_option2_holds(void **state)
 {
     (void)state;
-    dmf_vehicle v;
-    dmf_case c;
-    dmf_trim_result r;
-    trim_script("data/drone.dmf", "scripts/thesis/case3.dmf", &v, &c, &r);
-    assert_false(r.periodic);
-    double da, dv, dg;
-    drift(&r, 2, &da, &dv, &dg);
-    assert_true(da < 1e-7);
-    assert_true(dv < 1e-8);
-    assert_true(dg < 1e-7);
-    for (int i = 0; i < r.neq; i++) assert_true(fabs(r.residual[i]) < 1e-8);
+    /* In double the trim holds to its own precision; with the default mixed
+     * kernel the loads carry its 1e-8 (test_uvlm_precision.c), which moves
+     * gamma by about 1e-7 deg in 2 s: still a tenth of the issue's 1e-6. */
+    const char *precisions[] = {"double", "mixed"};
+    const double gamma_bar[] = {1e-7, 1e-6};
+    for (int k = 0; k < 2; k++) {
+        dmf_vehicle v;
+        dmf_case c;
+        dmf_trim_result r;
+        char err[512];
+        dmf_trim_request rq = {DMF_TRIM_GLIDE, 0, 0};
+        test_load_script("data/drone.dmf", &v, &c);
+        test_apply_script("scripts/thesis/case3.dmf", &v, &c);
+        dmf_param_target t = {&v, &c, NULL};
+        assert_int_equal(dmf_param_set(dmf_param_find("uvlm.precision"), t, precisions[k], err, sizeof err), 0);
+        if (dmf_trim(&v, &c, &rq, &r, err, sizeof err) != 0) fail_msg("%s", err);
+        assert_false(r.periodic);
+        double da, dv, dg;
+        drift(&r, 2, &da, &dv, &dg);
+        print_message("%s: drift over 2 s: alpha %.3g deg, vT %.3g, gamma %.3g deg\n", precisions[k], da,
+                      dv, dg);
+        assert_true(da < 1e-7);
+        assert_true(dv < 1e-8);
+        assert_true(dg < gamma_bar[k]);
+        for (int i = 0; i < r.neq; i++) assert_true(fabs(r.residual[i]) < 1e-8);
+    }
 }
 
 /* trim vT frees the elevator: the tail incidence that holds 16 m/s, and
