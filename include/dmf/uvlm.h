@@ -81,7 +81,7 @@
  * w_ind = normal velocity induced by the wake and the wing's chordwise
  * (trailing) segments, at the collocation points.
  *
- * Symmetry (cfg.symmetry = 1, prescribed wake): while the flight is
+ * Symmetry (cfg.symmetry = 1): while the flight is
  * mirror-symmetric about the wing's plane y = 0 - no sideslip v[1], no
  * roll or yaw rate omega[0], omega[2] (all exactly 0), a wind whose values
  * at mirrored collocation points are mirrored exactly (u, -v, w), and a
@@ -96,8 +96,9 @@
  * asymmetric step goes on over the full span from the same state; the
  * asymmetry it sheds stays in the wake, so the solver stays on the full
  * span from then on.  The loads equal the full-span solve's to round-off
- * (the stations are mirror-symmetric to the last bit).  The free wake
- * always takes the full span.
+ * (the stations are mirror-symmetric to the last bit).  A free wake's
+ * velocities are found at one half of its points and mirrored, so that it
+ * stays its own mirror image.
  *
  * Threads: the kernel call of each solve runs on the team of cfg.threads
  * or on one thread, whichever was faster when last timed (4 calls each

@@ -750,15 +750,39 @@ static void wake_velocities(dmf_uvlm *s)
     dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, s->ll2s, s->ll2c, tot, np1,
                           s->cfg.core * s->cfg.core, mixed(s)};
     int npts = (s->nr + 1) * np1;
-    if (!s->tree) {
-        kernel(s, &L, npts, s->wx, s->wy, s->wz, s->vwx, s->vwy, s->vwz);
-        return;
+    /* A symmetric flight's wake is the mirror image of itself to the last
+     * bit: the velocities of one half's points (and the middle column's)
+     * are found, the other half's are their mirror images (u, -v, w), so
+     * that it stays so. */
+    const int half = s->sym && s->Ah_lu, nh = (np1 + 1) / 2;
+    const double *px = s->wx, *py = s->wy, *pz = s->wz;
+    double *u = s->vwx, *v = s->vwy, *w = s->vwz;
+    if (half) {
+        npts = 0;
+        for (int r = 0; r <= s->nr; r++)
+            for (int j = 0; j < nh; j++, npts++) {
+                size_t q = (size_t)r * np1 + j;
+                s->cx[npts] = s->wx[q]; s->cy[npts] = s->wy[q]; s->cz[npts] = s->wz[q];
+            }
+        px = s->cx; py = s->cy; pz = s->cz;
+        u = s->ux; v = s->uy; w = s->uz;
     }
-    double t0 = omp_get_wtime(); /* the sizes fit by construction (alloc_solver) */
-    dmf_uvlm_tree_induce(s->tree, &L, s->cfg.tree_tol, npts, s->wx, s->wy, s->wz, s->vwx,
-                         s->vwy, s->vwz);
-    s->stats.seconds += omp_get_wtime() - t0;
-    s->stats.calls++;
+    if (!s->tree) {
+        kernel(s, &L, npts, px, py, pz, u, v, w);
+    } else {
+        double t0 = omp_get_wtime(); /* the sizes fit by construction (alloc_solver) */
+        dmf_uvlm_tree_induce(s->tree, &L, s->cfg.tree_tol, npts, px, py, pz, u, v, w);
+        s->stats.seconds += omp_get_wtime() - t0;
+        s->stats.calls++;
+    }
+    for (int r = 0, k = 0; half && r <= s->nr; r++)
+        for (int j = 0; j < nh; j++, k++) {
+            size_t q = (size_t)r * np1 + j, qm = (size_t)r * np1 + (np1 - 1 - j);
+            s->vwx[q] = s->vwx[qm] = s->ux[k];
+            s->vwy[q] = q == qm ? 0 : s->uy[k]; /* the middle column stays in the plane */
+            if (qm != q) s->vwy[qm] = -s->uy[k];
+            s->vwz[q] = s->vwz[qm] = s->uz[k];
+        }
 }
 
 static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int mode)
@@ -979,11 +1003,11 @@ static int start_rows(const dmf_uvlm_config *cfg, double U, char *err, size_t er
     return 0;
 }
 
-/* The half span can be used (uvlm.h, Symmetry): asked for, a prescribed
- * wake and the moment reference in the plane of symmetry. */
+/* The half span can be used (uvlm.h, Symmetry): asked for and the moment
+ * reference in the plane of symmetry. */
 static int symmetry_possible(const dmf_uvlm_config *cfg)
 {
-    return cfg->symmetry && cfg->wake == DMF_UVLM_WAKE_PRESCRIBED && cfg->ref[1] == 0;
+    return cfg->symmetry && cfg->ref[1] == 0;
 }
 
 /* The solver's sizes and zeroed arrays, the kernel's scratch; NULL with a
