@@ -352,13 +352,15 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w)
 static void single_segments(const dmf_uvlm_lattice *L, seg_single *S)
 {
     const int nc = L->ncols, np = L->nrows * nc;
-    for (int q = 0; q + 1 < np; q++) {
+#pragma omp simd
+    for (int q = 0; q < np - 1; q++) {
         float ax = (float)(L->x[q + 1] - L->x[q]), ay = (float)(L->y[q + 1] - L->y[q]),
               az = (float)(L->z[q + 1] - L->z[q]);
         S->sx[q] = ax; S->sy[q] = ay; S->sz[q] = az;
         S->gs[q] = (float)L->gs[q];
     }
-    for (int q = 0; q + nc < np; q++) {
+#pragma omp simd
+    for (int q = 0; q < np - nc; q++) {
         float ax = (float)(L->x[q + nc] - L->x[q]), ay = (float)(L->y[q + nc] - L->y[q]),
               az = (float)(L->z[q + nc] - L->z[q]);
         S->cx[q] = ax; S->cy[q] = ay; S->cz[q] = az;

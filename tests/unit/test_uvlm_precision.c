@@ -30,7 +30,7 @@ static void induce(const dmf_uvlm_lattice *L, int threads, int npts, const doubl
 static double mixed_error(lattice *T, double X)
 {
     static double u0[MAXP], v0[MAXP], w0[MAXP], u[MAXP], v[MAXP], w[MAXP];
-    const int np = T->L.nrows * T->L.ncols;
+    const int np = (int)(T->L.x - T->x) + T->L.nrows * T->L.ncols; /* the points up to the lattice's last */
     for (int q = 0; q < np; q++) T->x[q] += X;
     for (int i = 0; i < T->npts; i++) T->px[i] += X;
     dmf_uvlm_lattice L = T->L;
@@ -42,17 +42,16 @@ static double mixed_error(lattice *T, double X)
     return max_error(T->npts, u0, v0, w0, u, v, w);
 }
 
-/* Collocation points of the 4 x 20 wing in the drone's rolled wake (no
- * core): within 1e-6, and as close 10 km from the origin (the distances
- * are formed in double; coordinates rounded to float there would leave
- * 1e-3 m).  The wake of the rolled lattice starts at row 4, so this is the
- * single-precision sum of the whole wake. */
+/* The velocity the drone's rolled wake induces at the collocation points
+ * of its 4 x 20 wing (the solver's lattice: the wake alone, from the
+ * shedding line; no core): within 1e-6, and as close 10 km from the
+ * origin (the distances are formed in double; coordinates rounded to float
+ * there would leave 1e-3 m). */
 static void test_mixed_kernel_within_bound(void **state)
 {
     (void)state;
     static lattice T;
     rolled_wake(&T);
-    T.L.core2 = 0;
     T.npts = 0;
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 20; j++, T.npts++) {
@@ -61,6 +60,10 @@ static void test_mixed_kernel_within_bound(void **state)
             T.py[T.npts] = 0.5 * (T.y[q] + T.y[q + 1]);
             T.pz[T.npts] = 0;
         }
+    /* the wake: point rows 4 on */
+    const size_t o = 4 * 21;
+    T.L = (dmf_uvlm_lattice){T.x + o, T.y + o, T.z + o, T.gs + o, T.gc + o, NULL, NULL,
+                             T.L.nrows - 4, 21, 0, 0};
     double e0 = mixed_error(&T, 0), e1 = mixed_error(&T, 1e4);
     print_message("mixed error %.3g (at the origin), %.3g (10 km away)\n", e0, e1);
     assert_true(e0 < 1e-6);
