@@ -53,8 +53,8 @@ struct dmf_uvlm_work {
     double *buf;   /* 64-byte aligned */
     point_fn plain, cored;
     point_fn_mixed plain_mixed;
-    float *segbuf; /* the seg_single arrays, stride floats each */
-    seg_single seg;
+    float *segbuf; /* the seg_single arrays, stride floats each, one set per thread */
+    seg_single *seg; /* nthreads: each thread's own, made where it is read */
 };
 
 #define EPS2 1e-24   /* m^2, keeps 1/|r| finite at a lattice point */
@@ -321,15 +321,19 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     w->plain_mixed = kv->plain_mixed;
     w->stride = ((size_t)maxpts + 15) / 16 * 16;
     size_t bytes = (size_t)nthreads * 4 * w->stride * sizeof(double);
-    size_t segbytes = SEG_SINGLE_ARRAYS * w->stride * sizeof(float);
+    size_t segbytes = (size_t)nthreads * SEG_SINGLE_ARRAYS * w->stride * sizeof(float);
     w->buf = aligned_alloc(64, (bytes + 63) / 64 * 64);
     w->segbuf = aligned_alloc(64, (segbytes + 63) / 64 * 64);
-    if (!w->buf || !w->segbuf) { dmf_uvlm_work_free(w); return NULL; }
+    w->seg = calloc((size_t)nthreads, sizeof *w->seg);
+    if (!w->buf || !w->segbuf || !w->seg) { dmf_uvlm_work_free(w); return NULL; }
     memset(w->buf, 0, bytes);
     memset(w->segbuf, 0, segbytes);
-    float **arrays[SEG_SINGLE_ARRAYS] = {&w->seg.sx, &w->seg.sy, &w->seg.sz, &w->seg.gs,
-                                         &w->seg.cx, &w->seg.cy, &w->seg.cz, &w->seg.gc};
-    for (int k = 0; k < SEG_SINGLE_ARRAYS; k++) *arrays[k] = w->segbuf + (size_t)k * w->stride;
+    for (int t = 0; t < nthreads; t++) {
+        seg_single *S = &w->seg[t];
+        float **arrays[SEG_SINGLE_ARRAYS] = {&S->sx, &S->sy, &S->sz, &S->gs, &S->cx, &S->cy, &S->cz, &S->gc};
+        for (int k = 0; k < SEG_SINGLE_ARRAYS; k++)
+            *arrays[k] = w->segbuf + ((size_t)t * SEG_SINGLE_ARRAYS + k) * w->stride;
+    }
     return w;
 }
 
@@ -343,6 +347,7 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w)
     if (!w) return;
     free(w->buf);
     free(w->segbuf);
+    free(w->seg);
     free(w);
 }
 
@@ -396,17 +401,26 @@ void dmf_uvlm_induce(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, c
         const size_t o = (size_t)near_rows * lat->ncols;
         far.x += o; far.y += o; far.z += o; far.gs += o; far.gc += o;
         far.nrows -= near_rows;
-        single_segments(&far, &wk->seg);
     }
-#pragma omp parallel for schedule(dynamic, chunk) num_threads(wk->active) if (par)
-    for (int i = 0; i < npts; i++) {
-        double *ws = buf + (size_t)omp_get_thread_num() * 4 * stride;
-        fn(lat, with_far ? near_rows : lat->nrows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i],
-           &wv[i]);
-        if (with_far) {
-            double uf, vf, wf;
-            wk->plain_mixed(&far, &wk->seg, px[i], py[i], pz[i], (float *)ws, 2 * stride, &uf, &vf, &wf);
-            u[i] += uf; v[i] += vf; wv[i] += wf;
+    /* Each thread makes its own single-precision segments: made by one
+     * thread and read by the other, they would cross between the cores'
+     * caches at every call (measured: 13 of the 53 us of the drone's call
+     * on 2 threads). */
+#pragma omp parallel num_threads(wk->active) if (par)
+    {
+        const int tid = omp_get_thread_num();
+        double *ws = buf + (size_t)tid * 4 * stride;
+        seg_single *seg = &wk->seg[tid];
+        if (with_far) single_segments(&far, seg);
+#pragma omp for schedule(dynamic, chunk)
+        for (int i = 0; i < npts; i++) {
+            fn(lat, with_far ? near_rows : lat->nrows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i],
+               &wv[i]);
+            if (with_far) {
+                double uf, vf, wf;
+                wk->plain_mixed(&far, seg, px[i], py[i], pz[i], (float *)ws, 2 * stride, &uf, &vf, &wf);
+                u[i] += uf; v[i] += vf; wv[i] += wf;
+            }
         }
     }
 }
