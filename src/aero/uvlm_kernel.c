@@ -36,7 +36,7 @@ typedef void (*point_fn)(const dmf_uvlm_lattice *, int seg_rows, double, double,
                          size_t, double *, double *, double *);
 
 /* The lattice's segments in single precision (mixed): each segment's vector
- * B - A, its strength and squared length, made once per call. */
+ * B - A and its strength, made at each call by each thread. */
 typedef struct {
     float *sx, *sy, *sz, *gs; /* spanwise, q -> q+1 */
     float *cx, *cy, *cz, *gc; /* chordwise, q -> q+ncols */
@@ -351,9 +351,9 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w)
     free(w);
 }
 
-/* The segments' vectors, strengths and squared lengths in single precision;
- * the vectors from the double-precision points, so that a short segment
- * keeps its direction. */
+/* The segments' vectors and strengths in single precision; the vectors
+ * from the double-precision points, so that a short segment keeps its
+ * direction. */
 static void single_segments(const dmf_uvlm_lattice *L, seg_single *S)
 {
     const int nc = L->ncols, np = L->nrows * nc;
@@ -384,9 +384,9 @@ void dmf_uvlm_induce(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, c
     const size_t stride = wk->stride;
     double *const buf = wk->buf;
     /* Below ~30 k segment evaluations a fork/join costs more than it saves.
-     * The points are dealt out in chunks as threads finish (the two cores
-     * here differ in speed: a static half each waits for the slower), some
-     * eight chunks per thread. */
+     * The points are dealt out in chunks as threads finish, some eight per
+     * thread (with a static half each, a core slowed by other work keeps
+     * the other waiting). */
     const int par = wk->active > 1 && (double)npts * np > 3e4;
     const int chunk = npts / (8 * wk->active) > 1 ? npts / (8 * wk->active) : 1;
     const point_fn fn = lat->core2 > 0 ? wk->cored : wk->plain;
