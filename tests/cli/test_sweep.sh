@@ -4,7 +4,8 @@
 # worker, the tables, plot, compare and rerun of a sweep.
 . tests/lib.sh
 DB="$TMPD/sweep.db"
-q() { sqlite3 "$DB" "$1"; }
+# a busy timeout: the sweep's workers write while the test reads (a bare sqlite3 says "database is locked")
+q() { sqlite3 -cmd ".timeout 10000" "$DB" "$1"; }
 
 # ---- the case: drag against the glide angle of the option-1 drone ----
 run_dmf -q --db "$DB" -c "source drone.dmf; sweep CDconst 0.01,0.02,0.03,0.04 jobs 2"
