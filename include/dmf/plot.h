@@ -21,8 +21,10 @@ int dmf_gp_alive(dmf_gnuplot *gp);
  * timeout_s (writes included: a gnuplot that stops reading cannot block
  * us).  Text it wrote to its standard output is appended to out (may be
  * NULL).  Returns 0; 1 when gnuplot only warned; or -1 with gnuplot's own
- * error message (or why the process failed) in err.  After a missed
- * deadline or a death dmf_gp_alive() is false: stop it, start a new one. */
+ * error message (or why the process failed) in err; -2 when it died without
+ * a word on either output (it may have been killed before this script: a
+ * fresh one can be given it again).  After a missed deadline or a death
+ * dmf_gp_alive() is false: stop it, start a new one. */
 int dmf_gp_run(dmf_gnuplot *gp, const char *script, size_t len, FILE *out, double timeout_s, char *err,
                size_t errlen);
 

@@ -58,7 +58,8 @@
  * explicit Euler, Scully vortex core of radius `core` for the wake's own
  * velocities; none at the collocation points, like the wing's matrix).
  * The free wake's velocities come from the tree code of uvlm_tree.h to the
- * relative error tree_tol, or the direct sum (tree_tol = 0).
+ * relative error tree_tol, or the exact direct sum: with tree_tol = 0, and
+ * on lattices below tree_min_points, where it is the faster.
  *
  * Loads (per panel, unsteady Bernoulli, Katz & Plotkin eq. 13.147-13.150):
  *     dp dS = rho [ (V_rel . tau_x) dGamma_x dy + (V_rel . tau_y) dGamma_y dx
@@ -159,6 +160,8 @@ typedef struct {
     double core;              /* free-wake vortex core radius, m (0: c / (10 nx)) */
     double tree_tol;          /* free wake: the tree code's relative error (uvlm_tree.h) for
                                  the wake's velocities; 0: the direct sum (1e-4) */
+    int tree_min_points;      /* the tree code from this many lattice points on, the exact
+                                 direct sum below (DMF_UVLM_TREE_MIN_POINTS: the faster) */
     double ref[3];            /* moment reference point, wing axes, m (origin) */
     int threads;              /* OpenMP threads at most, 0: the OpenMP default (see Threads) */
     /* 1 (the default): solve half the span with its mirror image while the

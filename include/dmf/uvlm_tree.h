@@ -36,6 +36,11 @@
 #include "dmf/uvlm.h"
 
 #define DMF_UVLM_TREE_TOL 1e-4 /* the default relative error */
+/* The free wake takes the tree code from this many lattice points on; below
+ * it the exact direct sum is faster (measured on this project's 2-core
+ * machine, flapping, 2 threads: tree / direct 1.30 at 1428 points (the
+ * drone's 4 x 20, 62 rows), 0.99 at 2170, 0.70 at 2952, 0.43 at 5494). */
+#define DMF_UVLM_TREE_MIN_POINTS 2000
 
 typedef struct dmf_uvlm_tree dmf_uvlm_tree;
 

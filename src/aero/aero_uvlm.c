@@ -94,7 +94,8 @@ static const dmf_param uvlm_params[] = {
     CREAL("uvlm.tree_tol", tree_tol, "", 1e-4, 0, 0.1, 0,
           "option 2, free wake: relative error of the tree code (Barnes-Hut, multipoles of the "
           "vortex segments) for the wake's velocities, against the rms velocity; 0: the exact "
-          "direct sum"),
+          "direct sum, which is also used (the faster there) on lattices of fewer than 2000 "
+          "points, such as the drone's 4 x 20 with 62 rows"),
     CCHOICE("uvlm.start", start, start_names, "prerolled",
             "option 2: prerolled (a wake of steady flight at t = 0: the seed) or impulsive"),
     CREAL("uvlm.nc", nc, "", 4, 0, 1000, 1,

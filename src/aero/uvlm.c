@@ -134,7 +134,7 @@ struct dmf_uvlm {
     double *vpx, *vpy, *vpz; /* wake-induced velocity, plate frame */
     double *Sx, *Sy, *Sz; /* shedding line at the evaluation time */
     dmf_uvlm_work *work;
-    dmf_uvlm_tree *tree;  /* free wake with tree_tol > 0 */
+    dmf_uvlm_tree *tree;  /* free wake with tree_tol > 0 on a lattice of tree_min_points or more */
     int nthreads;
     /* The solve's kernel call on the team or on one thread (uvlm.h,
      * Threads): calls so far, the next probe's and the gap to it, the
@@ -182,6 +182,7 @@ void dmf_uvlm_defaults(dmf_uvlm_config *cfg)
     cfg->ddt_order = 2;
     cfg->core = 0;
     cfg->tree_tol = DMF_UVLM_TREE_TOL;
+    cfg->tree_min_points = DMF_UVLM_TREE_MIN_POINTS;
     cfg->threads = 0;
     cfg->symmetry = 1;
     cfg->kin.pivot = 0.25;
@@ -1049,7 +1050,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     s->work = dmf_uvlm_work_new(s->nthreads, s->maxlat);
     s->solve_team = 1;
     s->probe_gap = REPROBE;
-    if (cfg->wake == DMF_UVLM_WAKE_FREE && cfg->tree_tol > 0) {
+    if (cfg->wake == DMF_UVLM_WAKE_FREE && cfg->tree_tol > 0 && s->maxlat >= cfg->tree_min_points) {
         s->tree = dmf_uvlm_tree_new(s->maxlat, (int)wpts, s->nthreads);
         ok &= s->tree != NULL;
     }

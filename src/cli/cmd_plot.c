@@ -559,17 +559,20 @@ static dmf_gnuplot *gnuplot(dmf_session *S)
 }
 
 /* Run a script in the session's gnuplot; a gnuplot that died or missed the
- * deadline is stopped, and the next plot starts a fresh one. */
+ * deadline is stopped, and the next plot starts a fresh one.  One that died
+ * without a word - killed since the last plot, before we could see it gone -
+ * is replaced at once and the script given to the new one, once. */
 static int send(dmf_session *S, const char *script, size_t len, FILE *out)
 {
     dmf_plot_state *ps = state(S);
-    if (!gnuplot(S)) return CMD_ERROR;
-    int rc = dmf_gp_run(ps->gp, script, len, out, plot_timeout(), S->err, sizeof S->err);
-    fflush(stdout);
-    if (rc < 0) {
-        if (!dmf_gp_alive(ps->gp)) { dmf_gp_stop(ps->gp); ps->gp = NULL; }
-        return CMD_ERROR;
+    int rc = -2;
+    for (int attempt = 0; attempt < 2 && rc == -2; attempt++) {
+        if (!gnuplot(S)) return CMD_ERROR;
+        rc = dmf_gp_run(ps->gp, script, len, out, plot_timeout(), S->err, sizeof S->err);
+        if (rc < 0 && !dmf_gp_alive(ps->gp)) { dmf_gp_stop(ps->gp); ps->gp = NULL; }
     }
+    fflush(stdout);
+    if (rc < 0) return CMD_ERROR;
     if (rc > 0) fprintf(stderr, "warning: %s\n", S->err);
     return CMD_OK;
 }

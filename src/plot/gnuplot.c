@@ -283,7 +283,7 @@ int dmf_gp_run(dmf_gnuplot *gp, const char *script, size_t script_len, FILE *out
             if (ce.len) first_message(ce.buf, err, n);
             else snprintf(err, n, "gnuplot exited unexpectedly; the next plot starts it again");
             gp->stuck = 1;
-            rc = -1;
+            rc = ce.len || co.len ? -1 : -2; /* -2: it died without a word (killed before this plot?) */
             break;
         }
     }

@@ -3,7 +3,9 @@
  * flapping (h0 = 0.05 m, f = 4 Hz, Theta0 = 3 deg), with the wake's
  * velocities by the direct sum and by the tree code (uvlm_tree.h): ms per
  * step, wall and user CPU, run side by side (alternating) so that a shared
- * machine's load falls on both; the 200-s flight's projected time; and
+ * machine's load falls on both (at this size the default, uvlm.tree_tol
+ * 1e-4, takes the direct sum: DMF_UVLM_TREE_MIN_POINTS); the 200-s flight's
+ * projected time; and
  * the tree code's error against the direct sum on a rolled wake of the
  * same size (tests/unit/rolledwake.h). */
 #include <math.h>
@@ -31,6 +33,7 @@ static int run(double tol, int nsteps, timing *out)
     dmf_uvlm_defaults(&c);
     c.wake = DMF_UVLM_WAKE_FREE;
     c.tree_tol = tol;
+    c.tree_min_points = 0; /* the tree even where the direct sum is faster (the default takes it) */
     c.kin.h0 = 0.05;
     c.kin.f = 4;
     c.kin.theta0 = 3 * M_PI / 180;
@@ -87,8 +90,9 @@ int main(void)
                "projected  CL %.6f\n", i == 0 ? "direct sum" : "tree, tol 1e-4", 1e3 * w, 1e3 * u,
                w * steps / 60, tm[i].CL);
     }
-    printf("  tree / direct: %.2f wall, %.2f user CPU  [issue 14's target: the free-wake 200-s "
-           "flight in < 3 min]\n", tm[1].wall / tm[0].wall, tm[1].user / tm[0].user);
+    printf("  tree / direct: %.2f wall, %.2f user CPU; the default takes the direct sum below %d "
+           "lattice points (this one: %d)  [issue 14's target: the free-wake 200-s flight in < 3 min]\n",
+           tm[1].wall / tm[0].wall, tm[1].user / tm[0].user, DMF_UVLM_TREE_MIN_POINTS, (4 + 62 + 2) * 21);
     static lattice T;
     rolled_wake(&T);
     printf("  tree code's error on a rolled wake of that size (max |dv| / rms |v|):");

@@ -6,6 +6,7 @@
 #include "testutil.h"
 #include <stdlib.h>
 #include "dmf/uvlm.h"
+#include "dmf/uvlm_tree.h"
 #include "uvlmtest.h"
 
 #define DEG (M_PI / 180)
@@ -201,43 +202,48 @@ static void test_full_span_cases(void **state)
  * velocities of one half of the wake's points and mirrors them.  With the
  * direct sum the loads equal the full span's to round-off over 120 steps
  * of roll-up (an even and an odd lattice: the middle column of wake points
- * moves in the plane of symmetry); with the tree code the full span's own
- * velocities are mirror-symmetric only to the tree's tolerance, so the two
- * agree to that (1e-4 of the rms velocity moves the wake by 1e-4 of its
- * motion in a step; the loads within 1e-6 of the force over 120 steps).
+ * moves in the plane of symmetry), and so with tree_tol 1e-4 on a lattice
+ * too small for the tree code (the direct sum is used); with the tree code
+ * (6 x 30, 62 rows) the full span's own velocities are mirror-symmetric
+ * only to the tree's tolerance, so the two agree to that (1e-4 of the rms
+ * velocity moves the wake by 1e-4 of its motion in a step; the loads
+ * within 1e-6 of the force over 120 steps).
  * A sideslip step then moves both to the full span, with the same loads. */
 static void test_free_wake(void **state)
 {
     (void)state;
-    const int shapes[2][2] = {{2, 6}, {3, 7}};
-    for (int sh = 0; sh < 2; sh++)
-        for (int tree = 0; tree < 2; tree++) {
-            dmf_uvlm_config c;
-            dmf_uvlm_defaults(&c);
-            c.nx = shapes[sh][0]; c.ny = shapes[sh][1];
-            c.wake = DMF_UVLM_WAKE_FREE;
-            c.tree_tol = tree ? 1e-4 : 0;
-            c.wake_rows = 30;
-            c.kin.h0 = 0.05; c.kin.f = 8; c.kin.theta0 = 3 * DEG; c.kin.phi = 1.2;
-            dmf_uvlm_config cf = c;
-            cf.symmetry = 0;
-            dmf_uvlm_motion m = {{-20 * cos(0.04), 0, -20 * sin(0.04)}, {0, 0.3, 0}, NULL};
-            dmf_uvlm *h = make(&c, &m), *f = make(&cf, &m);
-            dmf_uvlm_forces fh, ff;
-            const double tol = tree ? 1e-6 : TOL;
-            for (int step = 1; step <= 121; step++) {
-                if (step == 121) m.v[1] = 0.5;
-                assert_int_equal(dmf_uvlm_advance(h, step * c.dt, &m, &fh), 0);
-                assert_int_equal(dmf_uvlm_advance(f, step * c.dt, &m, &ff), 0);
-                double F = norm3(ff.F);
-                for (int i = 0; i < 3; i++) assert_close(fh.F[i], ff.F[i], tol * F);
-                assert_close(fh.M[1], ff.M[1], tol * F * 0.2);
-                if (step < 121) assert_mirrored(h, &fh);
-            }
-            assert_int_equal(dmf_uvlm_symmetric(h), 0);
-            dmf_uvlm_destroy(h);
-            dmf_uvlm_destroy(f);
+    /* nx, ny, wake rows, tree_tol */
+    const struct { int nx, ny, rows; double tol; } cases[] = {
+        {2, 6, 30, 0}, {3, 7, 30, 0}, {2, 6, 30, 1e-4}, {6, 30, 62, 1e-4}};
+    for (size_t cs = 0; cs < sizeof cases / sizeof cases[0]; cs++) {
+        const int points = (cases[cs].nx + cases[cs].rows + 2) * (cases[cs].ny + 1);
+        const int tree = cases[cs].tol > 0 && points >= DMF_UVLM_TREE_MIN_POINTS;
+        dmf_uvlm_config c;
+        dmf_uvlm_defaults(&c);
+        c.nx = cases[cs].nx; c.ny = cases[cs].ny;
+        c.wake = DMF_UVLM_WAKE_FREE;
+        c.tree_tol = cases[cs].tol;
+        c.wake_rows = cases[cs].rows;
+        c.kin.h0 = 0.05; c.kin.f = 8; c.kin.theta0 = 3 * DEG; c.kin.phi = 1.2;
+        dmf_uvlm_config cf = c;
+        cf.symmetry = 0;
+        dmf_uvlm_motion m = {{-20 * cos(0.04), 0, -20 * sin(0.04)}, {0, 0.3, 0}, NULL};
+        dmf_uvlm *h = make(&c, &m), *f = make(&cf, &m);
+        dmf_uvlm_forces fh, ff;
+        const double tol = tree ? 1e-6 : TOL;
+        for (int step = 1; step <= 121; step++) {
+            if (step == 121) m.v[1] = 0.5;
+            assert_int_equal(dmf_uvlm_advance(h, step * c.dt, &m, &fh), 0);
+            assert_int_equal(dmf_uvlm_advance(f, step * c.dt, &m, &ff), 0);
+            double F = norm3(ff.F);
+            for (int i = 0; i < 3; i++) assert_close(fh.F[i], ff.F[i], tol * F);
+            assert_close(fh.M[1], ff.M[1], tol * F * 0.2);
+            if (step < 121) assert_mirrored(h, &fh);
         }
+        assert_int_equal(dmf_uvlm_symmetric(h), 0);
+        dmf_uvlm_destroy(h);
+        dmf_uvlm_destroy(f);
+    }
 }
 
 int main(void)
