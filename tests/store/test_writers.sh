@@ -47,8 +47,11 @@ kill -9 $pid
 { wait $pid; } 2>/dev/null
 assert_eq "kill -9 at 5 s: at least 4 s of the run's wall time is in the file" \
     "$(sqlite3 "$db" 'SELECT wall_time >= 4 AND steps > 0 FROM runs')" 1
+# (on failure the values: t_end, the last sample's t, store_dt, steps, samples)
 assert_eq "kill -9 at 5 s: the samples reach the stored state (within one store.dt)" \
-    "$(sqlite3 "$db" 'SELECT t_end - (SELECT max(t) FROM samples) <= store_dt + 1e-9 FROM runs')" 1
+    "$(sqlite3 "$db" "SELECT CASE WHEN t_end - (SELECT max(t) FROM samples) <= store_dt + 1e-9 THEN 1
+        ELSE printf('t_end %.6f, last sample %.6f, store_dt %g, steps %d, samples %d', t_end,
+                    (SELECT max(t) FROM samples), store_dt, steps, (SELECT count(*) FROM samples)) END FROM runs")" 1
 assert_eq "kill -9 at 5 s: integrity ok" "$(sqlite3 "$db" 'PRAGMA integrity_check')" ok
 run_dmf -q --db "$db" -c 'runs'
 assert_match "kill -9 at 5 s: the next session shows the run interrupted" "$OUT" "[[:space:]]interrupted[[:space:]]"
