@@ -17,6 +17,7 @@
 #include <string.h>
 #include "dmf/aero.h"
 #include "dmf/uvlm.h"
+#include "dmf/uvlm_tree.h"
 #include "dmf/wing.h"
 
 typedef enum { DRAG_CONSTANT, DRAG_COMPUTED } drag_kind;
@@ -57,6 +58,7 @@ typedef struct {
     int suction;               /* dmf_uvlm_suction */
     int farwake;               /* 1: the dropped wake continues to infinity */
     double tree_tol;           /* free wake: the tree code's relative error; 0: direct sum */
+    long tree_points;          /* free wake: the tree code from this many lattice points on */
     double massratio;          /* largest wing added mass / vehicle mass allowed (explicit) */
     int coupling;              /* coupling_scheme */
     double settle;             /* s: a flapping input's change reaches the wing in this time */
@@ -94,8 +96,12 @@ static const dmf_param uvlm_params[] = {
     CREAL("uvlm.tree_tol", tree_tol, "", 1e-4, 0, 0.1, 0,
           "option 2, free wake: relative error of the tree code (Barnes-Hut, multipoles of the "
           "vortex segments) for the wake's velocities, against the rms velocity; 0: the exact "
-          "direct sum, which is also used (the faster there) on lattices of fewer than 2000 "
-          "points, such as the drone's 4 x 20 with 62 rows"),
+          "direct sum, which is also used on lattices smaller than uvlm.tree_points"),
+    DMF_PARAM_INT("uvlm.tree_points", DMF_SCOPE_CASE, uvlm_case_config, tree_points, "",
+                  DMF_UVLM_TREE_MIN_POINTS, 0, 100000000,
+                  "option 2, free wake: the tree code from a lattice of this many points on "
+                  "((wing.nx + wake rows + 3) (wing.ny + 1)); below, the exact direct sum, which is "
+                  "the faster there (the default: this machine's crossover; 0: always the tree)"),
     CCHOICE("uvlm.start", start, start_names, "prerolled",
             "option 2: prerolled (a wake of steady flight at t = 0: the seed) or impulsive"),
     CREAL("uvlm.nc", nc, "", 4, 0, 1000, 1,
@@ -199,6 +205,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     cfg.far_wake = cc->farwake;
     cfg.wake = (dmf_uvlm_wake_model)cc->wake;
     cfg.tree_tol = cc->tree_tol;
+    cfg.tree_min_points = (int)cc->tree_points;
     cfg.start = (dmf_uvlm_start)cc->start;
     cfg.suction = (dmf_uvlm_suction)cc->suction;
     cfg.symmetry = cc->symmetry;

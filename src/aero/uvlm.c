@@ -464,13 +464,13 @@ static int wake_lattice(dmf_uvlm *s, const pose *P, double tau, int base, int *n
 
 #define PROBE_CALLS 4  /* timed each way */
 #define REPROBE 2048   /* calls to the next probe, doubled (to 64 times) while one thread wins */
-/* The team or one thread for a solve's kernel call (at most n points;
- * larger calls, the free wake's, always take the team): during a probe
- * alternately one and the other, timed, then the faster. */
-static int solve_threads(dmf_uvlm *s, int npts, int *probing)
+/* The team or one thread for a solve's kernel call (the free wake's calls
+ * always take the team): during a probe alternately one and the other,
+ * timed, then the faster. */
+static int solve_threads(dmf_uvlm *s, int solve, int *probing)
 {
     *probing = 0;
-    if (s->nthreads < 2 || npts > s->n) return s->nthreads;
+    if (s->nthreads < 2 || !solve) return s->nthreads;
     if (s->solve_calls++ < s->probe_at) return s->solve_team ? s->nthreads : 1;
     *probing = 1 + (int)(s->solve_calls % 2); /* 1: one thread, 2: the team */
     return *probing == 2 ? s->nthreads : 1;
@@ -478,11 +478,12 @@ static int solve_threads(dmf_uvlm *s, int npts, int *probing)
 
 static int mixed(const dmf_uvlm *s) { return s->cfg.precision == DMF_UVLM_PRECISION_MIXED; }
 
-static void kernel(dmf_uvlm *s, const dmf_uvlm_lattice *L, int npts, const double *px,
+/* solve: a solve's call at the collocation points (else the free wake's). */
+static void kernel(dmf_uvlm *s, int solve, const dmf_uvlm_lattice *L, int npts, const double *px,
                    const double *py, const double *pz, double *u, double *v, double *w)
 {
     int probing;
-    dmf_uvlm_work_set_threads(s->work, solve_threads(s, npts, &probing));
+    dmf_uvlm_work_set_threads(s->work, solve_threads(s, solve, &probing));
     double t0 = omp_get_wtime();
     dmf_uvlm_induce(s->work, L, npts, px, py, pz, u, v, w);
     double el = omp_get_wtime() - t0;
@@ -596,7 +597,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
         dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, cored ? s->ll2s : NULL,
                               cored ? s->ll2c : NULL, npr, s->np1,
                               cored ? s->cfg.core * s->cfg.core : 0, mixed(s)};
-        kernel(s, &L, nsolve, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
+        kernel(s, 1, &L, nsolve, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
         for (int i = 0; i < nx; i++)
             for (int j = 0; j < ncol; j++) {
                 int k = i * ny + j, ka = i * ncol + j;
@@ -769,7 +770,7 @@ static void wake_velocities(dmf_uvlm *s)
         u = s->ux; v = s->uy; w = s->uz;
     }
     if (!s->tree) {
-        kernel(s, &L, npts, px, py, pz, u, v, w);
+        kernel(s, 0, &L, npts, px, py, pz, u, v, w);
     } else {
         double t0 = omp_get_wtime(); /* the sizes fit by construction (alloc_solver) */
         dmf_uvlm_tree_induce(s->tree, &L, s->cfg.tree_tol, npts, px, py, pz, u, v, w);

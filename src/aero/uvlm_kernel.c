@@ -154,6 +154,7 @@ point_body(const dmf_uvlm_lattice *L, int seg_rows, double px, double py, double
 #define EPS2_SINGLE 1e-24f
 #define TMIN_SINGLE 1e-6f
 #define BLOCK_SINGLE 256
+#define LANES 16 /* a 512-bit vector of floats */
 #define NEAR_ROWS_DOUBLE 4
 
 /* 1/sqrt(r2) in single precision: the bit-level guess, three Newton steps
@@ -215,13 +216,25 @@ point_body_mixed(const dmf_uvlm_lattice *L, const seg_single *S, double px, doub
     double U = 0, V = 0, W = 0;
     for (int q0 = 0; q0 < np - nc; q0 += BLOCK_SINGLE) {
         const int q1 = q0 + BLOCK_SINGLE < np - nc ? q0 + BLOCK_SINGLE : np - nc;
-        float u = 0, v = 0, w = 0;
-#pragma omp simd reduction(+ : u, v, w)
-        for (int q = q0; q < q1; q++) {
+        /* LANES partial sums, also where the compiler does not vectorize */
+        float ul[LANES] = {0}, vl[LANES] = {0}, wl[LANES] = {0};
+        int q = q0;
+        for (; q + LANES <= q1; q += LANES) {
+#pragma omp simd
+            for (int l = 0; l < LANES; l++) {
+                float u = ul[l], v = vl[l], w = wl[l];
+                SEGF(q + l, q + l + 1, sx[q + l], sy[q + l], sz[q + l], gs[q + l]);
+                SEGF(q + l, q + l + nc, cx[q + l], cy[q + l], cz[q + l], gc[q + l]);
+                ul[l] = u; vl[l] = v; wl[l] = w;
+            }
+        }
+        for (int l = 0; q < q1; q++, l++) {
+            float u = ul[l], v = vl[l], w = wl[l];
             SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q]);
             SEGF(q, q + nc, cx[q], cy[q], cz[q], gc[q]);
+            ul[l] = u; vl[l] = v; wl[l] = w;
         }
-        U += u; V += v; W += w;
+        for (int l = 0; l < LANES; l++) { U += ul[l]; V += vl[l]; W += wl[l]; }
     }
     {
         float u = 0, v = 0, w = 0;

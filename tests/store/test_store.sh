@@ -271,18 +271,30 @@ assert_eq "migration 8 -> 9: sweep_points has the columns of a new database" \
     "$(sqlite3 "$TMPD/v8.db" "$pts_cols")" "$(sqlite3 "$TMPD/v0.db" "$pts_cols")"
 assert_match "migration 8 -> 9: and still refuses a status it does not know" \
     "$(sqlite3 "$TMPD/v8.db" "UPDATE sweep_points SET status = 'landed' WHERE point = 2" 2>&1)" "CHECK constraint failed"
-# Version 9 -> 10: uvlm.precision (mixed by default from 10 on); the runs
-# and sweeps stored before were computed in double and their snapshots say
-# so (tests/store/schema_v9.sql).
+# Version 9 -> 10: uvlm.precision (mixed by default from 10 on), the free
+# wake on the half span, its direct sum below uvlm.tree_points; the runs and
+# sweeps stored before were computed in double, a free wake on the full span
+# with the tree code, and their snapshots say so (tests/store/schema_v9.sql).
 sqlite3 "$TMPD/v9.db" < tests/store/schema_v9.sql && sqlite3 "$TMPD/v9.db" "PRAGMA user_version = 9;
     INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
-    VALUES (1, 'a', 'a', 'ab2', 'uvlm', 0.1, 1, 10, 1, 'complete', '0.1.0');
-    INSERT INTO sweeps (id, command, vehicle_name, case_name, points, status) VALUES (1, 'sweep init.z 0,100', 'a', 'a', 2, 'complete');"
+    VALUES (1, 'a', 'a', 'ab2', 'uvlm', 0.1, 1, 10, 1, 'complete', '0.1.0'),
+           (2, 'b', 'b', 'ab2', 'uvlm', 0.1, 1, 10, 1, 'complete', '0.1.0');
+    INSERT INTO run_params (run, scope, name, unit, text) VALUES (1, 'case', 'uvlm.wake', '', 'prescribed'),
+        (1, 'case', 'uvlm.symmetry', '', 'auto'), (2, 'case', 'uvlm.wake', '', 'free'), (2, 'case', 'uvlm.symmetry', '', 'auto');
+    INSERT INTO sweeps (id, command, vehicle_name, case_name, points, status) VALUES (1, 'sweep init.z 0,100', 'a', 'a', 2, 'complete');
+    INSERT INTO sweep_base (sweep, scope, name, unit, text) VALUES (1, 'case', 'uvlm.wake', '', 'free'),
+        (1, 'case', 'uvlm.symmetry', '', 'auto');"
 run_dmf --db "$TMPD/v9.db" "$TOP/data/drone.dmf" -c 'db info; set aero uvlm; set init.theta 1.66; run 0.01'
 assert_match "migration 9 -> now: the database is at version $SCHEMA_VERSION" "$OUT" "^schema version $SCHEMA_VERSION$"
-assert_eq "migration 9 -> 10: the old run's and sweep's snapshots say double; a new run's says mixed" \
+assert_eq "migration 9 -> 10: the old runs' and sweep's snapshots say double; a new run's says mixed" \
     "$(sqlite3 "$TMPD/v9.db" "SELECT group_concat(text, ' ') FROM (SELECT run, text FROM run_params WHERE name = 'uvlm.precision' ORDER BY run)"),$(sqlite3 "$TMPD/v9.db" "SELECT text FROM sweep_base WHERE sweep = 1 AND name = 'uvlm.precision'")" \
-    "double mixed,double"
+    "double double mixed,double"
+assert_eq "migration 9 -> 10: old snapshots take the tree at any size (uvlm.tree_points 0); a new run the default" \
+    "$(sqlite3 "$TMPD/v9.db" "SELECT group_concat(value, ' ') FROM (SELECT run, value FROM run_params WHERE name = 'uvlm.tree_points' ORDER BY run)"),$(sqlite3 "$TMPD/v9.db" "SELECT value FROM sweep_base WHERE sweep = 1 AND name = 'uvlm.tree_points'")" \
+    "0.0 0.0 2000.0,0.0"
+assert_eq "migration 9 -> 10: an old free wake's snapshot has the full span (uvlm.symmetry off), a prescribed one keeps auto" \
+    "$(sqlite3 "$TMPD/v9.db" "SELECT group_concat(text, ' ') FROM (SELECT run, text FROM run_params WHERE name = 'uvlm.symmetry' AND run < 3 ORDER BY run)"),$(sqlite3 "$TMPD/v9.db" "SELECT text FROM sweep_base WHERE sweep = 1 AND name = 'uvlm.symmetry'")" \
+    "auto off,off"
 assert_eq "migration 9 -> 10: integrity ok" "$(sqlite3 "$TMPD/v9.db" 'PRAGMA integrity_check; PRAGMA foreign_key_check')" "ok"
 assert_eq "migration 9 -> 10: the same tables and views as a new database" \
     "$(sqlite3 "$TMPD/v9.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \

@@ -4,11 +4,14 @@
  * The bounds: a float carries 6e-8 relative; each term of the sum is good
  * to a few of those, and terms of both signs cancel in a wake (the sides of
  * a ring), so the sum may lose a factor of ten or so: 1e-6 of the rms
- * velocity is the bound on the lattice.  The solver keeps the nearest wake
- * rows in double, where the largest terms are, so its circulations are
- * closer, 1e-8 relative (measured: 2e-9), and its loads 5e-8 (measured:
- * 1e-8; the load is a difference of the circulation's rate and the wake's
- * velocities, which gives back part of the gain). */
+ * velocity is the bound on the lattice (measured: 1.6e-7).  The solver
+ * keeps the nearest wake rows in double, where the largest terms are, so its
+ * circulations are closer, 1e-8 relative (measured: 1.5e-9), and its loads
+ * 5e-8 (measured: 2.2e-9; the load is a difference of the circulation's
+ * rate and the wake's velocities, which may give back part of the gain).
+ * The kernel's partial sums are 16 lanes of 16 terms whether or not the
+ * compiler vectorizes it: a sanitizer build, which does not, gets the same
+ * numbers (make sanitize). */
 #include <stdlib.h>
 #include <string.h>
 #include "testutil.h"

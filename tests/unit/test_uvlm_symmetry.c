@@ -216,7 +216,7 @@ static void test_free_wake(void **state)
     const struct { int nx, ny, rows; double tol; } cases[] = {
         {2, 6, 30, 0}, {3, 7, 30, 0}, {2, 6, 30, 1e-4}, {6, 30, 62, 1e-4}};
     for (size_t cs = 0; cs < sizeof cases / sizeof cases[0]; cs++) {
-        const int points = (cases[cs].nx + cases[cs].rows + 2) * (cases[cs].ny + 1);
+        const int points = (cases[cs].nx + cases[cs].rows + 3) * (cases[cs].ny + 1); /* uvlm.c maxlat */
         const int tree = cases[cs].tol > 0 && points >= DMF_UVLM_TREE_MIN_POINTS;
         dmf_uvlm_config c;
         dmf_uvlm_defaults(&c);
