@@ -10,8 +10,8 @@
  * 5e-8 (measured: 2.2e-9; the load is a difference of the circulation's
  * rate and the wake's velocities, which may give back part of the gain).
  * The kernel's partial sums are 16 lanes of 16 terms whether or not the
- * compiler vectorizes it: a sanitizer build, which does not, gets the same
- * numbers (make sanitize). */
+ * compiler vectorizes it: a sanitizer build, which does not, measured the
+ * same errors to the digits printed (make sanitize). */
 #include <stdlib.h>
 #include <string.h>
 #include "testutil.h"
