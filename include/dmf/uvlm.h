@@ -312,7 +312,11 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w);
 /* Threads the next dmf_uvlm_induce calls use, 1 to the nthreads of
  * dmf_uvlm_work_new (the results do not depend on it). */
 void dmf_uvlm_work_set_threads(dmf_uvlm_work *w, int nthreads);
+/* The kernel's instruction set, the best of "avx512+fma", "avx2+fma" and
+ * "baseline" that the CPU runs; dmf_uvlm_work_set_isa makes w use another
+ * that it runs (tests compare them): 0, or -1 when the CPU does not. */
 const char *dmf_uvlm_kernel_isa(void);
+int dmf_uvlm_work_set_isa(dmf_uvlm_work *w, const char *isa);
 
 /* Velocity (u, v, w) induced at npts points (px, py, pz) by the lattice,
  * including the 1/(4 pi).  OpenMP over the points; no allocation. */

@@ -35,16 +35,19 @@
 typedef void (*point_fn)(const dmf_uvlm_lattice *, int seg_rows, double, double, double, double *,
                          size_t, double *, double *, double *);
 
-/* The lattice's segments in single precision (mixed): each segment's vector
- * B - A and its strength, made at each call by each thread. */
+/* The lattice in single precision (mixed): each segment's vector B - A and
+ * its strength, each point as a float and the float of its remainder (x =
+ * xh + xl to ~1e-14 relative), made at each call by each thread. */
 typedef struct {
     float *sx, *sy, *sz, *gs; /* spanwise, q -> q+1 */
     float *cx, *cy, *cz, *gc; /* chordwise, q -> q+ncols */
+    float *xh, *yh, *zh, *xl, *yl, *zl;
 } seg_single;
-#define SEG_SINGLE_ARRAYS 8
+#define SEG_SINGLE_ARRAYS 14
 
-typedef void (*point_fn_mixed)(const dmf_uvlm_lattice *, const seg_single *, double, double,
-                               double, float *, size_t, double *, double *, double *);
+typedef void (*tile_fn_mixed)(const dmf_uvlm_lattice *, const seg_single *, int, const double *,
+                              const double *, const double *, float *, size_t, double *);
+typedef void (*segments_fn)(const dmf_uvlm_lattice *, seg_single *);
 
 struct dmf_uvlm_work {
     int nthreads, maxpts;
@@ -52,7 +55,8 @@ struct dmf_uvlm_work {
     size_t stride; /* doubles per thread, multiple of 8 */
     double *buf;   /* 64-byte aligned */
     point_fn plain, cored;
-    point_fn_mixed plain_mixed;
+    tile_fn_mixed tile_mixed;
+    segments_fn segments;
     float *segbuf; /* the seg_single arrays, stride floats each, one set per thread */
     seg_single *seg; /* nthreads: each thread's own, made where it is read */
 };
@@ -143,19 +147,21 @@ point_body(const dmf_uvlm_lattice *L, int seg_rows, double px, double py, double
 }
 
 /* ---- mixed precision (uvlm.precision mixed) ----
- * The same sum with single-precision terms: r = P - X is formed in double
- * and rounded, so that a near point keeps its relative accuracy wherever
- * the lattice is; the cross product is L x r1 (= r1 x r2, L = B - A
+ * The same sum with single-precision terms: r = P - X is (Ph - Xh) + (Pl -
+ * Xl), each coordinate split into a float and the float of its remainder
+ * (the high parts of near points cancel exactly), so that a near point
+ * keeps its relative accuracy wherever the lattice is; the cross product is L x r1 (= r1 x r2, L = B - A
  * rounded from double), which does not lose the digits that r1 x r2 loses
  * for a short segment far away; 1 + cos(r1, r2) has no cancellation but on
  * the segment itself, where it is held at TMIN_SINGLE.  Each block of
  * BLOCK_SINGLE segments is summed in single precision (a partial sum per
- * vector lane), the blocks in double. */
+ * vector lane), the blocks in double, TILE_POINTS points a block. */
 #define EPS2_SINGLE 1e-24f
 #define TMIN_SINGLE 1e-6f
 #define BLOCK_SINGLE 256
 #define LANES 16 /* a 512-bit vector of floats */
 #define NEAR_ROWS_DOUBLE 4
+#define TILE_POINTS 8 /* points that share a block while it is in the L1 cache */
 
 /* 1/sqrt(r2) in single precision: the bit-level guess, three Newton steps
  * (3.5e-2, 1.8e-3, 5e-6, 4e-11: below the float's 6e-8). */
@@ -171,33 +177,30 @@ static inline __attribute__((always_inline)) float rsqrt_newton_single(float r2,
     return y;
 }
 
+/* The far lattice's segments that start at points q0..q1-1 (spanwise and
+ * chordwise; spanwise_only: the last row's) at the points (PX, PY, PZ)[0..n-1],
+ * the block's sum added to that point's U (x, y, z) in double.  A block's points
+ * and segments stay in the L1 cache while all n points use them (3 %
+ * faster, measured, than point by point over the whole lattice). */
 static inline __attribute__((always_inline)) void
-point_body_mixed(const dmf_uvlm_lattice *L, const seg_single *S, double px, double py, double pz,
-                 float *restrict ws, size_t stride, double *ou, double *ov, double *ow,
-                 const int use_fma)
+block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int spanwise_only,
+            int n, const double *PX, const double *PY, const double *PZ, float *restrict ws, size_t stride,
+            double *U, const int use_fma)
 {
     const int np = L->nrows * L->ncols, nc = L->ncols;
+    const int qe = spanwise_only ? q1 + 1 : (q1 + nc < np ? q1 + nc : np); /* points read */
     float *restrict dx = __builtin_assume_aligned(ws, 64);
     float *restrict dy = __builtin_assume_aligned(ws + stride, 64);
     float *restrict dz = __builtin_assume_aligned(ws + 2 * stride, 64);
     float *restrict ir = __builtin_assume_aligned(ws + 3 * stride, 64);
-    const double *restrict x = L->x, *restrict y = L->y, *restrict z = L->z;
-    const float *restrict sx = S->sx, *restrict sy = S->sy, *restrict sz = S->sz;
-    const float *restrict cx = S->cx, *restrict cy = S->cy, *restrict cz = S->cz;
-    const float *restrict gs = S->gs, *restrict gc = S->gc;
+    const float *restrict xh = S->xh + q0, *restrict yh = S->yh + q0, *restrict zh = S->zh + q0;
+    const float *restrict xl = S->xl + q0, *restrict yl = S->yl + q0, *restrict zl = S->zl + q0;
+    const float *restrict sx = S->sx + q0, *restrict sy = S->sy + q0, *restrict sz = S->sz + q0;
+    const float *restrict cx = S->cx + q0, *restrict cy = S->cy + q0, *restrict cz = S->cz + q0;
+    const float *restrict gs = S->gs + q0, *restrict gc = S->gc + q0;
+    const int nq = q1 - q0, nr = qe - q0;
 #define MADDF(a, b, c) (use_fma ? fmaf((a), (b), (c)) : (a) * (b) + (c))
 #define MSUBF(a, b, c) (use_fma ? fmaf((a), (b), -(c)) : (a) * (b) - (c))
-#pragma omp simd
-    for (int q = 0; q < np; q++) {
-        dx[q] = (float)(px - x[q]);
-        dy[q] = (float)(py - y[q]);
-        dz[q] = (float)(pz - z[q]);
-    }
-#pragma omp simd
-    for (int q = 0; q < np; q++) {
-        float r2 = MADDF(dx[q], dx[q], MADDF(dy[q], dy[q], MADDF(dz[q], dz[q], EPS2_SINGLE)));
-        ir[q] = rsqrt_newton_single(r2, use_fma);
-    }
     /* segment a -> b with vector (lx, ly, lz), strength g */
 #define SEGF(a, b, lx, ly, lz, g)                                             \
     do {                                                                          \
@@ -213,13 +216,31 @@ point_body_mixed(const dmf_uvlm_lattice *L, const seg_single *S, double px, doub
         v = MADDF(k, ey, v);                                                      \
         w = MADDF(k, ez, w);                                                      \
     } while (0)
-    double U = 0, V = 0, W = 0;
-    for (int q0 = 0; q0 < np - nc; q0 += BLOCK_SINGLE) {
-        const int q1 = q0 + BLOCK_SINGLE < np - nc ? q0 + BLOCK_SINGLE : np - nc;
+    for (int i = 0; i < n; i++) {
+        const float pxh = (float)PX[i], pyh = (float)PY[i], pzh = (float)PZ[i];
+        const float pxl = (float)(PX[i] - pxh), pyl = (float)(PY[i] - pyh), pzl = (float)(PZ[i] - pzh);
+#pragma omp simd
+        for (int q = 0; q < nr; q++) {
+            dx[q] = (pxh - xh[q]) + (pxl - xl[q]);
+            dy[q] = (pyh - yh[q]) + (pyl - yl[q]);
+            dz[q] = (pzh - zh[q]) + (pzl - zl[q]);
+        }
+#pragma omp simd
+        for (int q = 0; q < nr; q++) {
+            float r2 = MADDF(dx[q], dx[q], MADDF(dy[q], dy[q], MADDF(dz[q], dz[q], EPS2_SINGLE)));
+            ir[q] = rsqrt_newton_single(r2, use_fma);
+        }
+        if (spanwise_only) { /* the last row: one partial sum */
+            float u = 0, v = 0, w = 0;
+#pragma omp simd reduction(+ : u, v, w)
+            for (int q = 0; q < nq; q++) SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q]);
+            U[3 * i] += u; U[3 * i + 1] += v; U[3 * i + 2] += w;
+            continue;
+        }
         /* LANES partial sums, also where the compiler does not vectorize */
         float ul[LANES] = {0}, vl[LANES] = {0}, wl[LANES] = {0};
-        int q = q0;
-        for (; q + LANES <= q1; q += LANES) {
+        int q = 0;
+        for (; q + LANES <= nq; q += LANES) {
 #pragma omp simd
             for (int l = 0; l < LANES; l++) {
                 float u = ul[l], v = vl[l], w = wl[l];
@@ -228,30 +249,201 @@ point_body_mixed(const dmf_uvlm_lattice *L, const seg_single *S, double px, doub
                 ul[l] = u; vl[l] = v; wl[l] = w;
             }
         }
-        for (int l = 0; q < q1; q++, l++) {
+        for (int l = 0; q < nq; q++, l++) {
             float u = ul[l], v = vl[l], w = wl[l];
             SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q]);
             SEGF(q, q + nc, cx[q], cy[q], cz[q], gc[q]);
             ul[l] = u; vl[l] = v; wl[l] = w;
         }
-        for (int l = 0; l < LANES; l++) { U += ul[l]; V += vl[l]; W += wl[l]; }
-    }
-    {
-        float u = 0, v = 0, w = 0;
-#pragma omp simd reduction(+ : u, v, w)
-        for (int q = (np - nc > 0 ? np - nc : 0); q < np - 1; q++)
-            SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q]);
-        U += u; V += v; W += w;
+        double bu = 0, bv = 0, bw = 0;
+        for (int l = 0; l < LANES; l++) { bu += ul[l]; bv += vl[l]; bw += wl[l]; }
+        U[3 * i] += bu; U[3 * i + 1] += bv; U[3 * i + 2] += bw;
     }
 #undef SEGF
 #undef MADDF
 #undef MSUBF
-    *ou = INV4PI * U;
-    *ov = INV4PI * V;
-    *ow = INV4PI * W;
 }
 
-#define DEFINE_POINT(name, attr, fmaflag)                                                     \
+#if defined(__x86_64__)
+#define X86_DISPATCH 1
+#include <immintrin.h>
+#define AVX512_TARGET __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma")))
+#define MASKED(p) _mm512_maskz_loadu_ps(m, p) /* lanes past the mask read as 0 */
+/* p[0..15] for an aligned p - 1, from two aligned loads: an unaligned 512-bit
+ * load spans two cache lines (measured: 3 % of the kernel) */
+#define SHIFTED(p)                                                                            \
+    _mm512_castsi512_ps(_mm512_alignr_epi32(_mm512_castps_si512(_mm512_load_ps((p) + 15)),      \
+                                            _mm512_castps_si512(_mm512_load_ps((p) - 1)), 1))
+
+/* block_mixed in AVX-512 intrinsics, for the instructions the compiler does
+ * not choose: the hardware's 14-bit 1/sqrt with one Newton step (error
+ * ~1e-8, below the float's 6e-8) instead of the bit-level guess and three,
+ * one max for the clamp, masked loads for the last lanes.  The same sums
+ * per lane as block_mixed; the results differ from it in the last bits. */
+AVX512_TARGET static void
+block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int spanwise_only,
+                   int n, const double *PX, const double *PY, const double *PZ, float *restrict ws,
+                   size_t stride, double *UL)
+{
+    const int np = L->nrows * L->ncols, nc = L->ncols;
+    const int qe = spanwise_only ? q1 + 1 : (q1 + nc < np ? q1 + nc : np);
+    float *restrict dx = __builtin_assume_aligned(ws, 64);
+    float *restrict dy = __builtin_assume_aligned(ws + stride, 64);
+    float *restrict dz = __builtin_assume_aligned(ws + 2 * stride, 64);
+    float *restrict ir = __builtin_assume_aligned(ws + 3 * stride, 64);
+    const float *xh = S->xh + q0, *yh = S->yh + q0, *zh = S->zh + q0;
+    const float *xl = S->xl + q0, *yl = S->yl + q0, *zl = S->zl + q0;
+    const float *sx = S->sx + q0, *sy = S->sy + q0, *sz = S->sz + q0, *gs = S->gs + q0;
+    const float *cx = S->cx + q0, *cy = S->cy + q0, *cz = S->cz + q0, *gc = S->gc + q0;
+    const int nq = q1 - q0, nr = qe - q0;
+    const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f),
+                 three_halves = _mm512_set1_ps(1.5f), tmin = _mm512_set1_ps(TMIN_SINGLE),
+                 eps2 = _mm512_set1_ps(EPS2_SINGLE);
+    for (int i = 0; i < n; i++) {
+        const float pxh = (float)PX[i], pyh = (float)PY[i], pzh = (float)PZ[i];
+        const __m512 Pxh = _mm512_set1_ps(pxh), Pyh = _mm512_set1_ps(pyh), Pzh = _mm512_set1_ps(pzh);
+        const __m512 Pxl = _mm512_set1_ps((float)(PX[i] - pxh)), Pyl = _mm512_set1_ps((float)(PY[i] - pyh)),
+                     Pzl = _mm512_set1_ps((float)(PZ[i] - pzh));
+        /* full vectors, then the last lanes masked (a masked load is an
+         * instruction of its own: a full one folds into the arithmetic) */
+#define PREP(LD)                                                                                  \
+    do {                                                                                          \
+        const __m512 ax = _mm512_add_ps(_mm512_sub_ps(Pxh, LD(xh + q)), _mm512_sub_ps(Pxl, LD(xl + q))); \
+        const __m512 ay = _mm512_add_ps(_mm512_sub_ps(Pyh, LD(yh + q)), _mm512_sub_ps(Pyl, LD(yl + q))); \
+        const __m512 az = _mm512_add_ps(_mm512_sub_ps(Pzh, LD(zh + q)), _mm512_sub_ps(Pzl, LD(zl + q))); \
+        const __m512 r2 = _mm512_fmadd_ps(ax, ax, _mm512_fmadd_ps(ay, ay, _mm512_fmadd_ps(az, az, eps2))); \
+        __m512 g = _mm512_rsqrt14_ps(r2);                                                         \
+        /* g (1.5 - r2 g^2 / 2) */                                                                \
+        g = _mm512_mul_ps(g, _mm512_fnmadd_ps(_mm512_mul_ps(half, r2), _mm512_mul_ps(g, g), three_halves)); \
+        _mm512_store_ps(dx + q, ax);                                                              \
+        _mm512_store_ps(dy + q, ay);                                                              \
+        _mm512_store_ps(dz + q, az);                                                              \
+        _mm512_store_ps(ir + q, g);                                                               \
+    } while (0)
+        int q = 0;
+        for (; q + LANES <= nr; q += LANES) PREP(_mm512_loadu_ps);
+        if (q < nr) {
+            const __mmask16 m = (__mmask16)((1u << (nr - q)) - 1);
+            PREP(MASKED);
+        }
+#undef PREP
+        /* segment from the points at a to those at b (loaded by LDB), vector l,
+         * strength gg */
+#define SEGV(LD, LDB, a, b, lx, ly, lz, gg)                                                          \
+    do {                                                                                          \
+        const __m512 xa = LD(dx + (a)), ya = LD(dy + (a)), za = LD(dz + (a)), ia = LD(ir + (a));   \
+        const __m512 xb = LDB(dx + (b)), yb = LDB(dy + (b)), zb = LDB(dz + (b)), ib = LDB(ir + (b)); \
+        const __m512 ex = _mm512_fmsub_ps(ly, za, _mm512_mul_ps(lz, ya));                         \
+        const __m512 ey = _mm512_fmsub_ps(lz, xa, _mm512_mul_ps(lx, za));                         \
+        const __m512 ez = _mm512_fmsub_ps(lx, ya, _mm512_mul_ps(ly, xa));                         \
+        const __m512 dot = _mm512_fmadd_ps(xa, xb, _mm512_fmadd_ps(ya, yb, _mm512_mul_ps(za, zb))); \
+        const __m512 iab = _mm512_mul_ps(ia, ib);                                                 \
+        const __m512 t = _mm512_max_ps(_mm512_fmadd_ps(dot, iab, one), tmin);                     \
+        const __m512 k = _mm512_div_ps(_mm512_mul_ps(_mm512_mul_ps(gg, _mm512_add_ps(ia, ib)), iab), t); \
+        u = _mm512_fmadd_ps(k, ex, u);                                                            \
+        v = _mm512_fmadd_ps(k, ey, v);                                                            \
+        w = _mm512_fmadd_ps(k, ez, w);                                                            \
+    } while (0)
+#define SEGS(LD, LDB1)                                                                        \
+    do {                                                                                          \
+        SEGV(LD, LDB1, q, q + 1, LD(sx + q), LD(sy + q), LD(sz + q), LD(gs + q));                 \
+        if (!spanwise_only)                                                                       \
+            SEGV(LD, LD, q, q + nc, LD(cx + q), LD(cy + q), LD(cz + q), LD(gc + q));              \
+    } while (0)
+        __m512 u = _mm512_setzero_ps(), v = u, w = u;
+        for (q = 0; q + LANES <= nq; q += LANES) SEGS(_mm512_loadu_ps, SHIFTED);
+        if (q < nq) {
+            const __mmask16 m = (__mmask16)((1u << (nq - q)) - 1);
+            SEGS(MASKED, MASKED);
+        }
+#undef SEGS
+#undef SEGV
+        /* the block's 16 float lanes into the point's 16 double lanes */
+        double *ul = UL + (size_t)i * 3 * LANES;
+        const __m512 c[3] = {u, v, w};
+        for (int k = 0; k < 3; k++) {
+            double *d = ul + k * LANES;
+            _mm512_storeu_pd(d, _mm512_add_pd(_mm512_loadu_pd(d),
+                                              _mm512_cvtps_pd(_mm512_castps512_ps256(c[k]))));
+            _mm512_storeu_pd(d + 8, _mm512_add_pd(_mm512_loadu_pd(d + 8),
+                                                  _mm512_cvtps_pd(_mm512_extractf32x8_ps(c[k], 1))));
+        }
+    }
+}
+
+/* tile_mixed with block_mixed_avx512: the lanes stay apart over the blocks
+ * and are summed at the end, in lane order. */
+AVX512_TARGET static void
+tile_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int n, const double *PX,
+                  const double *PY, const double *PZ, float *restrict ws, size_t stride, double *U)
+{
+    const int np = L->nrows * L->ncols, nc = L->ncols;
+    double UL[3 * LANES * TILE_POINTS];
+    memset(UL, 0, sizeof UL);
+    for (int q0 = 0; q0 < np - nc; q0 += BLOCK_SINGLE) {
+        const int q1 = q0 + BLOCK_SINGLE < np - nc ? q0 + BLOCK_SINGLE : np - nc;
+        block_mixed_avx512(L, S, q0, q1, 0, n, PX, PY, PZ, ws, stride, UL);
+    }
+    if (np - 1 > np - nc)
+        block_mixed_avx512(L, S, np - nc > 0 ? np - nc : 0, np - 1, 1, n, PX, PY, PZ, ws, stride, UL);
+    for (int i = 0; i < 3 * n; i++) {
+        double sum = 0;
+        for (int l = 0; l < LANES; l++) sum += UL[i * LANES + l];
+        U[i] = sum;
+    }
+}
+#endif
+
+/* The far lattice at n <= TILE_POINTS points, in blocks of BLOCK_SINGLE
+ * segments; U: their velocities (x, y, z interleaved) without 1/(4 pi). */
+static inline __attribute__((always_inline)) void
+tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int n, const double *PX,
+           const double *PY, const double *PZ, float *restrict ws, size_t stride, double *U,
+           const int use_fma)
+{
+    const int np = L->nrows * L->ncols, nc = L->ncols;
+#define BLOCK(a, b, span) block_mixed(L, S, a, b, span, n, PX, PY, PZ, ws, stride, U, use_fma)
+    for (int i = 0; i < 3 * n; i++) U[i] = 0;
+    for (int q0 = 0; q0 < np - nc; q0 += BLOCK_SINGLE) {
+        const int q1 = q0 + BLOCK_SINGLE < np - nc ? q0 + BLOCK_SINGLE : np - nc;
+        BLOCK(q0, q1, 0);
+    }
+    if (np - 1 > np - nc) BLOCK(np - nc > 0 ? np - nc : 0, np - 1, 1);
+#undef BLOCK
+}
+
+/* The segments' vectors and strengths in single precision; the vectors
+ * from the double-precision points, so that a short segment keeps its
+ * direction. */
+static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm_lattice *L,
+                                                                 seg_single *S)
+{
+    const int nc = L->ncols, np = L->nrows * nc;
+#pragma omp simd
+    for (int q = 0; q < np; q++) {
+        float xh = (float)L->x[q], yh = (float)L->y[q], zh = (float)L->z[q];
+        S->xh[q] = xh; S->yh[q] = yh; S->zh[q] = zh;
+        S->xl[q] = (float)(L->x[q] - xh);
+        S->yl[q] = (float)(L->y[q] - yh);
+        S->zl[q] = (float)(L->z[q] - zh);
+    }
+#pragma omp simd
+    for (int q = 0; q < np - 1; q++) {
+        float ax = (float)(L->x[q + 1] - L->x[q]), ay = (float)(L->y[q + 1] - L->y[q]),
+              az = (float)(L->z[q + 1] - L->z[q]);
+        S->sx[q] = ax; S->sy[q] = ay; S->sz[q] = az;
+        S->gs[q] = (float)L->gs[q];
+    }
+#pragma omp simd
+    for (int q = 0; q < np - nc; q++) {
+        float ax = (float)(L->x[q + nc] - L->x[q]), ay = (float)(L->y[q + nc] - L->y[q]),
+              az = (float)(L->z[q + nc] - L->z[q]);
+        S->cx[q] = ax; S->cy[q] = ay; S->cz[q] = az;
+        S->gc[q] = (float)L->gc[q];
+    }
+}
+
+#define DEFINE_POINT(name, attr, fmaflag, ...)                                                     \
     attr static void name##_plain(const dmf_uvlm_lattice *L, int rows, double px, double py,   \
                                   double pz, double *ws, size_t stride, double *u, double *v, \
                                   double *w)                                                  \
@@ -264,26 +456,31 @@ point_body_mixed(const dmf_uvlm_lattice *L, const seg_single *S, double px, doub
     {                                                                                         \
         point_body(L, rows, px, py, pz, ws, stride, u, v, w, fmaflag, 1);                     \
     }                                                                                         \
-    attr static void name##_plain_mixed(const dmf_uvlm_lattice *L, const seg_single *S,      \
-                                        double px, double py, double pz, float *ws,           \
-                                        size_t stride, double *u, double *v, double *w)       \
+    attr static void name##_tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int n, \
+                                       const double *px, const double *py, const double *pz,  \
+                                       float *ws, size_t stride, double *U)                   \
     {                                                                                         \
-        point_body_mixed(L, S, px, py, pz, ws, stride, u, v, w, fmaflag);                     \
+        __VA_ARGS__;                                                                          \
+    }                                                                                         \
+    attr static void name##_segments(const dmf_uvlm_lattice *L, seg_single *S)                \
+    {                                                                                         \
+        single_segments(L, S);                                                                \
     }
 
-#if defined(__x86_64__)
-#define X86_DISPATCH 1
-DEFINE_POINT(pt_avx512, __attribute__((target("avx512f,avx512dq,avx512vl,avx2,fma"))), 1)
-DEFINE_POINT(pt_avx2, __attribute__((target("avx2,fma"))), 1)
+#ifdef X86_DISPATCH
+DEFINE_POINT(pt_avx512, AVX512_TARGET, 1, tile_mixed_avx512(L, S, n, px, py, pz, ws, stride, U))
+DEFINE_POINT(pt_avx2, __attribute__((target("avx2,fma"))), 1,
+             tile_mixed(L, S, n, px, py, pz, ws, stride, U, 1))
 #endif
-DEFINE_POINT(pt_base, , 0)
+DEFINE_POINT(pt_base, , 0, tile_mixed(L, S, n, px, py, pz, ws, stride, U, 0))
 
 /* The compiled variants, best first: the first the CPU runs is used. */
 typedef struct {
     const char *isa;
     int (*supported)(void);
     point_fn plain, cored;
-    point_fn_mixed plain_mixed;
+    tile_fn_mixed tile_mixed;
+    segments_fn segments;
 } kernel_variant;
 
 #ifdef X86_DISPATCH
@@ -300,7 +497,8 @@ static int has_avx2(void)
 }
 #endif
 
-#define VARIANT(isa, test, name) {isa, test, name##_plain, name##_cored, name##_plain_mixed}
+#define VARIANT(isa, test, name) \
+    {isa, test, name##_plain, name##_cored, name##_tile_mixed, name##_segments}
 static const kernel_variant variants[] = {
 #ifdef X86_DISPATCH
     VARIANT("avx512+fma", has_avx512, pt_avx512),
@@ -320,6 +518,20 @@ static const kernel_variant *pick(void)
 
 const char *dmf_uvlm_kernel_isa(void) { return pick()->isa; }
 
+int dmf_uvlm_work_set_isa(dmf_uvlm_work *w, const char *isa)
+{
+    for (size_t i = 0; i < sizeof variants / sizeof variants[0]; i++) {
+        const kernel_variant *kv = &variants[i];
+        if (strcmp(kv->isa, isa) != 0 || (kv->supported && !kv->supported())) continue;
+        w->plain = kv->plain;
+        w->cored = kv->cored;
+        w->tile_mixed = kv->tile_mixed;
+        w->segments = kv->segments;
+        return 0;
+    }
+    return -1;
+}
+
 dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
 {
     if (nthreads < 1) nthreads = 1;
@@ -328,10 +540,7 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     if (!w) return NULL;
     w->nthreads = w->active = nthreads;
     w->maxpts = maxpts;
-    const kernel_variant *kv = pick();
-    w->plain = kv->plain;
-    w->cored = kv->cored;
-    w->plain_mixed = kv->plain_mixed;
+    dmf_uvlm_work_set_isa(w, pick()->isa);
     w->stride = ((size_t)maxpts + 15) / 16 * 16;
     size_t bytes = (size_t)nthreads * 4 * w->stride * sizeof(double);
     size_t segbytes = (size_t)nthreads * SEG_SINGLE_ARRAYS * w->stride * sizeof(float);
@@ -343,7 +552,8 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     memset(w->segbuf, 0, segbytes);
     for (int t = 0; t < nthreads; t++) {
         seg_single *S = &w->seg[t];
-        float **arrays[SEG_SINGLE_ARRAYS] = {&S->sx, &S->sy, &S->sz, &S->gs, &S->cx, &S->cy, &S->cz, &S->gc};
+        float **arrays[SEG_SINGLE_ARRAYS] = {&S->sx, &S->sy, &S->sz, &S->gs, &S->cx, &S->cy, &S->cz,
+                                             &S->gc, &S->xh, &S->yh, &S->zh, &S->xl, &S->yl, &S->zl};
         for (int k = 0; k < SEG_SINGLE_ARRAYS; k++)
             *arrays[k] = w->segbuf + ((size_t)t * SEG_SINGLE_ARRAYS + k) * w->stride;
     }
@@ -364,28 +574,6 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w)
     free(w);
 }
 
-/* The segments' vectors and strengths in single precision; the vectors
- * from the double-precision points, so that a short segment keeps its
- * direction. */
-static void single_segments(const dmf_uvlm_lattice *L, seg_single *S)
-{
-    const int nc = L->ncols, np = L->nrows * nc;
-#pragma omp simd
-    for (int q = 0; q < np - 1; q++) {
-        float ax = (float)(L->x[q + 1] - L->x[q]), ay = (float)(L->y[q + 1] - L->y[q]),
-              az = (float)(L->z[q + 1] - L->z[q]);
-        S->sx[q] = ax; S->sy[q] = ay; S->sz[q] = az;
-        S->gs[q] = (float)L->gs[q];
-    }
-#pragma omp simd
-    for (int q = 0; q < np - nc; q++) {
-        float ax = (float)(L->x[q + nc] - L->x[q]), ay = (float)(L->y[q + nc] - L->y[q]),
-              az = (float)(L->z[q + nc] - L->z[q]);
-        S->cx[q] = ax; S->cy[q] = ay; S->cz[q] = az;
-        S->gc[q] = (float)L->gc[q];
-    }
-}
-
 void dmf_uvlm_induce(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, const double *px,
                      const double *py, const double *pz, double *u, double *v, double *wv)
 {
@@ -401,7 +589,9 @@ void dmf_uvlm_induce(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, c
      * thread (with a static half each, a core slowed by other work keeps
      * the other waiting). */
     const int par = wk->active > 1 && (double)npts * np > 3e4;
-    const int chunk = npts / (8 * wk->active) > 1 ? npts / (8 * wk->active) : 1;
+    int chunk = npts / (8 * wk->active) > 1 ? npts / (8 * wk->active) : 1;
+    if (chunk > TILE_POINTS) chunk = TILE_POINTS;
+    const int nchunks = (npts + chunk - 1) / chunk;
     const point_fn fn = lat->core2 > 0 ? wk->cored : wk->plain;
     /* mixed (the wing's solve; a cored lattice, the free wake's, is summed
      * in double): the first NEAR_ROWS_DOUBLE point rows' segments, the
@@ -424,15 +614,21 @@ void dmf_uvlm_induce(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, c
         const int tid = omp_get_thread_num();
         double *ws = buf + (size_t)tid * 4 * stride;
         seg_single *seg = &wk->seg[tid];
-        if (with_far) single_segments(&far, seg);
-#pragma omp for schedule(dynamic, chunk)
-        for (int i = 0; i < npts; i++) {
-            fn(lat, with_far ? near_rows : lat->nrows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i],
-               &wv[i]);
+        if (with_far) wk->segments(&far, seg);
+#pragma omp for schedule(dynamic, 1)
+        for (int c = 0; c < nchunks; c++) {
+            const int i0 = c * chunk, n = npts - i0 < chunk ? npts - i0 : chunk;
+            for (int i = i0; i < i0 + n; i++)
+                fn(lat, with_far ? near_rows : lat->nrows, px[i], py[i], pz[i], ws, stride, &u[i],
+                   &v[i], &wv[i]);
             if (with_far) {
-                double uf, vf, wf;
-                wk->plain_mixed(&far, seg, px[i], py[i], pz[i], (float *)ws, 2 * stride, &uf, &vf, &wf);
-                u[i] += uf; v[i] += vf; wv[i] += wf;
+                double U[3 * TILE_POINTS];
+                wk->tile_mixed(&far, seg, n, px + i0, py + i0, pz + i0, (float *)ws, 2 * stride, U);
+                for (int i = 0; i < n; i++) {
+                    u[i0 + i] += INV4PI * U[3 * i];
+                    v[i0 + i] += INV4PI * U[3 * i + 1];
+                    wv[i0 + i] += INV4PI * U[3 * i + 2];
+                }
             }
         }
     }

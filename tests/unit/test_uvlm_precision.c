@@ -4,14 +4,15 @@
  * The bounds: a float carries 6e-8 relative; each term of the sum is good
  * to a few of those, and terms of both signs cancel in a wake (the sides of
  * a ring), so the sum may lose a factor of ten or so: 1e-6 of the rms
- * velocity is the bound on the lattice (measured: 1.6e-7).  The solver
- * keeps the nearest wake rows in double, where the largest terms are, so its
- * circulations are closer, 1e-8 relative (measured: 1.5e-9), and its loads
- * 5e-8 (measured: 2.2e-9; the load is a difference of the circulation's
- * rate and the wake's velocities, which may give back part of the gain).
- * The kernel's partial sums are 16 lanes of 16 terms whether or not the
- * compiler vectorizes it: a sanitizer build, which does not, measured the
- * same errors to the digits printed (make sanitize). */
+ * velocity is the bound on the lattice (measured: 1.3e-7 to 1.7e-7 for the
+ * three variants of the kernel, each tested where the CPU runs it).  The
+ * solver keeps the nearest wake rows in double, where the largest terms
+ * are, so its circulations are closer, 1e-8 relative (measured: 1.1e-9), and
+ * its loads 5e-8 (measured: 3.1e-9; the load is a difference of the
+ * circulation's rate and the wake's velocities, which may give back part of
+ * the gain).  The kernel's partial sums are 16 lanes of 16 terms whether or
+ * not the compiler vectorizes it: the baseline variant, which gcc -O2
+ * vectorizes only for SSE2, measures about the same errors. */
 #include <stdlib.h>
 #include <string.h>
 #include "testutil.h"
@@ -20,13 +21,31 @@
 
 #define DEG (M_PI / 180)
 
+/* The kernel's variants (dmf_uvlm_work_set_isa); those this CPU does not
+ * run are skipped. */
+static const char *const isas[] = {"avx512+fma", "avx2+fma", "baseline"};
+#define NISA ((int)(sizeof isas / sizeof isas[0]))
+static const char *isa; /* the one induce uses (main: the CPU's best) */
+
 static void induce(const dmf_uvlm_lattice *L, int threads, int npts, const double *px,
                    const double *py, const double *pz, double *u, double *v, double *w)
 {
     dmf_uvlm_work *wk = dmf_uvlm_work_new(threads, L->nrows * L->ncols);
     assert_non_null(wk);
+    assert_int_equal(dmf_uvlm_work_set_isa(wk, isa), 0);
     dmf_uvlm_induce(wk, L, npts, px, py, pz, u, v, w);
     dmf_uvlm_work_free(wk);
+}
+
+/* 1 when the CPU runs isas[k] (then induce uses it). */
+static int use_isa(int k)
+{
+    dmf_uvlm_work *wk = dmf_uvlm_work_new(1, 1);
+    assert_non_null(wk);
+    int ok = dmf_uvlm_work_set_isa(wk, isas[k]) == 0;
+    dmf_uvlm_work_free(wk);
+    if (ok) isa = isas[k];
+    return ok;
 }
 
 /* max error / rms of mixed against double on T, shifted by (X, 0, 0). */
@@ -67,11 +86,18 @@ static void test_mixed_kernel_within_bound(void **state)
     const size_t o = 4 * 21;
     T.L = (dmf_uvlm_lattice){T.x + o, T.y + o, T.z + o, T.gs + o, T.gc + o, NULL, NULL,
                              T.L.nrows - 4, 21, 0, 0};
-    double e0 = mixed_error(&T, 0), e1 = mixed_error(&T, 1e4);
-    print_message("mixed error %.3g (at the origin), %.3g (10 km away)\n", e0, e1);
-    assert_true(e0 < 1e-6);
-    assert_true(e1 < 1e-6);
-    assert_true(e0 > 0); /* the single-precision path ran */
+    int ran = 0;
+    for (int k = 0; k < NISA; k++) {
+        if (!use_isa(k)) continue;
+        double e0 = mixed_error(&T, 0), e1 = mixed_error(&T, 1e4);
+        print_message("%s: mixed error %.3g (at the origin), %.3g (10 km away)\n", isa, e0, e1);
+        assert_true(e0 < 1e-6);
+        assert_true(e1 < 1e-6);
+        assert_true(e0 > 0); /* the single-precision path ran */
+        ran++;
+    }
+    assert_true(ran >= 1); /* baseline runs everywhere */
+    isa = dmf_uvlm_kernel_isa();
 }
 
 /* The free wake's lattice (a core) is summed in double whatever the
@@ -146,13 +172,40 @@ static void test_mixed_threads_change_no_bit(void **state)
     dmf_uvlm_destroy(s2);
 }
 
+/* Each variant of the kernel, mixed and double, gives the same bits on
+ * one thread and two (a lattice large enough for the team). */
+static void test_variants_threads_change_no_bit(void **state)
+{
+    (void)state;
+    static lattice T;
+    static double u1[MAXP], v1[MAXP], w1[MAXP], u2[MAXP], v2[MAXP], w2[MAXP];
+    rolled_wake(&T);
+    T.L.core2 = 0; /* the solver's kind of lattice */
+    T.L.l2s = T.L.l2c = NULL;
+    for (int k = 0; k < NISA; k++) {
+        if (!use_isa(k)) continue;
+        for (int mixed = 0; mixed < 2; mixed++) {
+            dmf_uvlm_lattice L = T.L;
+            L.mixed = mixed;
+            induce(&L, 1, T.npts, T.px, T.py, T.pz, u1, v1, w1);
+            induce(&L, 2, T.npts, T.px, T.py, T.pz, u2, v2, w2);
+            assert_memory_equal(u1, u2, T.npts * sizeof(double));
+            assert_memory_equal(v1, v2, T.npts * sizeof(double));
+            assert_memory_equal(w1, w2, T.npts * sizeof(double));
+        }
+    }
+    isa = dmf_uvlm_kernel_isa();
+}
+
 int main(void)
 {
+    isa = dmf_uvlm_kernel_isa();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mixed_kernel_within_bound),
         cmocka_unit_test(test_cored_lattice_stays_double),
         cmocka_unit_test(test_mixed_solver_close_to_double),
         cmocka_unit_test(test_mixed_threads_change_no_bit),
+        cmocka_unit_test(test_variants_threads_change_no_bit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
