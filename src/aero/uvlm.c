@@ -116,8 +116,14 @@ struct dmf_uvlm {
     double *windc;        /* 3 n: the committed wind */
     double *gam, *phi, *phi_prev, *dphi;
     int nr, has_far;
-    double *wx, *wy, *wz; /* (N+1) x np1 */
-    double *wg;           /* N x ny */
+    /* The committed wake lives in double-mapped rings (wake_ring_*): each
+     * slot stored twice, C rows apart, so that the rows from any slot on
+     * are contiguous and a commit moves the head back one slot instead of
+     * moving every row; wx, wy, wz and wg are the views from the head. */
+    double *wx, *wy, *wz; /* (N+1) x np1 views: point rows 0..nr */
+    double *wg;           /* N x ny view: ring circulations 0..nr-1 */
+    double *ring_x, *ring_y, *ring_z, *ring_g; /* 2 C rows of np1, 2 Cg rows of ny */
+    int ring_C, ring_Cg, ring_head, ring_ghead; /* heads in 1..C, 1..Cg */
     double *gfar;         /* ny */
     double *fex, *fey, *fez; /* far row's end: the starting vortex's line, fixed in the air */
     double *vwx, *vwy, *vwz; /* free wake: velocity at Wp */
@@ -318,6 +324,51 @@ static void move(const dmf_uvlm *s, double t, const dmf_uvlm_motion *m, pose *P)
 /* Fill gs, gc (and the squared lengths) of the lattice in s->l* with npr
  * point rows already in lx/ly/lz and ring circulations in lcirc (nrings =
  * npr - 1 rows of ny); row 0 starts a lattice, no ring before it. */
+/* ---- the committed wake's rings ---- */
+
+/* Storage row of view row k's twin (view row k is storage row head + k). */
+static inline size_t ring_twin(int C, int head, int k)
+{
+    int p = head + k;
+    return (size_t)(p >= C ? p - C : p + C);
+}
+
+/* Copies view rows k0..k1 to their twins, after writes through the view. */
+static void ring_sync(double *base, int width, int C, int head, int k0, int k1)
+{
+    for (int k = k0; k <= k1; k++)
+        memcpy(base + ring_twin(C, head, k) * width, base + ((size_t)head + k) * width,
+               (size_t)width * sizeof *base);
+}
+
+static void wake_ring_views(dmf_uvlm *s)
+{
+    size_t o = (size_t)s->ring_head * s->np1;
+    s->wx = s->ring_x + o; s->wy = s->ring_y + o; s->wz = s->ring_z + o;
+    s->wg = s->ring_g + (size_t)s->ring_ghead * s->ny;
+}
+
+/* After writing point rows k0..k1 of wx, wy, wz through the view. */
+static void wake_ring_sync_points(dmf_uvlm *s, int k0, int k1)
+{
+    double *b[3] = {s->ring_x, s->ring_y, s->ring_z};
+    for (int c = 0; c < 3; c++) ring_sync(b[c], s->np1, s->ring_C, s->ring_head, k0, k1);
+}
+
+static void wake_ring_sync_circulations(dmf_uvlm *s, int k0, int k1)
+{
+    ring_sync(s->ring_g, s->ny, s->ring_Cg, s->ring_ghead, k0, k1);
+}
+
+/* Every row one further from the head: point row 0 and ring 0 are new
+ * (and still to be written). */
+static void wake_ring_push(dmf_uvlm *s)
+{
+    s->ring_head = s->ring_head > 1 ? s->ring_head - 1 : s->ring_C;
+    s->ring_ghead = s->ring_ghead > 1 ? s->ring_ghead - 1 : s->ring_Cg;
+    wake_ring_views(s);
+}
+
 static void strengths(dmf_uvlm *s, int npr, int cored)
 {
     const int ny = s->ny, np1 = s->np1, nrings = npr - 1;
@@ -800,6 +851,7 @@ static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int 
                 s->wy[q] += tau * s->vwy[q];
                 s->wz[q] += tau * s->vwz[q];
             }
+            wake_ring_sync_points(s, 0, s->nr);
         }
         if (s->nr == s->N && s->cfg.far_wake) {
             /* the dropped row's circulation continues to the starting
@@ -814,14 +866,13 @@ static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int 
             s->has_far = 1;
         }
         int keep = s->nr == s->N ? s->N - 1 : s->nr; /* committed rings kept */
-        memmove(s->wx + np1, s->wx, (size_t)(keep + 1) * np1 * sizeof(double));
-        memmove(s->wy + np1, s->wy, (size_t)(keep + 1) * np1 * sizeof(double));
-        memmove(s->wz + np1, s->wz, (size_t)(keep + 1) * np1 * sizeof(double));
-        if (keep > 0) memmove(s->wg + ny, s->wg, (size_t)keep * ny * sizeof(double));
+        wake_ring_push(s); /* rows 0..keep become 1..keep+1 */
         memcpy(s->wx, s->Sx, np1 * sizeof(double));
         memcpy(s->wy, s->Sy, np1 * sizeof(double));
         memcpy(s->wz, s->Sz, np1 * sizeof(double));
         memcpy(s->wg, s->gam + (size_t)(s->nx - 1) * ny, ny * sizeof(double));
+        wake_ring_sync_points(s, 0, 0);
+        wake_ring_sync_circulations(s, 0, 0);
         s->nr = keep + 1;
         if (E->travel > LONG_STEP_CHORDS) {
             s->nlong++;
@@ -906,7 +957,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
 {
     if (!s) return;
     double **arr[] = {&s->xi_row, &s->eta, &s->eta_c, &s->eta_m, &s->deta, &s->dgy_w, &s->A_lu, &s->T, &s->gam, &s->phi, &s->phi_prev,
-                      &s->dphi, &s->wx, &s->wy, &s->wz, &s->wg, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
+                      &s->dphi, &s->ring_x, &s->ring_y, &s->ring_z, &s->ring_g, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
                       &s->vwz, &s->windc, &s->strip_c, &s->lx, &s->ly, &s->lz, &s->lgs, &s->lgc,
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
                       &s->uz, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
@@ -1028,7 +1079,13 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
 #define AL(p, cnt) do { (p) = dalloc(cnt); ok &= (p) != NULL; } while (0)
     AL(s->xi_row, s->nx + 1); AL(s->eta, np1); AL(s->eta_c, ny); AL(s->eta_m, ny); AL(s->deta, ny); AL(s->dgy_w, ny); AL(s->A_lu, (size_t)n * n); AL(s->T, (size_t)n * n);
     AL(s->gam, n); AL(s->phi, n); AL(s->phi_prev, n); AL(s->dphi, n);
-    AL(s->wx, wpts); AL(s->wy, wpts); AL(s->wz, wpts); AL(s->wg, (size_t)N * ny); AL(s->gfar, ny);
+    /* the rings: point rows 0..N and a spare, rings 0..N-1 and a spare */
+    s->ring_C = N + 2;
+    s->ring_Cg = N + 1;
+    s->ring_head = s->ring_ghead = 1;
+    AL(s->ring_x, 2 * (size_t)s->ring_C * np1); AL(s->ring_y, 2 * (size_t)s->ring_C * np1);
+    AL(s->ring_z, 2 * (size_t)s->ring_C * np1); AL(s->ring_g, 2 * (size_t)s->ring_Cg * ny);
+    AL(s->gfar, ny);
     AL(s->fex, np1); AL(s->fey, np1); AL(s->fez, np1);
     AL(s->vwx, wpts); AL(s->vwy, wpts); AL(s->vwz, wpts); AL(s->windc, 3 * (size_t)n); AL(s->strip_c, ny);
     AL(s->lx, s->maxlat); AL(s->ly, s->maxlat); AL(s->lz, s->maxlat); AL(s->lgs, s->maxlat);
@@ -1038,6 +1095,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     AL(s->gam_t, n); AL(s->phi_t, n); AL(s->dphi_t, n); AL(s->wtr, n); AL(s->strip_t, ny);
     AL(s->vkx, n); AL(s->vky, n); AL(s->vkz, n); AL(s->vpx, n); AL(s->vpy, n); AL(s->vpz, n);
     AL(s->Sx, np1); AL(s->Sy, np1); AL(s->Sz, np1);
+    if (ok) wake_ring_views(s);
     s->nyh = (ny + 1) / 2;
     s->nh = s->nx * s->nyh;
     if (symmetry_possible(cfg)) {
@@ -1168,6 +1226,7 @@ static void start_pose(dmf_uvlm *s, const dmf_uvlm_motion *m0, pose *P0)
     memcpy(s->wx, s->Sx, np1 * sizeof(double));
     memcpy(s->wy, s->Sy, np1 * sizeof(double));
     memcpy(s->wz, s->Sz, np1 * sizeof(double));
+    wake_ring_sync_points(s, 0, 0);
     s->nr = 0;
     s->sym = 1; /* nothing asymmetric has happened yet */
     double xi = s->xi_row[s->nx], tr = 0;
@@ -1203,6 +1262,7 @@ static void preroll_wake(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
             s->wz[q] = s->Sz[j] - k * dt * vs.z;
         }
     }
+    wake_ring_sync_points(s, 1, N);
     s->nr = N;
     s->has_far = s->cfg.far_wake;
     far_end_at_infinity(s, N, P0);
@@ -1258,6 +1318,7 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
             if (k % ny >= s->nyh) s->gam_t[k] = s->gam_t[k - k % ny + ny - 1 - k % ny];
     const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
     for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
+    wake_ring_sync_circulations(s, 0, N - 1);
     memcpy(s->gfar, gte, ny * sizeof(double));
     return 0;
 }

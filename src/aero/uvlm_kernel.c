@@ -371,6 +371,105 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
     }
 }
 
+/* point_body in AVX-512 intrinsics: the hardware's 14-bit 1/sqrt and two
+ * Newton steps (error ~5e-17), shifted neighbours from aligned loads,
+ * masked last lanes; the same terms, summed in another order. */
+AVX512_TARGET static void
+point_body_avx512(const dmf_uvlm_lattice *L, int seg_rows, double px, double py, double pz,
+                  double *restrict ws, size_t stride, double *ou, double *ov, double *ow,
+                  const int use_fma, const int cored)
+{
+    (void)use_fma;
+    const int nc = L->ncols, whole = seg_rows >= L->nrows;
+    const int np = whole ? L->nrows * nc : (seg_rows + 1) * nc;
+    const int nboth = whole ? np - nc : seg_rows * nc;
+    double *restrict dx = __builtin_assume_aligned(ws, 64);
+    double *restrict dy = __builtin_assume_aligned(ws + stride, 64);
+    double *restrict dz = __builtin_assume_aligned(ws + 2 * stride, 64);
+    double *restrict ir = __builtin_assume_aligned(ws + 3 * stride, 64);
+    const double *x = L->x, *y = L->y, *z = L->z, *gs = L->gs, *gc = L->gc;
+    const double *l2s = L->l2s, *l2c = L->l2c;
+    const __m512d Px = _mm512_set1_pd(px), Py = _mm512_set1_pd(py), Pz = _mm512_set1_pd(pz);
+    const __m512d eps2 = _mm512_set1_pd(EPS2), half = _mm512_set1_pd(0.5),
+                  three_halves = _mm512_set1_pd(1.5), one = _mm512_set1_pd(1.0 + TDELTA),
+                  core2 = _mm512_set1_pd(L->core2);
+#define MASKED_PD(p) _mm512_maskz_loadu_pd(m, p)
+#define MASKED_ONE_PD(p) _mm512_mask_loadu_pd(one, m, p) /* a length: 1 past the mask, not 0/0 */
+#define PREP(LD)                                                                              \
+    do {                                                                                      \
+        const __m512d ax = _mm512_sub_pd(Px, LD(x + q)), ay = _mm512_sub_pd(Py, LD(y + q)),     \
+                      az = _mm512_sub_pd(Pz, LD(z + q));                                      \
+        const __m512d r2 = _mm512_fmadd_pd(ax, ax, _mm512_fmadd_pd(ay, ay, _mm512_fmadd_pd(az, az, eps2))); \
+        const __m512d h = _mm512_mul_pd(half, r2);                                            \
+        __m512d g = _mm512_rsqrt14_pd(r2);                                                    \
+        g = _mm512_mul_pd(g, _mm512_fnmadd_pd(h, _mm512_mul_pd(g, g), three_halves));         \
+        g = _mm512_mul_pd(g, _mm512_fnmadd_pd(h, _mm512_mul_pd(g, g), three_halves));         \
+        _mm512_store_pd(dx + q, ax);                                                          \
+        _mm512_store_pd(dy + q, ay);                                                          \
+        _mm512_store_pd(dz + q, az);                                                          \
+        _mm512_store_pd(ir + q, g);                                                           \
+    } while (0)
+    int q = 0;
+    for (; q + 8 <= np; q += 8) PREP(_mm512_loadu_pd);
+    if (q < np) {
+        const __mmask8 m = (__mmask8)((1u << (np - q)) - 1);
+        PREP(MASKED_PD);
+    }
+#undef PREP
+    __m512d u = _mm512_setzero_pd(), v = u, w = u;
+    /* segment a -> b (b's values loaded by LDB), strength gg, squared length ll */
+#define SEGD(LD, LDB, a, b, gg, ll)                                                           \
+    do {                                                                                      \
+        const __m512d xa = LD(dx + (a)), ya = LD(dy + (a)), za = LD(dz + (a)), ia = LD(ir + (a)); \
+        const __m512d xb = LDB(dx + (b)), yb = LDB(dy + (b)), zb = LDB(dz + (b)), ib = LDB(ir + (b)); \
+        const __m512d ex = _mm512_fmsub_pd(ya, zb, _mm512_mul_pd(za, yb));                    \
+        const __m512d ey = _mm512_fmsub_pd(za, xb, _mm512_mul_pd(xa, zb));                    \
+        const __m512d ez = _mm512_fmsub_pd(xa, yb, _mm512_mul_pd(ya, xb));                    \
+        const __m512d dot = _mm512_fmadd_pd(xa, xb, _mm512_fmadd_pd(ya, yb, _mm512_mul_pd(za, zb))); \
+        const __m512d iab = _mm512_mul_pd(ia, ib);                                            \
+        const __m512d t = _mm512_fmadd_pd(dot, iab, one);                                     \
+        const __m512d num = _mm512_mul_pd(_mm512_mul_pd(gg, _mm512_add_pd(ia, ib)), iab);     \
+        __m512d k;                                                                            \
+        if (cored) {                                                                          \
+            const __m512d c2 = _mm512_fmadd_pd(ex, ex, _mm512_fmadd_pd(ey, ey, _mm512_mul_pd(ez, ez))); \
+            k = _mm512_div_pd(_mm512_mul_pd(num, c2), _mm512_mul_pd(t, _mm512_fmadd_pd(core2, ll, c2))); \
+        } else {                                                                              \
+            k = _mm512_div_pd(num, t);                                                        \
+        }                                                                                     \
+        u = _mm512_fmadd_pd(k, ex, u);                                                        \
+        v = _mm512_fmadd_pd(k, ey, v);                                                        \
+        w = _mm512_fmadd_pd(k, ez, w);                                                        \
+    } while (0)
+#define SHIFTED_PD(p)                                                                         \
+    _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(_mm512_load_pd((p) + 7)),      \
+                                            _mm512_castpd_si512(_mm512_load_pd((p) - 1)), 1))
+#define BOTH(LD, LDB, LDL)                                                                    \
+    do {                                                                                      \
+        SEGD(LD, LDB, q, q + 1, LD(gs + q), cored ? LDL(l2s + q) : one);                      \
+        SEGD(LD, LD, q, q + nc, LD(gc + q), cored ? LDL(l2c + q) : one);                      \
+    } while (0)
+    for (q = 0; q + 8 <= nboth; q += 8) BOTH(_mm512_loadu_pd, SHIFTED_PD, _mm512_loadu_pd);
+    if (q < nboth) {
+        const __mmask8 m = (__mmask8)((1u << (nboth - q)) - 1);
+        BOTH(MASKED_PD, MASKED_PD, MASKED_ONE_PD);
+    }
+    /* the last row's spanwise segments (the whole lattice) */
+    const int q_end = whole ? np - 1 : 0;
+    for (q = nboth > 0 ? nboth : 0; q < q_end; q += 8) {
+        const int left = q_end - q;
+        const __mmask8 m = left >= 8 ? 0xff : (__mmask8)((1u << left) - 1);
+        SEGD(MASKED_PD, MASKED_PD, q, q + 1, MASKED_PD(gs + q), cored ? MASKED_ONE_PD(l2s + q) : one);
+    }
+#undef BOTH
+#undef SHIFTED_PD
+#undef SEGD
+#undef MASKED_PD
+#undef MASKED_ONE_PD
+    *ou = INV4PI * _mm512_reduce_add_pd(u);
+    *ov = INV4PI * _mm512_reduce_add_pd(v);
+    *ow = INV4PI * _mm512_reduce_add_pd(w);
+}
+
 /* tile_mixed with block_mixed_avx512: the lanes stay apart over the blocks
  * and are summed at the end, in lane order. */
 AVX512_TARGET static void
@@ -443,18 +542,18 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
     }
 }
 
-#define DEFINE_POINT(name, attr, fmaflag, ...)                                                     \
+#define DEFINE_POINT(name, attr, fmaflag, body, ...)                                                   \
     attr static void name##_plain(const dmf_uvlm_lattice *L, int rows, double px, double py,   \
                                   double pz, double *ws, size_t stride, double *u, double *v, \
                                   double *w)                                                  \
     {                                                                                         \
-        point_body(L, rows, px, py, pz, ws, stride, u, v, w, fmaflag, 0);                     \
+        body(L, rows, px, py, pz, ws, stride, u, v, w, fmaflag, 0);                           \
     }                                                                                         \
     attr static void name##_cored(const dmf_uvlm_lattice *L, int rows, double px, double py,   \
                                   double pz, double *ws, size_t stride, double *u, double *v, \
                                   double *w)                                                  \
     {                                                                                         \
-        point_body(L, rows, px, py, pz, ws, stride, u, v, w, fmaflag, 1);                     \
+        body(L, rows, px, py, pz, ws, stride, u, v, w, fmaflag, 1);                           \
     }                                                                                         \
     attr static void name##_tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int n, \
                                        const double *px, const double *py, const double *pz,  \
@@ -468,11 +567,11 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
     }
 
 #ifdef X86_DISPATCH
-DEFINE_POINT(pt_avx512, AVX512_TARGET, 1, tile_mixed_avx512(L, S, n, px, py, pz, ws, stride, U))
-DEFINE_POINT(pt_avx2, __attribute__((target("avx2,fma"))), 1,
+DEFINE_POINT(pt_avx512, AVX512_TARGET, 1, point_body_avx512, tile_mixed_avx512(L, S, n, px, py, pz, ws, stride, U))
+DEFINE_POINT(pt_avx2, __attribute__((target("avx2,fma"))), 1, point_body,
              tile_mixed(L, S, n, px, py, pz, ws, stride, U, 1))
 #endif
-DEFINE_POINT(pt_base, , 0, tile_mixed(L, S, n, px, py, pz, ws, stride, U, 0))
+DEFINE_POINT(pt_base, , 0, point_body, tile_mixed(L, S, n, px, py, pz, ws, stride, U, 0))
 
 /* The compiled variants, best first: the first the CPU runs is used. */
 typedef struct {
