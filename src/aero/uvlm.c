@@ -83,6 +83,7 @@ typedef struct {
     double ct, st;
 } pose;
 
+#define RING_SAVES 16 /* rows a solve's lattice changes: points of 1, strengths of 4 x 2 */
 struct dmf_uvlm {
     dmf_uvlm_config cfg;
     int flap_on;          /* the kinematics are inputs (dmf_uvlm_set_flap) */
@@ -124,6 +125,14 @@ struct dmf_uvlm {
     double *wg;           /* N x ny view: ring circulations 0..nr-1 */
     double *ring_x, *ring_y, *ring_z, *ring_g; /* 2 C rows of np1, 2 Cg rows of ny */
     int ring_C, ring_Cg, ring_head, ring_ghead; /* heads in 1..C, 1..Cg */
+    /* The point rows' segment strengths beside the points (2 C rows of
+     * np1): those of the committed circulations alone (ring_regular); a
+     * solve's lattice is read from the rings in place (ring_lattice), its
+     * rows that differ saved and put back after it. */
+    double *ring_gs, *ring_gc;
+    double *ring_saved;                  /* RING_SAVES x np1, then 2 rows of scratch */
+    double *ring_saved_at[RING_SAVES];
+    int ring_nsaved;
     double *gfar;         /* ny */
     double *fex, *fey, *fez; /* far row's end: the starting vortex's line, fixed in the air */
     double *vwx, *vwy, *vwz; /* free wake: velocity at Wp */
@@ -369,21 +378,24 @@ static void wake_ring_push(dmf_uvlm *s)
     wake_ring_views(s);
 }
 
+/* The strengths of a point row's segments between the rings before it
+ * (bef) and after it (cur; NULL: none): spanwise gs (np1, the last 0) and,
+ * when cur is a ring, chordwise gc (np1). */
+static void row_strengths(double *gs, double *gc, const double *cur, const double *bef, int ny)
+{
+    for (int j = 0; j < ny; j++) gs[j] = (cur ? cur[j] : 0) - (bef ? bef[j] : 0);
+    gs[ny] = 0;
+    if (cur)
+        for (int j = 0; j <= ny; j++) gc[j] = (j > 0 ? cur[j - 1] : 0) - (j < ny ? cur[j] : 0);
+}
+
 static void strengths(dmf_uvlm *s, int npr, int cored)
 {
     const int ny = s->ny, np1 = s->np1, nrings = npr - 1;
-    for (int r = 0; r < npr; r++) {
-        const double *cur = r < nrings ? s->lcirc + (size_t)r * ny : NULL;
-        const double *bef = r > 0 ? s->lcirc + (size_t)(r - 1) * ny : NULL;
-        double *gs = s->lgs + (size_t)r * np1;
-        for (int j = 0; j < ny; j++) gs[j] = (cur ? cur[j] : 0) - (bef ? bef[j] : 0);
-        gs[ny] = 0;
-        if (r < nrings) {
-            double *gc = s->lgc + (size_t)r * np1;
-            for (int j = 0; j <= ny; j++)
-                gc[j] = (j > 0 ? cur[j - 1] : 0) - (j < ny ? cur[j] : 0);
-        }
-    }
+    for (int r = 0; r < npr; r++)
+        row_strengths(s->lgs + (size_t)r * np1, s->lgc + (size_t)r * np1,
+                      r < nrings ? s->lcirc + (size_t)r * ny : NULL,
+                      r > 0 ? s->lcirc + (size_t)(r - 1) * ny : NULL, ny);
     if (cored) {
         const int np = npr * np1;
         for (int q = 0; q + 1 < np; q++) {
@@ -513,6 +525,105 @@ static int wake_lattice(dmf_uvlm *s, const pose *P, double tau, int base, int *n
     return r - base;
 }
 
+/* ---- the solve's lattice in place in the rings (prescribed wake) ---- */
+
+/* Committed point row k's strengths from the committed circulations alone
+ * (rings k-1 and k): those of every solve's lattice but at its first two
+ * and last two rows.  gs is regular for 1 <= k < nr, gc for 0 <= k < nr. */
+static void ring_regular(dmf_uvlm *s, int k)
+{
+    const int np1 = s->np1, ny = s->ny;
+    size_t o = ((size_t)s->ring_head + k) * np1;
+    row_strengths(s->ring_gs + o, s->ring_gc + o, s->wg + (size_t)k * ny,
+                  k > 0 ? s->wg + (size_t)(k - 1) * ny : NULL, ny);
+    ring_sync(s->ring_gs, np1, s->ring_C, s->ring_head, k, k);
+    ring_sync(s->ring_gc, np1, s->ring_C, s->ring_head, k, k);
+}
+
+/* Overwrites np1 values at dst (in a ring), keeping them for ring_restore. */
+static void ring_overwrite(dmf_uvlm *s, double *dst, const double *src)
+{
+    double *save = s->ring_saved + (size_t)s->ring_nsaved * s->np1;
+    memcpy(save, dst, s->np1 * sizeof *dst);
+    s->ring_saved_at[s->ring_nsaved++] = dst;
+    memcpy(dst, src, s->np1 * sizeof *dst);
+}
+
+static void ring_restore(dmf_uvlm *s)
+{
+    while (s->ring_nsaved > 0) {
+        s->ring_nsaved--;
+        memcpy(s->ring_saved_at[s->ring_nsaved], s->ring_saved + (size_t)s->ring_nsaved * s->np1,
+               s->np1 * sizeof(double));
+    }
+}
+
+/* The rings of a solve's lattice (those of wake_lattice's): the shed ring
+ * (gte) first when shed, the committed rings 0..keep-1, the far ring (gfar)
+ * last when far. */
+typedef struct {
+    int shed, keep, far, nrings;
+    const double *gte, *gfar;
+} solve_rings;
+
+static const double *solve_ring(const dmf_uvlm *s, const solve_rings *d, int r)
+{
+    if (r < 0 || r >= d->nrings) return NULL;
+    if (d->shed && r-- == 0) return d->gte;
+    return r < d->keep ? s->wg + (size_t)r * s->ny : d->gfar;
+}
+
+/* wake_lattice's lattice (base 0) in place: its point rows are view rows
+ * *first.. of the rings (the shedding line at -1 when tau > 0, the far row
+ * after the committed ones).  Returns the point rows (0: no wake). */
+static int ring_lattice(dmf_uvlm *s, const pose *P, double tau, int *first, int *nrings_out)
+{
+    const int np1 = s->np1, ny = s->ny;
+    solve_rings d = {tau > 0, s->nr, 0, 0, s->gam + (size_t)(s->nx - 1) * ny, NULL};
+    int far_point_row_in_place = 0;
+    if (d.shed) {
+        size_t o = ((size_t)s->ring_head - 1) * np1; /* view row -1: a spare slot */
+        shed_line(s, P);
+        memcpy(s->ring_x + o, s->Sx, np1 * sizeof(double));
+        memcpy(s->ring_y + o, s->Sy, np1 * sizeof(double));
+        memcpy(s->ring_z + o, s->Sz, np1 * sizeof(double));
+        if (s->nr == s->N) {
+            d.keep = s->N - 1;
+            if (s->cfg.far_wake) {
+                d.far = 1;
+                d.gfar = s->wg + (size_t)(s->N - 1) * ny;
+                far_point_row_in_place = !s->has_far; /* the first drop: row N itself */
+            }
+        }
+    } else if (s->has_far) {
+        d.far = 1;
+        d.gfar = s->gfar;
+    }
+    d.nrings = d.shed + d.keep + d.far;
+    *nrings_out = d.nrings;
+    if (d.nrings == 0) return 0;
+    const int npr = d.nrings + 1;
+    *first = -d.shed;
+    s->ring_nsaved = 0;
+    if (d.far && !far_point_row_in_place) {
+        size_t o = ((size_t)s->ring_head + *first + npr - 1) * np1;
+        ring_overwrite(s, s->ring_x + o, s->fex);
+        ring_overwrite(s, s->ring_y + o, s->fey);
+        ring_overwrite(s, s->ring_z + o, s->fez);
+    }
+    /* the first two and last two rows' strengths; the others are regular */
+    double *gs = s->ring_saved + (size_t)RING_SAVES * np1, *gc = gs + np1;
+    for (int r = 0; r < npr; r++) {
+        if (r == 2 && npr - 2 > 2) r = npr - 2;
+        size_t o = ((size_t)s->ring_head + *first + r) * np1;
+        const double *cur = solve_ring(s, &d, r);
+        row_strengths(gs, gc, cur, solve_ring(s, &d, r - 1), ny);
+        ring_overwrite(s, s->ring_gs + o, gs);
+        if (cur) ring_overwrite(s, s->ring_gc + o, gc);
+    }
+    return npr;
+}
+
 #define PROBE_CALLS 4  /* timed each way */
 #define REPROBE 2048   /* calls to the next probe, doubled (to 64 times) while one thread wins */
 /* The team or one thread for a solve's kernel call (the free wake's calls
@@ -629,8 +740,10 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
             s->vkx[k] = vk.x; s->vky[k] = vk.y; s->vkz[k] = vk.z;
         }
     }
-    /* wake-induced velocity */
-    int nrings, npr = wake_lattice(s, P, tau, 0, &nrings);
+    /* wake-induced velocity; a prescribed wake's lattice is read in place */
+    const int in_rings = s->cfg.wake == DMF_UVLM_WAKE_PRESCRIBED;
+    int nrings, first = 0;
+    int npr = in_rings ? ring_lattice(s, P, tau, &first, &nrings) : wake_lattice(s, P, tau, 0, &nrings);
     E->travel = 0;
     if (tau > 0) {
         for (int j = 0; j < s->np1; j++) {
@@ -643,12 +756,16 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
         /* no core at the collocation points: the wing's own matrix has none,
          * and the segment on the shedding line must cancel the wing's
          * trailing segment exactly (the core is for wake-on-wake only) */
-        const int cored = 0;
-        strengths(s, npr, cored);
-        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, cored ? s->ll2s : NULL,
-                              cored ? s->ll2c : NULL, npr, s->np1,
-                              cored ? s->cfg.core * s->cfg.core : 0, mixed(s)};
+        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, s->np1, 0, mixed(s)};
+        if (in_rings) {
+            size_t o = ((size_t)s->ring_head + first) * s->np1;
+            L.x = s->ring_x + o; L.y = s->ring_y + o; L.z = s->ring_z + o;
+            L.gs = s->ring_gs + o; L.gc = s->ring_gc + o;
+        } else {
+            strengths(s, npr, 0);
+        }
         kernel(s, 1, &L, nsolve, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
+        if (in_rings) ring_restore(s);
         for (int i = 0; i < nx; i++)
             for (int j = 0; j < ncol; j++) {
                 int k = i * ny + j, ka = i * ncol + j;
@@ -873,6 +990,8 @@ static void commit(dmf_uvlm *s, const evalres *E, const dmf_uvlm_motion *m, int 
         memcpy(s->wg, s->gam + (size_t)(s->nx - 1) * ny, ny * sizeof(double));
         wake_ring_sync_points(s, 0, 0);
         wake_ring_sync_circulations(s, 0, 0);
+        ring_regular(s, 0);
+        if (keep + 1 >= 2) ring_regular(s, 1);
         s->nr = keep + 1;
         if (E->travel > LONG_STEP_CHORDS) {
             s->nlong++;
@@ -957,7 +1076,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
 {
     if (!s) return;
     double **arr[] = {&s->xi_row, &s->eta, &s->eta_c, &s->eta_m, &s->deta, &s->dgy_w, &s->A_lu, &s->T, &s->gam, &s->phi, &s->phi_prev,
-                      &s->dphi, &s->ring_x, &s->ring_y, &s->ring_z, &s->ring_g, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
+                      &s->dphi, &s->ring_x, &s->ring_y, &s->ring_z, &s->ring_g, &s->ring_gs, &s->ring_gc, &s->ring_saved, &s->gfar, &s->fex, &s->fey, &s->fez, &s->vwx, &s->vwy,
                       &s->vwz, &s->windc, &s->strip_c, &s->lx, &s->ly, &s->lz, &s->lgs, &s->lgc,
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
                       &s->uz, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
@@ -1085,6 +1204,8 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     s->ring_head = s->ring_ghead = 1;
     AL(s->ring_x, 2 * (size_t)s->ring_C * np1); AL(s->ring_y, 2 * (size_t)s->ring_C * np1);
     AL(s->ring_z, 2 * (size_t)s->ring_C * np1); AL(s->ring_g, 2 * (size_t)s->ring_Cg * ny);
+    AL(s->ring_gs, 2 * (size_t)s->ring_C * np1); AL(s->ring_gc, 2 * (size_t)s->ring_C * np1);
+    AL(s->ring_saved, (size_t)(RING_SAVES + 2) * np1);
     AL(s->gfar, ny);
     AL(s->fex, np1); AL(s->fey, np1); AL(s->fez, np1);
     AL(s->vwx, wpts); AL(s->vwy, wpts); AL(s->vwz, wpts); AL(s->windc, 3 * (size_t)n); AL(s->strip_c, ny);
@@ -1319,6 +1440,7 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
     const double *gte = s->gam_t + (size_t)(s->nx - 1) * ny;
     for (int k = 0; k < N; k++) memcpy(s->wg + (size_t)k * ny, gte, ny * sizeof(double));
     wake_ring_sync_circulations(s, 0, N - 1);
+    for (int k = 0; k < N; k++) ring_regular(s, k);
     memcpy(s->gfar, gte, ny * sizeof(double));
     return 0;
 }
