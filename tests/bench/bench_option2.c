@@ -20,6 +20,7 @@
 #include "benchutil.h"
 
 #define KP_PROGRAM16_MS 1.59
+#define SOLVER_RUNS 3
 
 static double cpu_now(void)
 {
@@ -104,13 +105,17 @@ static double rel_diff(const double *a, const double *b, int k0, int k1)
 
 int main(void)
 {
-    printf("option 2 solver, drone 4 x 20 cosine, 62 wake rows, ms per step (wall / CPU)  "
-           "[K&P Program 16: %.2f ms]\n", KP_PROGRAM16_MS);
+    printf("option 2 solver, drone 4 x 20 cosine, 62 wake rows, ms per step (wall / CPU, the best of "
+           "%d runs of 4000 steps)  [K&P Program 16: %.2f ms]\n", SOLVER_RUNS, KP_PROGRAM16_MS);
     for (int precision = DMF_UVLM_PRECISION_MIXED; precision >= DMF_UVLM_PRECISION_DOUBLE; precision--)
         for (int symmetry = 1; symmetry >= 0; symmetry--)
             for (int threads = 1; threads <= 2; threads++) {
-                double wall, cpu;
-                if (solver_ms(precision, threads, symmetry, 4000, &wall, &cpu) != 0) return 1;
+                double wall = INFINITY, cpu = INFINITY;
+                for (int r = 0; r < SOLVER_RUNS; r++) { /* the machine's other work only slows a run */
+                    double w, c;
+                    if (solver_ms(precision, threads, symmetry, 4000, &w, &c) != 0) return 1;
+                    if (w < wall) { wall = w; cpu = c; }
+                }
                 printf("  %-6s %-9s %d thread%s: %.4f / %.4f ms  (Program 16 / this: %.1fx wall, %.1fx CPU)\n",
                        precision == DMF_UVLM_PRECISION_MIXED ? "mixed" : "double",
                        symmetry ? "half span" : "full span", threads, threads > 1 ? "s" : " ", wall, cpu,
