@@ -168,6 +168,10 @@ typedef struct {
      * flight is symmetric (see Symmetry above); 0: always the full span. */
     int symmetry;
     int precision;            /* DMF_UVLM_PRECISION_*: the kernel's terms (uvlm_kernel.c) */
+    /* 1: a prescribed wake's solve copies its lattice as the free wake's
+     * does (the reference the default, read in place from the committed
+     * rows, is tested against: the same bits); 0 (the default). */
+    int lattice_copy;
     /* The set-up's progress (NULL: none), read by dmf_uvlm_create only:
      * reported by stage (the influence matrix, its LU factors, the
      * prerolled wake's influence, ...) several times a second on a large

@@ -741,7 +741,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
         }
     }
     /* wake-induced velocity; a prescribed wake's lattice is read in place */
-    const int in_rings = s->cfg.wake == DMF_UVLM_WAKE_PRESCRIBED;
+    const int in_rings = s->cfg.wake == DMF_UVLM_WAKE_PRESCRIBED && !s->cfg.lattice_copy;
     int nrings, first = 0;
     int npr = in_rings ? ring_lattice(s, P, tau, &first, &nrings) : wake_lattice(s, P, tau, 0, &nrings);
     E->travel = 0;
