@@ -153,7 +153,8 @@ struct dmf_uvlm {
     int nthreads;
     /* The solve's kernel call on the team or on one thread (uvlm.h,
      * Threads): calls so far, the next probe's and the gap to it, the
-     * choice, the probe's times each way. */
+     * choice, the probe's fastest call each way (other work only slows a
+     * call, so the fastest is what each way can do). */
     long solve_calls, probe_at, probe_gap;
     int solve_team;
     double probe_s[2];
@@ -651,13 +652,13 @@ static void kernel(dmf_uvlm *s, int solve, const dmf_uvlm_lattice *L, int npts, 
     double el = omp_get_wtime() - t0;
     s->stats.seconds += el;
     if (probing) {
-        s->probe_s[probing - 1] += el;
+        if (el < s->probe_s[probing - 1]) s->probe_s[probing - 1] = el;
         if (s->solve_calls == s->probe_at + 2 * PROBE_CALLS) {
             s->solve_team = s->probe_s[1] < s->probe_s[0];
             s->probe_gap = s->solve_team ? REPROBE : 2 * s->probe_gap > 64 * REPROBE ? 64 * REPROBE
                                                                                   : 2 * s->probe_gap;
             s->probe_at = s->solve_calls + s->probe_gap;
-            s->probe_s[0] = s->probe_s[1] = 0;
+            s->probe_s[0] = s->probe_s[1] = INFINITY;
         }
     }
     s->stats.calls++;
@@ -1230,6 +1231,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     s->work = dmf_uvlm_work_new(s->nthreads, s->maxlat);
     s->solve_team = 1;
     s->probe_gap = REPROBE;
+    s->probe_s[0] = s->probe_s[1] = INFINITY;
     if (cfg->wake == DMF_UVLM_WAKE_FREE && cfg->tree_tol > 0 && s->maxlat >= cfg->tree_min_points) {
         s->tree = dmf_uvlm_tree_new(s->maxlat, (int)wpts, s->nthreads);
         ok &= s->tree != NULL;
