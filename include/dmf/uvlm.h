@@ -277,6 +277,9 @@ int dmf_uvlm_strip_cl(const dmf_uvlm *s, double *cl);
 /* 1 when the committed solution was solved on the half span (the
  * flight has been symmetric so far), else 0. */
 int dmf_uvlm_symmetric(const dmf_uvlm *s);
+/* A self-check for tests: the rows of the committed wake (stored twice
+ * over, uvlm.c) whose two copies differ; 0 when it is consistent. */
+int dmf_uvlm_ring_mismatches(const dmf_uvlm *s);
 /* Steps whose shedding line moved more than a quarter chord (the seed's
  * restriction on dt; a step of exactly c/4 is within it, round-off
  * aside), and the largest such travel in chords; the first solution

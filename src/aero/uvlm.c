@@ -17,6 +17,7 @@
  * (Kutta condition), keep N rows in all (the N-th one becomes the far row),
  * solve A Gamma = rhs with the LU factors, then the loads.  Advance does the
  * same and keeps the result. */
+#include <assert.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -544,6 +545,7 @@ static void ring_regular(dmf_uvlm *s, int k)
 /* Overwrites np1 values at dst (in a ring), keeping them for ring_restore. */
 static void ring_overwrite(dmf_uvlm *s, double *dst, const double *src)
 {
+    assert(s->ring_nsaved < RING_SAVES);
     double *save = s->ring_saved + (size_t)s->ring_nsaved * s->np1;
     memcpy(save, dst, s->np1 * sizeof *dst);
     s->ring_saved_at[s->ring_nsaved++] = dst;
@@ -1550,6 +1552,25 @@ int dmf_uvlm_panels(const dmf_uvlm *s, int *nx, int *ny)
 }
 const double *dmf_uvlm_gamma(const dmf_uvlm *s) { return s->gam; }
 int dmf_uvlm_symmetric(const dmf_uvlm *s) { return s->sym; }
+
+/* Rows of the committed wake's rings (points 0..nr, their strengths, the
+ * circulations 0..nr-1) that differ from their twins. */
+int dmf_uvlm_ring_mismatches(const dmf_uvlm *s)
+{
+    const int np1 = s->np1, ny = s->ny;
+    const double *pts[5] = {s->ring_x, s->ring_y, s->ring_z, s->ring_gs, s->ring_gc};
+    int bad = 0;
+    for (int k = 0; k <= s->nr; k++)
+        for (int a = 0; a < 5; a++) {
+            const double *row = pts[a] + ((size_t)s->ring_head + k) * np1;
+            const double *twin = pts[a] + ring_twin(s->ring_C, s->ring_head, k) * np1;
+            bad += memcmp(row, twin, np1 * sizeof *row) != 0;
+        }
+    for (int k = 0; k < s->nr; k++)
+        bad += memcmp(s->ring_g + ((size_t)s->ring_ghead + k) * ny,
+                      s->ring_g + ring_twin(s->ring_Cg, s->ring_ghead, k) * ny, ny * sizeof(double)) != 0;
+    return bad;
+}
 int dmf_uvlm_collocation_points(const dmf_uvlm *s, double *x, double *y, double *z)
 {
     if (!s || !x || !y || !z) return DMF_UVLM_EINVAL;

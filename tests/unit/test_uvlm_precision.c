@@ -69,23 +69,30 @@ static double mixed_error(lattice *T, double X)
  * shedding line; no core): within 1e-6, and as close 10 km from the
  * origin (the distances are formed in double; coordinates rounded to float
  * there would leave 1e-3 m). */
+/* The drone's rolled wake seen from the collocation points of its 4 x 20
+ * wing (the solver's lattice: the wake alone, from the shedding line; no
+ * core): point rows 4 on, evaluated at the centres of the first four. */
+static void wing_and_wake(lattice *T)
+{
+    rolled_wake(T);
+    T->npts = 0;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 20; j++, T->npts++) {
+            int q = i * 21 + j;
+            T->px[T->npts] = 0.5 * (T->x[q] + T->x[q + 21]);
+            T->py[T->npts] = 0.5 * (T->y[q] + T->y[q + 1]);
+            T->pz[T->npts] = 0;
+        }
+    const size_t o = 4 * 21;
+    T->L = (dmf_uvlm_lattice){T->x + o, T->y + o, T->z + o, T->gs + o, T->gc + o, NULL, NULL,
+                              T->L.nrows - 4, 21, 0, 0};
+}
+
 static void test_mixed_kernel_within_bound(void **state)
 {
     (void)state;
     static lattice T;
-    rolled_wake(&T);
-    T.npts = 0;
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 20; j++, T.npts++) {
-            int q = i * 21 + j;
-            T.px[T.npts] = 0.5 * (T.x[q] + T.x[q + 21]);
-            T.py[T.npts] = 0.5 * (T.y[q] + T.y[q + 1]);
-            T.pz[T.npts] = 0;
-        }
-    /* the wake: point rows 4 on */
-    const size_t o = 4 * 21;
-    T.L = (dmf_uvlm_lattice){T.x + o, T.y + o, T.z + o, T.gs + o, T.gc + o, NULL, NULL,
-                             T.L.nrows - 4, 21, 0, 0};
+    wing_and_wake(&T);
     int ran = 0;
     for (int k = 0; k < NISA; k++) {
         if (!use_isa(k)) continue;
@@ -173,26 +180,39 @@ static void test_mixed_threads_change_no_bit(void **state)
 }
 
 /* Each variant of the kernel, mixed and double, gives the same bits on
- * one thread and two (a lattice large enough for the team). */
+ * one thread and two, at the collocation points and at a subset of them
+ * (the points' chunks and tiles change with the count and the threads), and
+ * in double the variants agree within 1e-12 of the rms velocity (the same
+ * terms in other orders and with or without fused multiply-adds). */
 static void test_variants_threads_change_no_bit(void **state)
 {
     (void)state;
     static lattice T;
     static double u1[MAXP], v1[MAXP], w1[MAXP], u2[MAXP], v2[MAXP], w2[MAXP];
-    rolled_wake(&T);
-    T.L.core2 = 0; /* the solver's kind of lattice */
-    T.L.l2s = T.L.l2c = NULL;
+    static double ub[MAXP], vb[MAXP], wb[MAXP];
+    wing_and_wake(&T);
+    const int counts[2] = {T.npts, 13};
+    int base = NISA - 1; /* baseline: the reference in double */
+    assert_true(use_isa(base));
+    induce(&T.L, 1, T.npts, T.px, T.py, T.pz, ub, vb, wb);
     for (int k = 0; k < NISA; k++) {
         if (!use_isa(k)) continue;
-        for (int mixed = 0; mixed < 2; mixed++) {
-            dmf_uvlm_lattice L = T.L;
-            L.mixed = mixed;
-            induce(&L, 1, T.npts, T.px, T.py, T.pz, u1, v1, w1);
-            induce(&L, 2, T.npts, T.px, T.py, T.pz, u2, v2, w2);
-            assert_memory_equal(u1, u2, T.npts * sizeof(double));
-            assert_memory_equal(v1, v2, T.npts * sizeof(double));
-            assert_memory_equal(w1, w2, T.npts * sizeof(double));
-        }
+        for (int mixed = 0; mixed < 2; mixed++)
+            for (int c = 0; c < 2; c++) {
+                const int n = counts[c];
+                dmf_uvlm_lattice L = T.L;
+                L.mixed = mixed;
+                induce(&L, 1, n, T.px, T.py, T.pz, u1, v1, w1);
+                induce(&L, 2, n, T.px, T.py, T.pz, u2, v2, w2);
+                assert_memory_equal(u1, u2, n * sizeof(double));
+                assert_memory_equal(v1, v2, n * sizeof(double));
+                assert_memory_equal(w1, w2, n * sizeof(double));
+                if (!mixed && c == 0) {
+                    double e = max_error(n, ub, vb, wb, u1, v1, w1);
+                    print_message("%s: double against baseline %.3g of the rms\n", isa, e);
+                    assert_true(e < 1e-12);
+                }
+            }
     }
     isa = dmf_uvlm_kernel_isa();
 }
