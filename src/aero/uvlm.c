@@ -715,6 +715,9 @@ static int half_span(const dmf_uvlm *s, const dmf_uvlm_motion *m)
 static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, evalres *E)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
+    /* the loads' padding too: callers may compare them as bytes (the
+     * same bits on rerun and on any number of threads) */
+    memset(&E->f, 0, sizeof E->f);
     for (int k = 0; k < 3; k++)
         if (!isfinite(m->v[k]) || !isfinite(m->omega[k]))
             return fail(s, DMF_UVLM_EINVAL, "uvlm: the body motion is not finite%s", "");

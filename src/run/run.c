@@ -218,7 +218,7 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     /* The caller's sinks and, when the run is stored, the chunk writer. */
     dmf_sink all[DMF_RUN_MAX_SINKS + 1];
     if (nsinks > DMF_RUN_MAX_SINKS) nsinks = DMF_RUN_MAX_SINKS;
-    memcpy(all, sinks, sizeof *all * (size_t)nsinks);
+    if (nsinks > 0) memcpy(all, sinks, sizeof *all * (size_t)nsinks);
     double start = dmf_clock_seconds();
     store_chunks chunks = {w, start, start - before_begin,
                            {CHUNK_LOOK, CHUNK_LOOK_STEPS, start, sim->step, 1}, 0};
