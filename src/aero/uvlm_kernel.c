@@ -15,12 +15,14 @@
  *
  * The library is built with the project's generic flags, so the loop body is
  * compiled three times (AVX-512, AVX2+FMA, baseline) and one is chosen once
- * from the CPU's features (one table, variants[]).
+ * from the CPU's features (one table, variants[]); the AVX-512 variant is
+ * written with intrinsics (point_body_avx512, block_mixed_avx512), for the
+ * instructions the compiler does not choose.
  *
  * uvlm.precision mixed: twice as many single-precision lanes per vector
  * instruction, and the kernel is bound by the vector instructions issued,
- * so the far part of a lattice in single precision costs about two thirds
- * of double's (see point_body_mixed for what keeps it accurate). */
+ * so the far part of a lattice in single precision costs about 60 % of
+ * double's (see "mixed precision" below for what keeps it accurate). */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
