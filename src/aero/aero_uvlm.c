@@ -126,7 +126,7 @@ static const dmf_param uvlm_params[] = {
             "round-off at half the cost) or off (always the full span)"),
     CCHOICE("uvlm.precision", precision, precision_names, "mixed",
             "option 2: the Biot-Savart terms in double or mixed precision (single-precision "
-            "terms summed in double: 1.5 to 1.7 times as fast, the error in the man page)"),
+            "terms summed in double: 1.5 to 1.8 times as fast, the error in the man page)"),
     CCHOICE("uvlm.coupling", coupling, coupling_names, "explicit",
             "option 2: explicit (loads handed over once per step, the seed) or partitioned (the "
             "wing's heave added mass moved to the body's side: stable for light vehicles)"),
