@@ -480,50 +480,59 @@ static void shed_line(dmf_uvlm *s, const pose *P)
 /* Build the wake lattice seen by the wing at pose P (tau = t - t_c) into
  * s->l*, starting at point row `base`.  Returns the number of point rows
  * written (0: no wake); *nrings_out rings. */
+/* The rings of a solve's lattice: the shed ring (gte) first when shed
+ * (tau > 0), the committed rings 0..keep-1, the far ring (gfar) last when
+ * far; the far row's points are committed row N itself at the first drop
+ * (far_end_is_last), else the starting vortex's line fex. */
+typedef struct {
+    int shed, keep, far, nrings, far_end_is_last;
+    const double *gte, *gfar;
+} solve_rings;
+
+static solve_rings plan_rings(const dmf_uvlm *s, double tau)
+{
+    solve_rings d = {tau > 0, s->nr, 0, 0, 0, s->gam + (size_t)(s->nx - 1) * s->ny, NULL};
+    if (d.shed && s->nr == s->N) {
+        d.keep = s->N - 1; /* committed rows kept after the new one */
+        if (s->cfg.far_wake) {
+            d.far = 1;
+            d.gfar = s->wg + (size_t)(s->N - 1) * s->ny;
+            d.far_end_is_last = !s->has_far;
+        }
+    } else if (!d.shed && s->has_far) {
+        d.far = 1;
+        d.gfar = s->gfar;
+    }
+    d.nrings = d.shed + d.keep + d.far;
+    return d;
+}
+
+static const double *solve_ring(const dmf_uvlm *s, const solve_rings *d, int r)
+{
+    if (r < 0 || r >= d->nrings) return NULL;
+    if (d->shed && r-- == 0) return d->gte;
+    return r < d->keep ? s->wg + (size_t)r * s->ny : d->gfar;
+}
+
 static int wake_lattice(dmf_uvlm *s, const pose *P, double tau, int base, int *nrings_out)
 {
     const int ny = s->ny;
-    int r = base, rings = 0;
-    int keep; /* committed rows kept after the new one */
-    int far = 0, far_end_is_last = 0;
-    const double *gfar = NULL;
-    if (tau > 0) {
+    const solve_rings d = plan_rings(s, tau);
+    *nrings_out = d.nrings;
+    if (d.nrings == 0) return 0;
+    int r = base;
+    if (d.shed) {
         shed_line(s, P);
-        put_row(s, r, s->Sx, s->Sy, s->Sz);
-        memcpy(s->lcirc + (size_t)r * ny, s->gam + (size_t)(s->nx - 1) * ny, ny * sizeof(double));
-        r++; rings++;
-        if (s->nr == s->N) {
-            keep = s->N - 1;
-            if (s->cfg.far_wake) {
-                far = 1;
-                gfar = s->wg + (size_t)(s->N - 1) * ny;
-                far_end_is_last = !s->has_far; /* the first drop: the row itself */
-            }
-        } else {
-            keep = s->nr;
-        }
-    } else {
-        keep = s->nr;
-        if (s->has_far) { far = 1; gfar = s->gfar; }
+        put_row(s, r++, s->Sx, s->Sy, s->Sz);
     }
-    /* committed point rows 0..keep (ring rows 0..keep-1) */
-    for (int k = 0; k <= keep; k++) {
-        put_wake_row(s, r, k, tau);
-        if (k < keep) {
-            memcpy(s->lcirc + (size_t)r * ny, s->wg + (size_t)k * ny, ny * sizeof(double));
-            rings++;
-        }
-        r++;
-    }
-    if (far) {
-        memcpy(s->lcirc + (size_t)(r - 1) * ny, gfar, ny * sizeof(double));
-        rings++;
-        if (far_end_is_last) put_wake_row(s, r, s->N, tau);
+    for (int k = 0; k <= d.keep; k++) put_wake_row(s, r++, k, tau); /* committed rows 0..keep */
+    if (d.far) {
+        if (d.far_end_is_last) put_wake_row(s, r, s->N, tau);
         else far_row(s, r - 1);
         r++;
     }
-    if (rings == 0) { *nrings_out = 0; return 0; }
-    *nrings_out = rings;
+    for (int g = 0; g < d.nrings; g++)
+        memcpy(s->lcirc + (size_t)(base + g) * ny, solve_ring(s, &d, g), ny * sizeof(double));
     return r - base;
 }
 
@@ -561,54 +570,26 @@ static void ring_restore(dmf_uvlm *s)
     }
 }
 
-/* The rings of a solve's lattice (those of wake_lattice's): the shed ring
- * (gte) first when shed, the committed rings 0..keep-1, the far ring (gfar)
- * last when far. */
-typedef struct {
-    int shed, keep, far, nrings;
-    const double *gte, *gfar;
-} solve_rings;
-
-static const double *solve_ring(const dmf_uvlm *s, const solve_rings *d, int r)
-{
-    if (r < 0 || r >= d->nrings) return NULL;
-    if (d->shed && r-- == 0) return d->gte;
-    return r < d->keep ? s->wg + (size_t)r * s->ny : d->gfar;
-}
-
 /* wake_lattice's lattice (base 0) in place: its point rows are view rows
  * *first.. of the rings (the shedding line at -1 when tau > 0, the far row
  * after the committed ones).  Returns the point rows (0: no wake). */
 static int ring_lattice(dmf_uvlm *s, const pose *P, double tau, int *first, int *nrings_out)
 {
     const int np1 = s->np1, ny = s->ny;
-    solve_rings d = {tau > 0, s->nr, 0, 0, s->gam + (size_t)(s->nx - 1) * ny, NULL};
-    int far_point_row_in_place = 0;
+    const solve_rings d = plan_rings(s, tau);
+    *nrings_out = d.nrings;
+    if (d.nrings == 0) return 0;
     if (d.shed) {
         size_t o = ((size_t)s->ring_head - 1) * np1; /* view row -1: a spare slot */
         shed_line(s, P);
         memcpy(s->ring_x + o, s->Sx, np1 * sizeof(double));
         memcpy(s->ring_y + o, s->Sy, np1 * sizeof(double));
         memcpy(s->ring_z + o, s->Sz, np1 * sizeof(double));
-        if (s->nr == s->N) {
-            d.keep = s->N - 1;
-            if (s->cfg.far_wake) {
-                d.far = 1;
-                d.gfar = s->wg + (size_t)(s->N - 1) * ny;
-                far_point_row_in_place = !s->has_far; /* the first drop: row N itself */
-            }
-        }
-    } else if (s->has_far) {
-        d.far = 1;
-        d.gfar = s->gfar;
     }
-    d.nrings = d.shed + d.keep + d.far;
-    *nrings_out = d.nrings;
-    if (d.nrings == 0) return 0;
     const int npr = d.nrings + 1;
     *first = -d.shed;
     s->ring_nsaved = 0;
-    if (d.far && !far_point_row_in_place) {
+    if (d.far && !d.far_end_is_last) { /* at the first drop, row N is in place */
         size_t o = ((size_t)s->ring_head + *first + npr - 1) * np1;
         ring_overwrite(s, s->ring_x + o, s->fex);
         ring_overwrite(s, s->ring_y + o, s->fey);
