@@ -125,8 +125,8 @@ static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hoo
 }
 
 /* Storing while the run goes on: the samples not yet written, the state
- * and the status 'running' go in one short transaction every half second
- * of wall time or every 4096 samples, whichever comes first, so that a
+ * and the status 'running' go in one short transaction half a second of
+ * wall time after the last one or every 4096 samples, whichever comes first, so that a
  * killed process loses at most that much and other processes storing into
  * the same file never wait long for it.  A write that fails (the store
  * has already waited out a busy file) stops the chunks of this advance:
@@ -138,7 +138,8 @@ static void store_begin(dmf_workspace *w, dmf_run_result *res, const dmf_run_hoo
 
 typedef struct {
     dmf_workspace *w;
-    double mark;      /* wall clock of the last write */
+    double mark;      /* wall clock of the last write's start (the wall time stored) */
+    double wrote;     /* and of its end (the next chunk's clock) */
     double spent;     /* s spent writing chunks */
     dmf_clock_looks looks;
     int failed;
@@ -151,15 +152,23 @@ static int store_chunk_sink(void *ctx, dmf_sim *sim)
     double now;
     if (c->failed || !dmf_clock_look(&c->looks, sim->step, &now)) return 0;
     dmf_workspace *w = c->w;
-    if (now - c->mark < CHUNK_WALL && sim->trace.n - w->run_written < CHUNK_SAMPLES) return 0;
+    if (now - c->wrote < CHUNK_WALL && sim->trace.n - w->run_written < CHUNK_SAMPLES) return 0;
     if (dmf_sim_current_loads(sim) != 0) return 0; /* the loop stops on it and says why */
     char err[1024];
-    if (dmf_store_run_update(w->store, w->run_id, sim, &w->run_written, "running", NULL,
-                             now - c->mark, err, sizeof err) == 0)
-        c->mark = now;
-    else
+    int failed = dmf_store_run_update(w->store, w->run_id, sim, &w->run_written, "running", NULL,
+                                      now - c->mark, err, sizeof err) != 0;
+    double after = dmf_clock_seconds();
+    c->spent += after - now;
+    /* The next chunk half a second after this one's end: were it counted
+     * from its start, writes slower than that (a loaded disk) would follow
+     * each other with a sample or two each, and their pages would fill
+     * the -wal (and the disk) without samples. */
+    if (failed) {
         c->failed = 1;
-    c->spent += dmf_clock_seconds() - now;
+    } else {
+        c->mark = now;
+        c->wrote = after;
+    }
     return 0;
 }
 
@@ -220,7 +229,7 @@ int dmf_ws_advance(dmf_workspace *w, long nsteps, const dmf_sink *sinks, int nsi
     if (nsinks > DMF_RUN_MAX_SINKS) nsinks = DMF_RUN_MAX_SINKS;
     if (nsinks > 0) memcpy(all, sinks, sizeof *all * (size_t)nsinks);
     double start = dmf_clock_seconds();
-    store_chunks chunks = {w, start, start - before_begin,
+    store_chunks chunks = {w, start, start, start - before_begin,
                            {CHUNK_LOOK, CHUNK_LOOK_STEPS, start, sim->step, 1}, 0};
     if (w->run_id != 0 && w->store) all[nsinks++] = (dmf_sink){&chunks, 1, store_chunk_sink};
 

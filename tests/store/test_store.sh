@@ -329,11 +329,15 @@ assert_match "full disk: one line naming the file" "$(cat "$TMPD/err")" "^warnin
 # says so (status error, the reason), the chunks written are kept (3200
 # blocks: the empty file of schema 6 takes some 100 kB of them).
 ( ulimit -f 3200; timeout 60 "$DMF" -q --db "$TMPD/full2.db" "$J" -c 'set store.every 1; run 30; print t' >"$TMPD/out" 2>"$TMPD/err" ); RC=$?
+ls -l "$TMPD"/full2.db* >"$TMPD/files"
 assert_eq "full disk mid-run: the script exits 1, the state is there" "$RC $(cat "$TMPD/out")" "1 30"
 # (Marking it needs one more page in the -wal: when even that does not fit,
 # the run stays 'running' until the next session finds its writer gone.)
 assert_match "full disk mid-run: the run is marked error with the reason (as far as the disk allows), its chunks kept" \
-    "$(sqlite3 "$TMPD/full2.db" "SELECT status, message, (SELECT count(*) FROM samples) > 100 FROM runs")" \
+    "$(sqlite3 "$TMPD/full2.db" "SELECT status, message, (SELECT count(*) FROM samples) > 100 FROM runs"
+       # (what to look at when it fails: the counts, the files, what was said)
+       sqlite3 "$TMPD/full2.db" "SELECT 'samples ' || (SELECT count(*) FROM samples) || ', steps ' || steps || ', wall ' || wall_time || ' s' FROM runs"
+       cat "$TMPD/files" "$TMPD/err")" \
     "^(error\|its samples could not be stored: database .*full2.db: (disk I/O error|database or disk is full)|running\|)\|1$"
 # A database in a directory this user cannot write: WAL keeps its -wal and
 # -shm files there, and the message names the directory.  Root may write
