@@ -151,6 +151,10 @@ typedef struct dmf_aero_type {
      * flapping wing's), 0 when it prescribes none; store.dt auto resolves
      * it with 50 samples per period. */
     double (*motion_period)(const dmf_aero_setup *setup);
+    /* Optional: the relative noise of its loads (their round-off from one
+     * state to a state a rounding away, as a fraction of the loads), 0 or
+     * NULL: double precision's.  A trim cannot bring a residual below it. */
+    double (*loads_resolution)(const dmf_aero_setup *setup);
 } dmf_aero_type;
 
 /* The advance of a model with nothing to commit (no memory). */

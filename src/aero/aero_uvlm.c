@@ -498,6 +498,16 @@ static double uvlm_motion_period(const dmf_aero_setup *su)
     return flaps ? 1 / cc->flap.f : 0;
 }
 
+/* uvlm.precision mixed: the far wake's single-precision terms make the
+ * loads ragged at a few 1e-9 of themselves from one state to the next
+ * (tests/unit/test_uvlm_precision.c: within 3.1e-9 of double's); double:
+ * round-off. */
+static double uvlm_loads_resolution(const dmf_aero_setup *su)
+{
+    const uvlm_case_config *cc = su->case_cfg;
+    return cc->precision == DMF_UVLM_PRECISION_MIXED ? 1e-8 : 0;
+}
+
 const dmf_aero_type dmf_aero_uvlm = {
     .name = "uvlm",
     .help = "option 2: unsteady vortex-lattice wing (heave, pitch) with a linear tail and drag",
@@ -509,4 +519,5 @@ const dmf_aero_type dmf_aero_uvlm = {
     .create = uvlm_create, .loads = uvlm_loads, .advance = uvlm_advance,
     .destroy = uvlm_destroy, .error = uvlm_error, .warning = uvlm_warning,
     .motion_period = uvlm_motion_period,
+    .loads_resolution = uvlm_loads_resolution,
 };

@@ -39,7 +39,8 @@ typedef void (*point_fn)(const dmf_uvlm_lattice *, int seg_rows, double, double,
 
 /* The lattice in single precision (mixed): each segment's vector B - A and
  * its strength, each point as a float and the float of its remainder (x =
- * xh + xl to ~1e-14 relative), made at each call by each thread. */
+ * xh + xl to ~1e-14 relative), made at each call: each part of the far
+ * lattice by the thread that sums it (dmf_uvlm_induce). */
 typedef struct {
     float *sx, *sy, *sz, *gs; /* spanwise, q -> q+1 */
     float *cx, *cy, *cz, *gc; /* chordwise, q -> q+ncols */
@@ -47,7 +48,7 @@ typedef struct {
 } seg_single;
 #define SEG_SINGLE_ARRAYS 14
 
-typedef void (*tile_fn_mixed)(const dmf_uvlm_lattice *, const seg_single *, int, const double *,
+typedef void (*tile_fn_mixed)(const dmf_uvlm_lattice *, const seg_single *, int, int, const double *,
                               const double *, const double *, float *, size_t, double *);
 typedef void (*segments_fn)(const dmf_uvlm_lattice *, seg_single *);
 
@@ -61,6 +62,7 @@ struct dmf_uvlm_work {
     segments_fn segments;
     float *segbuf; /* the seg_single arrays, stride floats each, one set per thread */
     seg_single *seg; /* nthreads: each thread's own, made where it is read */
+    double *far_sums; /* FAR_PARTS x 3 x maxpts: each far part's sums at the points */
 };
 
 #define EPS2 1e-24   /* m^2, keeps 1/|r| finite at a lattice point */
@@ -164,6 +166,7 @@ point_body(const dmf_uvlm_lattice *L, int seg_rows, double px, double py, double
 #define LANES 16 /* a 512-bit vector of floats */
 #define NEAR_ROWS_DOUBLE 4
 #define TILE_POINTS 8 /* points that share a block while it is in the L1 cache */
+#define FAR_PARTS 2   /* the far lattice's parts: one per thread (see dmf_uvlm_induce) */
 
 /* 1/sqrt(r2) in single precision: the bit-level guess, three Newton steps
  * (3.5e-2, 1.8e-3, 5e-6, 4e-11: below the float's 6e-8). */
@@ -475,8 +478,9 @@ point_body_avx512(const dmf_uvlm_lattice *L, int seg_rows, double px, double py,
 /* tile_mixed with block_mixed_avx512: the lanes stay apart over the blocks
  * and are summed at the end, in lane order. */
 AVX512_TARGET static void
-tile_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int n, const double *PX,
-                  const double *PY, const double *PZ, float *restrict ws, size_t stride, double *U)
+tile_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int last_spanwise, int n,
+                  const double *PX, const double *PY, const double *PZ, float *restrict ws,
+                  size_t stride, double *U)
 {
     const int np = L->nrows * L->ncols, nc = L->ncols;
     double UL[3 * LANES * TILE_POINTS];
@@ -485,7 +489,7 @@ tile_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int n, const d
         const int q1 = q0 + BLOCK_SINGLE < np - nc ? q0 + BLOCK_SINGLE : np - nc;
         block_mixed_avx512(L, S, q0, q1, 0, n, PX, PY, PZ, ws, stride, UL);
     }
-    if (np - 1 > np - nc)
+    if (last_spanwise && np - 1 > np - nc)
         block_mixed_avx512(L, S, np - nc > 0 ? np - nc : 0, np - 1, 1, n, PX, PY, PZ, ws, stride, UL);
     for (int i = 0; i < 3 * n; i++) {
         double sum = 0;
@@ -496,11 +500,13 @@ tile_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int n, const d
 #endif
 
 /* The far lattice at n <= TILE_POINTS points, in blocks of BLOCK_SINGLE
- * segments; U: their velocities (x, y, z interleaved) without 1/(4 pi). */
+ * segments (the last row's spanwise ones when last_spanwise: a part of the
+ * far lattice but its last ends at its last row's points); U: their
+ * velocities (x, y, z interleaved) without 1/(4 pi). */
 static inline __attribute__((always_inline)) void
-tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int n, const double *PX,
-           const double *PY, const double *PZ, float *restrict ws, size_t stride, double *U,
-           const int use_fma)
+tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int last_spanwise, int n,
+           const double *PX, const double *PY, const double *PZ, float *restrict ws, size_t stride,
+           double *U, const int use_fma)
 {
     const int np = L->nrows * L->ncols, nc = L->ncols;
 #define BLOCK(a, b, span) block_mixed(L, S, a, b, span, n, PX, PY, PZ, ws, stride, U, use_fma)
@@ -509,7 +515,7 @@ tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int n, const double *
         const int q1 = q0 + BLOCK_SINGLE < np - nc ? q0 + BLOCK_SINGLE : np - nc;
         BLOCK(q0, q1, 0);
     }
-    if (np - 1 > np - nc) BLOCK(np - nc > 0 ? np - nc : 0, np - 1, 1);
+    if (last_spanwise && np - 1 > np - nc) BLOCK(np - nc > 0 ? np - nc : 0, np - 1, 1);
 #undef BLOCK
 }
 
@@ -557,9 +563,9 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
     {                                                                                         \
         body(L, rows, px, py, pz, ws, stride, u, v, w, fmaflag, 1);                           \
     }                                                                                         \
-    attr static void name##_tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int n, \
-                                       const double *px, const double *py, const double *pz,  \
-                                       float *ws, size_t stride, double *U)                   \
+    attr static void name##_tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int last, \
+                                       int n, const double *px, const double *py,             \
+                                       const double *pz, float *ws, size_t stride, double *U) \
     {                                                                                         \
         __VA_ARGS__;                                                                          \
     }                                                                                         \
@@ -569,11 +575,11 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
     }
 
 #ifdef X86_DISPATCH
-DEFINE_POINT(pt_avx512, AVX512_TARGET, 1, point_body_avx512, tile_mixed_avx512(L, S, n, px, py, pz, ws, stride, U))
+DEFINE_POINT(pt_avx512, AVX512_TARGET, 1, point_body_avx512, tile_mixed_avx512(L, S, last, n, px, py, pz, ws, stride, U))
 DEFINE_POINT(pt_avx2, __attribute__((target("avx2,fma"))), 1, point_body,
-             tile_mixed(L, S, n, px, py, pz, ws, stride, U, 1))
+             tile_mixed(L, S, last, n, px, py, pz, ws, stride, U, 1))
 #endif
-DEFINE_POINT(pt_base, , 0, point_body, tile_mixed(L, S, n, px, py, pz, ws, stride, U, 0))
+DEFINE_POINT(pt_base, , 0, point_body, tile_mixed(L, S, last, n, px, py, pz, ws, stride, U, 0))
 
 /* The compiled variants, best first: the first the CPU runs is used. */
 typedef struct {
@@ -648,7 +654,8 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     w->buf = aligned_alloc(64, (bytes + 63) / 64 * 64);
     w->segbuf = aligned_alloc(64, (segbytes + 63) / 64 * 64);
     w->seg = calloc((size_t)nthreads, sizeof *w->seg);
-    if (!w->buf || !w->segbuf || !w->seg) { dmf_uvlm_work_free(w); return NULL; }
+    w->far_sums = malloc((size_t)FAR_PARTS * 3 * (size_t)maxpts * sizeof(double));
+    if (!w->buf || !w->segbuf || !w->seg || !w->far_sums) { dmf_uvlm_work_free(w); return NULL; }
     memset(w->buf, 0, bytes);
     memset(w->segbuf, 0, segbytes);
     for (int t = 0; t < nthreads; t++) {
@@ -672,7 +679,105 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w)
     free(w->buf);
     free(w->segbuf);
     free(w->seg);
+    free(w->far_sums);
     free(w);
+}
+
+/* The far lattice's part k of nparts: the segments that start at its
+ * point rows [r0, r1) (and at r1, the last row, spanwise, when it is the
+ * last part), as a lattice of the rows r0..r1.  Cut at whole rows, about
+ * the same number of segments each. */
+/* The lattice of L's point rows r0 .. r0 + nrows - 1. */
+static dmf_uvlm_lattice lattice_rows(const dmf_uvlm_lattice *L, int r0, int nrows)
+{
+    dmf_uvlm_lattice P = *L;
+    const size_t o = (size_t)r0 * L->ncols;
+    P.x += o; P.y += o; P.z += o; P.gs += o; P.gc += o;
+    P.nrows = nrows;
+    return P;
+}
+
+static dmf_uvlm_lattice far_part(const dmf_uvlm_lattice *far, int k, int nparts, int *last)
+{
+    const int starts = far->nrows - 1; /* rows that start chordwise segments */
+    const int r0 = starts * k / nparts, r1 = starts * (k + 1) / nparts;
+    *last = k == nparts - 1;
+    return lattice_rows(far, r0, r1 - r0 + 1);
+}
+
+/* dmf_uvlm_induce at up to maxpts points. */
+static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, const double *px,
+                          const double *py, const double *pz, double *u, double *v, double *wv)
+{
+    const int np = lat->nrows * lat->ncols;
+    const size_t stride = wk->stride;
+    double *const buf = wk->buf;
+    /* Below ~30 k segment evaluations a fork/join costs more than it saves. */
+    const int par = wk->active > 1 && (double)npts * np > 3e4;
+    const point_fn fn = lat->core2 > 0 ? wk->cored : wk->plain;
+    /* mixed (the wing's solve; a cored lattice, the free wake's, is summed
+     * in double): the first NEAR_ROWS_DOUBLE point rows' segments, the
+     * largest terms at the collocation points, in double, the rest of the
+     * lattice in single precision */
+    const int near_rows = lat->mixed && lat->core2 == 0 ? NEAR_ROWS_DOUBLE : lat->nrows;
+    if (lat->nrows <= near_rows + 1) {
+        /* The points dealt out in chunks as threads finish, some eight per
+         * thread (with a static half each, a core slowed by other work
+         * keeps the other waiting). */
+        const int chunk = npts / (8 * wk->active) > 1 ? npts / (8 * wk->active) : 1;
+        const int nchunks = (npts + chunk - 1) / chunk;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(wk->active) if (par)
+        for (int c = 0; c < nchunks; c++) {
+            double *ws = buf + (size_t)omp_get_thread_num() * 4 * stride;
+            for (int i = c * chunk; i < npts && i < (c + 1) * chunk; i++)
+                fn(lat, lat->nrows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
+        }
+        return;
+    }
+    /* Mixed: the far lattice in FAR_PARTS parts of whole rows, each made in
+     * single precision and summed at all the points by one thread (part k by
+     * thread k mod threads: a part's segments stay in the cache of the core
+     * that made them, and each thread makes only its own, half of the
+     * lattice on two threads; the drone's call on two threads, 38 -> 34 us:
+     * dealt out by points, every thread made the whole lattice and worked
+     * on tiles of two points), then the near rows point by point.  The
+     * parts' sums are added in their order: the same bits on any number of
+     * threads. */
+    const dmf_uvlm_lattice far = lattice_rows(lat, near_rows, lat->nrows - near_rows);
+    const int nparts = far.nrows - 1 >= 2 * FAR_PARTS ? FAR_PARTS : 1;
+    double *const sums = wk->far_sums;
+#pragma omp parallel num_threads(wk->active) if (par)
+    {
+        const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+        double *ws = buf + (size_t)tid * 4 * stride;
+        seg_single *seg = &wk->seg[tid];
+        for (int k = tid; k < nparts; k += nth) {
+            int last;
+            const dmf_uvlm_lattice P = far_part(&far, k, nparts, &last);
+            wk->segments(&P, seg);
+            double *U = sums + (size_t)k * 3 * npts;
+            for (int i0 = 0; i0 < npts; i0 += TILE_POINTS) {
+                const int n = npts - i0 < TILE_POINTS ? npts - i0 : TILE_POINTS;
+                wk->tile_mixed(&P, seg, last, n, px + i0, py + i0, pz + i0, (float *)ws, 2 * stride,
+                               U + 3 * i0);
+            }
+        }
+        /* then the near rows, point by point as threads finish: the one
+         * whose part went faster (the cores' speeds differ) takes more */
+#pragma omp for schedule(dynamic, 1) nowait
+        for (int i = 0; i < npts; i++)
+            fn(lat, near_rows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
+    }
+    for (int i = 0; i < npts; i++) {
+        double su = 0, sv = 0, sw = 0;
+        for (int k = 0; k < nparts; k++) {
+            const double *U = sums + (size_t)k * 3 * npts + 3 * i;
+            su += U[0]; sv += U[1]; sw += U[2];
+        }
+        u[i] += INV4PI * su;
+        v[i] += INV4PI * sv;
+        wv[i] += INV4PI * sw;
+    }
 }
 
 void dmf_uvlm_induce(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, const double *px,
@@ -683,54 +788,9 @@ void dmf_uvlm_induce(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, c
         for (int i = 0; i < npts; i++) u[i] = v[i] = wv[i] = 0;
         return;
     }
-    const size_t stride = wk->stride;
-    double *const buf = wk->buf;
-    /* Below ~30 k segment evaluations a fork/join costs more than it saves.
-     * The points are dealt out in chunks as threads finish, some eight per
-     * thread (with a static half each, a core slowed by other work keeps
-     * the other waiting). */
-    const int par = wk->active > 1 && (double)npts * np > 3e4;
-    int chunk = npts / (8 * wk->active) > 1 ? npts / (8 * wk->active) : 1;
-    if (chunk > TILE_POINTS) chunk = TILE_POINTS;
-    const int nchunks = (npts + chunk - 1) / chunk;
-    const point_fn fn = lat->core2 > 0 ? wk->cored : wk->plain;
-    /* mixed (the wing's solve; a cored lattice, the free wake's, is summed
-     * in double): the first NEAR_ROWS_DOUBLE point rows' segments, the
-     * largest terms at the collocation points, in double, the rest of the
-     * lattice in single precision */
-    const int near_rows = lat->mixed && lat->core2 == 0 ? NEAR_ROWS_DOUBLE : lat->nrows;
-    dmf_uvlm_lattice far = *lat;
-    const int with_far = lat->nrows > near_rows + 1;
-    if (with_far) {
-        const size_t o = (size_t)near_rows * lat->ncols;
-        far.x += o; far.y += o; far.z += o; far.gs += o; far.gc += o;
-        far.nrows -= near_rows;
-    }
-    /* Each thread makes its own single-precision segments: made by one
-     * thread and read by the other, they would cross between the cores'
-     * caches at every call (measured: 13 of the 53 us of the drone's call
-     * on 2 threads). */
-#pragma omp parallel num_threads(wk->active) if (par)
-    {
-        const int tid = omp_get_thread_num();
-        double *ws = buf + (size_t)tid * 4 * stride;
-        seg_single *seg = &wk->seg[tid];
-        if (with_far) wk->segments(&far, seg);
-#pragma omp for schedule(dynamic, 1)
-        for (int c = 0; c < nchunks; c++) {
-            const int i0 = c * chunk, n = npts - i0 < chunk ? npts - i0 : chunk;
-            for (int i = i0; i < i0 + n; i++)
-                fn(lat, with_far ? near_rows : lat->nrows, px[i], py[i], pz[i], ws, stride, &u[i],
-                   &v[i], &wv[i]);
-            if (with_far) {
-                double U[3 * TILE_POINTS];
-                wk->tile_mixed(&far, seg, n, px + i0, py + i0, pz + i0, (float *)ws, 2 * stride, U);
-                for (int i = 0; i < n; i++) {
-                    u[i0 + i] += INV4PI * U[3 * i];
-                    v[i0 + i] += INV4PI * U[3 * i + 1];
-                    wv[i0 + i] += INV4PI * U[3 * i + 2];
-                }
-            }
-        }
+    /* the far parts' sums are kept for maxpts points at a time */
+    for (int i0 = 0; i0 < npts; i0 += wk->maxpts) {
+        const int n = npts - i0 < wk->maxpts ? npts - i0 : wk->maxpts;
+        induce_points(wk, lat, n, px + i0, py + i0, pz + i0, u + i0, v + i0, wv + i0);
     }
 }

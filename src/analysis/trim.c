@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "dmf/metrics.h"
+#include "dmf/model.h"
 #include "dmf/trim.h"
 
 #define DEG (M_PI / 180)
@@ -488,9 +489,19 @@ static void setup_steady(trim_ctx *t, const dmf_trim_request *rq, double *x)
     set_equation(t, 0, "duB/dt", "m/s^2", 0, t->c.g > 0 ? t->c.g : 9.81);
     set_equation(t, 1, "dwB/dt", "m/s^2", 0, t->c.g > 0 ? t->c.g : 9.81);
     set_equation(t, 2, "dq/dt", "deg/s^2", 1, 1 * DEG);
-    t->tol_ok = 1e-9;
+    /* accepted: 1e-9 of the scales, or what the loads resolve (a model
+     * whose loads are ragged at 1e-8 of themselves, uvlm.precision mixed,
+     * cannot be held closer than some 1e-6: its wing's moment alone is some
+     * 100 deg/s^2 on the drone) */
+    const dmf_aero_type *aero = dmf_aero_models[t->c.aero];
+    double resolution = 0;
+    if (aero->loads_resolution) {
+        dmf_aero_setup setup = dmf_aero_setup_of(&t->v, &t->c);
+        resolution = aero->loads_resolution(&setup);
+    }
+    t->tol_ok = fmax(1e-9, 100 * resolution);
     t->tol_tight = 1e-14;
-    t->broyden = !dmf_aero_models[t->c.aero]->memoryless;
+    t->broyden = !aero->memoryless;
     t->f = steady_residual;
 }
 
