@@ -12,7 +12,7 @@
 #include "dmf/model.h"
 #include "dmf/sim.h"
 
-#define DMF_SCHEMA_VERSION 10
+#define DMF_SCHEMA_VERSION 11
 
 typedef struct dmf_store dmf_store;
 
@@ -26,6 +26,7 @@ extern const char dmf_migrate_6_7_sql[]; /* src/store/migrate_6_7.sql */
 extern const char dmf_migrate_7_8_sql[]; /* src/store/migrate_7_8.sql */
 extern const char dmf_migrate_8_9_sql[]; /* src/store/migrate_8_9.sql */
 extern const char dmf_migrate_9_10_sql[]; /* src/store/migrate_9_10.sql */
+extern const char dmf_migrate_10_11_sql[]; /* src/store/migrate_10_11.sql */
 extern const char dmf_sample_values_sql[]; /* src/store/sample_values.sql: the view samples */
 
 /* Open (creating and migrating as needed) the database at path; ":memory:"

@@ -170,6 +170,7 @@ typedef struct {
      * flight is symmetric (see Symmetry above); 0: always the full span. */
     int symmetry;
     int precision;            /* DMF_UVLM_PRECISION_*: the kernel's terms (uvlm_kernel.c) */
+    int wake_precision;       /* the free wake's velocities' (its direct sum; the tree's are double) */
     /* 1: a prescribed wake's solve copies its lattice as the free wake's
      * does (the reference the default, read in place from the committed
      * rows, is tested against: the same bits); 0 (the default). */
@@ -310,7 +311,12 @@ typedef struct {
     const double *l2s, *l2c; /* NULL when core2 == 0 */
     int nrows, ncols;
     double core2;
-    int mixed; /* 1: single-precision terms summed in double (uvlm.precision mixed) */
+    /* 1: single-precision terms summed in double: without a core
+     * (uvlm.precision mixed) all but the first NEAR_ROWS_DOUBLE rows', the
+     * largest at a wing's collocation points; with one
+     * (uvlm.wake_precision mixed, the free wake at its own points) all but
+     * the pairs close to a segment between its ends, taken in double */
+    int mixed;
 } dmf_uvlm_lattice;
 
 typedef struct dmf_uvlm_work dmf_uvlm_work;

@@ -64,6 +64,7 @@ typedef struct {
     double settle;             /* s: a flapping input's change reaches the wing in this time */
     int symmetry;              /* 1 (auto): the half span while the flight is symmetric */
     int precision;             /* DMF_UVLM_PRECISION_*: the Biot-Savart terms' */
+    int wake_precision;        /* and the free wake's velocities' */
 } uvlm_case_config;
 DMF_MODEL_CFG_FITS(uvlm_case_config);
 
@@ -127,6 +128,10 @@ static const dmf_param uvlm_params[] = {
     CCHOICE("uvlm.precision", precision, precision_names, "mixed",
             "option 2: the Biot-Savart terms in double or mixed precision (single-precision "
             "terms summed in double: 1.5 to 1.8 times as fast, the error in the man page)"),
+    CCHOICE("uvlm.wake_precision", wake_precision, precision_names, "mixed",
+            "option 2, free wake: the wake's velocities (its roll-up) from its direct sum in double "
+            "or mixed precision (1.6 times as fast, within 1e-5 of the rms velocity; the tree "
+            "code's sums are in double)"),
     CCHOICE("uvlm.coupling", coupling, coupling_names, "explicit",
             "option 2: explicit (loads handed over once per step, the seed) or partitioned (the "
             "wing's heave added mass moved to the body's side: stable for light vehicles)"),
@@ -210,6 +215,7 @@ static void *uvlm_create(const dmf_aero_setup *su, char *err, size_t n)
     cfg.suction = (dmf_uvlm_suction)cc->suction;
     cfg.symmetry = cc->symmetry;
     cfg.precision = cc->precision;
+    cfg.wake_precision = cc->wake_precision;
     cfg.kin.h0 = cc->flap.h0;
     cfg.kin.f = cc->flap.f;
     cfg.kin.theta_m = cc->flap.thetaM + vc->wing.incidence;

@@ -919,7 +919,8 @@ static void wake_velocities(dmf_uvlm *s)
     int tot = nx + npr;
     strengths(s, tot, 1);
     dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, s->ll2s, s->ll2c, tot, np1,
-                          s->cfg.core * s->cfg.core, mixed(s)};
+                          s->cfg.core * s->cfg.core,
+                          s->cfg.wake_precision == DMF_UVLM_PRECISION_MIXED};
     int npts = (s->nr + 1) * np1;
     /* A symmetric flight's wake is the mirror image of itself to the last
      * bit: the velocities of one half's points (and the middle column's)

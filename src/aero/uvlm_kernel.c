@@ -45,11 +45,13 @@ typedef struct {
     float *sx, *sy, *sz, *gs; /* spanwise, q -> q+1 */
     float *cx, *cy, *cz, *gc; /* chordwise, q -> q+ncols */
     float *xh, *yh, *zh, *xl, *yl, *zl;
+    float *l2s, *l2c; /* squared lengths, a cored lattice's (the free wake's) */
 } seg_single;
-#define SEG_SINGLE_ARRAYS 14
+#define SEG_SINGLE_ARRAYS 16
 
-typedef void (*tile_fn_mixed)(const dmf_uvlm_lattice *, const seg_single *, int, int, const double *,
-                              const double *, const double *, float *, size_t, double *);
+typedef void (*tile_fn_mixed)(const dmf_uvlm_lattice *, const seg_single *, int, int, int,
+                              const double *, const double *, const double *, float *, size_t,
+                              double *);
 typedef void (*segments_fn)(const dmf_uvlm_lattice *, seg_single *);
 
 struct dmf_uvlm_work {
@@ -161,6 +163,37 @@ point_body(const dmf_uvlm_lattice *L, int seg_rows, double px, double py, double
  * BLOCK_SINGLE segments is summed in single precision (a partial sum per
  * vector lane), the blocks in double, TILE_POINTS points a block. */
 #define EPS2_SINGLE 1e-24f
+/* A cored lattice's (the free wake's) points are its own: at a segment's
+ * end B, r2 = 0 and r1 = B - A rounded otherwise than L, so L x r1 is a
+ * rounding, not 0, and 1/|r2| = 1/sqrt(EPS2) multiplies it into a term of
+ * the order of the strength (measured: 200 times the rms velocity with
+ * 1e-24).  With 1e-16 m^2 that term is below 1e-7 of a segment's, and a
+ * point 1 mm away keeps 1/|r| to 1e-10. */
+#define EPS2_CORED_SINGLE 1e-16f
+/* ... and where P is close to a segment's line between its ends (1 +
+ * cos(r1, r2) small, the largest terms of a cored sum), 1 + cos is a
+ * difference of nearly equal floats: such a pair, rare, is taken in
+ * double (seg_cored_double). */
+#define TCLOSE_SINGLE 0.1f
+
+/* Segment a -> b of cored lattice L at P, in double (point_body's terms),
+ * added to (u, v, w) without 1/(4 pi). */
+static inline __attribute__((always_inline)) void
+seg_cored_double(const dmf_uvlm_lattice *L, int a, int b, double g, double l2, double px, double py,
+                 double pz, double *u, double *v, double *w)
+{
+    const double ax = px - L->x[a], ay = py - L->y[a], az = pz - L->z[a];
+    const double bx = px - L->x[b], by = py - L->y[b], bz = pz - L->z[b];
+    const double ia = 1 / sqrt(ax * ax + ay * ay + az * az + EPS2);
+    const double ib = 1 / sqrt(bx * bx + by * by + bz * bz + EPS2);
+    const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+    const double iab = ia * ib, t = (ax * bx + ay * by + az * bz) * iab + 1.0 + TDELTA;
+    const double c2 = cx * cx + cy * cy + cz * cz;
+    const double k = g * (ia + ib) * iab * c2 / (t * (L->core2 * l2 + c2));
+    *u += k * cx;
+    *v += k * cy;
+    *w += k * cz;
+}
 #define TMIN_SINGLE 1e-6f
 #define BLOCK_SINGLE 256
 #define LANES 16 /* a 512-bit vector of floats */
@@ -190,7 +223,7 @@ static inline __attribute__((always_inline)) float rsqrt_newton_single(float r2,
 static inline __attribute__((always_inline)) void
 block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int spanwise_only,
             int n, const double *PX, const double *PY, const double *PZ, float *restrict ws, size_t stride,
-            double *U, const int use_fma)
+            double *U, const int use_fma, const int cored)
 {
     const int np = L->nrows * L->ncols, nc = L->ncols;
     const int qe = spanwise_only ? q1 + 1 : (q1 + nc < np ? q1 + nc : np); /* points read */
@@ -203,20 +236,40 @@ block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int 
     const float *restrict sx = S->sx + q0, *restrict sy = S->sy + q0, *restrict sz = S->sz + q0;
     const float *restrict cx = S->cx + q0, *restrict cy = S->cy + q0, *restrict cz = S->cz + q0;
     const float *restrict gs = S->gs + q0, *restrict gc = S->gc + q0;
+    const float *restrict l2s = cored ? S->l2s + q0 : NULL, *restrict l2c = cored ? S->l2c + q0 : NULL;
+    const float core2 = (float)L->core2, eps2 = cored ? EPS2_CORED_SINGLE : EPS2_SINGLE;
     const int nq = q1 - q0, nr = qe - q0;
+    unsigned char close_s[BLOCK_SINGLE], close_c[BLOCK_SINGLE]; /* cored: the pairs in double */
+    /* the close pairs of point i (and chordwise ones unless the last row's) */
+#define CLOSE_PAIRS(chordwise)                                                                    \
+    for (int qq = 0; cored && qq < nq; qq++) {                                                    \
+        const int qa = q0 + qq;                                                                   \
+        if (close_s[qq])                                                                          \
+            seg_cored_double(L, qa, qa + 1, L->gs[qa], L->l2s[qa], PX[i], PY[i], PZ[i], &U[3 * i],  \
+                             &U[3 * i + 1], &U[3 * i + 2]);                                       \
+        if ((chordwise) && close_c[qq])                                                           \
+            seg_cored_double(L, qa, qa + nc, L->gc[qa], L->l2c[qa], PX[i], PY[i], PZ[i], &U[3 * i], \
+                             &U[3 * i + 1], &U[3 * i + 2]);                                       \
+    }
 #define MADDF(a, b, c) (use_fma ? fmaf((a), (b), (c)) : (a) * (b) + (c))
 #define MSUBF(a, b, c) (use_fma ? fmaf((a), (b), -(c)) : (a) * (b) - (c))
     /* segment a -> b with vector (lx, ly, lz), strength g */
-#define SEGF(a, b, lx, ly, lz, g)                                             \
+#define SEGF(a, b, lx, ly, lz, g, l2, CLOSE)                                   \
     do {                                                                          \
         float ex = MSUBF(ly, dz[a], lz * dy[a]);                                  \
         float ey = MSUBF(lz, dx[a], lx * dz[a]);                                  \
         float ez = MSUBF(lx, dy[a], ly * dx[a]);                                  \
         float dot = MADDF(dx[a], dx[b], MADDF(dy[a], dy[b], dz[a] * dz[b]));      \
         float iab = ir[a] * ir[b];                                                \
-        float t = MADDF(dot, iab, 1.0f);                                          \
-        t = t > TMIN_SINGLE ? t : TMIN_SINGLE;                                    \
+        float t0 = MADDF(dot, iab, 1.0f);                                         \
+        float t = t0 > TMIN_SINGLE ? t0 : TMIN_SINGLE;                            \
         float k = (g) * (ir[a] + ir[b]) * iab / t;                                \
+        if (cored) { /* close pairs: in double after the loop */                 \
+            float c2 = MADDF(ex, ex, MADDF(ey, ey, ez * ez));                     \
+            int cl = (g) != 0 && t0 < TCLOSE_SINGLE;                              \
+            k = cl ? 0.0f : k * c2 / MADDF(core2, (l2), c2);                      \
+            CLOSE[a] = (unsigned char)cl;                                         \
+        }                                                                         \
         u = MADDF(k, ex, u);                                                      \
         v = MADDF(k, ey, v);                                                      \
         w = MADDF(k, ez, w);                                                      \
@@ -232,14 +285,15 @@ block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int 
         }
 #pragma omp simd
         for (int q = 0; q < nr; q++) {
-            float r2 = MADDF(dx[q], dx[q], MADDF(dy[q], dy[q], MADDF(dz[q], dz[q], EPS2_SINGLE)));
+            float r2 = MADDF(dx[q], dx[q], MADDF(dy[q], dy[q], MADDF(dz[q], dz[q], eps2)));
             ir[q] = rsqrt_newton_single(r2, use_fma);
         }
         if (spanwise_only) { /* the last row: one partial sum */
             float u = 0, v = 0, w = 0;
 #pragma omp simd reduction(+ : u, v, w)
-            for (int q = 0; q < nq; q++) SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q]);
+            for (int q = 0; q < nq; q++) SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q], cored ? l2s[q] : 1.0f, close_s);
             U[3 * i] += u; U[3 * i + 1] += v; U[3 * i + 2] += w;
+            CLOSE_PAIRS(0);
             continue;
         }
         /* LANES partial sums, also where the compiler does not vectorize */
@@ -249,21 +303,23 @@ block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int 
 #pragma omp simd
             for (int l = 0; l < LANES; l++) {
                 float u = ul[l], v = vl[l], w = wl[l];
-                SEGF(q + l, q + l + 1, sx[q + l], sy[q + l], sz[q + l], gs[q + l]);
-                SEGF(q + l, q + l + nc, cx[q + l], cy[q + l], cz[q + l], gc[q + l]);
+                SEGF(q + l, q + l + 1, sx[q + l], sy[q + l], sz[q + l], gs[q + l], cored ? l2s[q + l] : 1.0f, close_s);
+                SEGF(q + l, q + l + nc, cx[q + l], cy[q + l], cz[q + l], gc[q + l], cored ? l2c[q + l] : 1.0f, close_c);
                 ul[l] = u; vl[l] = v; wl[l] = w;
             }
         }
         for (int l = 0; q < nq; q++, l++) {
             float u = ul[l], v = vl[l], w = wl[l];
-            SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q]);
-            SEGF(q, q + nc, cx[q], cy[q], cz[q], gc[q]);
+            SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q], cored ? l2s[q] : 1.0f, close_s);
+            SEGF(q, q + nc, cx[q], cy[q], cz[q], gc[q], cored ? l2c[q] : 1.0f, close_c);
             ul[l] = u; vl[l] = v; wl[l] = w;
         }
         double bu = 0, bv = 0, bw = 0;
         for (int l = 0; l < LANES; l++) { bu += ul[l]; bv += vl[l]; bw += wl[l]; }
         U[3 * i] += bu; U[3 * i + 1] += bv; U[3 * i + 2] += bw;
+        CLOSE_PAIRS(1);
     }
+#undef CLOSE_PAIRS
 #undef SEGF
 #undef MADDF
 #undef MSUBF
@@ -285,10 +341,10 @@ block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int 
  * ~1e-8, below the float's 6e-8) instead of the bit-level guess and three,
  * one max for the clamp, masked loads for the last lanes.  The same sums
  * per lane as block_mixed; the results differ from it in the last bits. */
-AVX512_TARGET static void
+AVX512_TARGET static inline __attribute__((always_inline)) void
 block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int spanwise_only,
                    int n, const double *PX, const double *PY, const double *PZ, float *restrict ws,
-                   size_t stride, double *UL)
+                   size_t stride, double *UL, const int cored)
 {
     const int np = L->nrows * L->ncols, nc = L->ncols;
     const int qe = spanwise_only ? q1 + 1 : (q1 + nc < np ? q1 + nc : np);
@@ -300,10 +356,13 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
     const float *xl = S->xl + q0, *yl = S->yl + q0, *zl = S->zl + q0;
     const float *sx = S->sx + q0, *sy = S->sy + q0, *sz = S->sz + q0, *gs = S->gs + q0;
     const float *cx = S->cx + q0, *cy = S->cy + q0, *cz = S->cz + q0, *gc = S->gc + q0;
+    const float *l2s = cored ? S->l2s + q0 : NULL, *l2c = cored ? S->l2c + q0 : NULL;
+    const __m512 core2 = _mm512_set1_ps((float)L->core2);
     const int nq = q1 - q0, nr = qe - q0;
     const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f),
                  three_halves = _mm512_set1_ps(1.5f), tmin = _mm512_set1_ps(TMIN_SINGLE),
-                 eps2 = _mm512_set1_ps(EPS2_SINGLE);
+                 eps2 = _mm512_set1_ps(cored ? EPS2_CORED_SINGLE : EPS2_SINGLE),
+                 tclose = _mm512_set1_ps(TCLOSE_SINGLE), zero = _mm512_setzero_ps();
     for (int i = 0; i < n; i++) {
         const float pxh = (float)PX[i], pyh = (float)PY[i], pzh = (float)PZ[i];
         const __m512 Pxh = _mm512_set1_ps(pxh), Pyh = _mm512_set1_ps(pyh), Pzh = _mm512_set1_ps(pzh);
@@ -334,7 +393,7 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
 #undef PREP
         /* segment from the points at a to those at b (loaded by LDB), vector l,
          * strength gg */
-#define SEGV(LD, LDB, a, b, lx, ly, lz, gg)                                                          \
+#define SEGV(LD, LDB, a, b, lx, ly, lz, gg, ll, CLOSE, VALID)                                       \
     do {                                                                                          \
         const __m512 xa = LD(dx + (a)), ya = LD(dy + (a)), za = LD(dz + (a)), ia = LD(ir + (a));   \
         const __m512 xb = LDB(dx + (b)), yb = LDB(dy + (b)), zb = LDB(dz + (b)), ib = LDB(ir + (b)); \
@@ -343,28 +402,61 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
         const __m512 ez = _mm512_fmsub_ps(lx, ya, _mm512_mul_ps(ly, xa));                         \
         const __m512 dot = _mm512_fmadd_ps(xa, xb, _mm512_fmadd_ps(ya, yb, _mm512_mul_ps(za, zb))); \
         const __m512 iab = _mm512_mul_ps(ia, ib);                                                 \
-        const __m512 t = _mm512_max_ps(_mm512_fmadd_ps(dot, iab, one), tmin);                     \
-        const __m512 k = _mm512_div_ps(_mm512_mul_ps(_mm512_mul_ps(gg, _mm512_add_ps(ia, ib)), iab), t); \
+        const __m512 t0 = _mm512_fmadd_ps(dot, iab, one);                                       \
+        const __m512 t = _mm512_max_ps(t0, tmin);                                                 \
+        const __m512 num = _mm512_mul_ps(_mm512_mul_ps(gg, _mm512_add_ps(ia, ib)), iab);        \
+        __m512 k;                                                                                 \
+        if (cored) { /* the core's factor c2 / (core^2 l^2 + c2) */                               \
+            const __m512 c2 = _mm512_fmadd_ps(ex, ex, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ez, ez))); \
+            k = _mm512_div_ps(_mm512_mul_ps(num, c2), _mm512_mul_ps(t, _mm512_fmadd_ps(core2, ll, c2))); \
+            /* (a row's last point to the next row's first is no segment: g = 0) */              \
+            const __mmask16 close = _mm512_mask_cmp_ps_mask(                                      \
+                _mm512_cmp_ps_mask(gg, zero, _CMP_NEQ_UQ) & (VALID), t0, tclose, _CMP_LT_OQ);    \
+            k = _mm512_maskz_mov_ps((__mmask16)~close, k);                                        \
+            CLOSE[(a) / LANES] = close;                                                           \
+        } else {                                                                                  \
+            k = _mm512_div_ps(num, t);                                                            \
+        }                                                                                         \
         u = _mm512_fmadd_ps(k, ex, u);                                                            \
         v = _mm512_fmadd_ps(k, ey, v);                                                            \
         w = _mm512_fmadd_ps(k, ez, w);                                                            \
     } while (0)
-#define SEGS(LD, LDB1)                                                                        \
+#define SEGS(LD, LDB1, LDL, VALID)                                                            \
     do {                                                                                          \
-        SEGV(LD, LDB1, q, q + 1, LD(sx + q), LD(sy + q), LD(sz + q), LD(gs + q));                 \
+        SEGV(LD, LDB1, q, q + 1, LD(sx + q), LD(sy + q), LD(sz + q), LD(gs + q),                  \
+             cored ? LDL(l2s + q) : one, close_s, VALID);                                         \
         if (!spanwise_only)                                                                       \
-            SEGV(LD, LD, q, q + nc, LD(cx + q), LD(cy + q), LD(cz + q), LD(gc + q));              \
+            SEGV(LD, LD, q, q + nc, LD(cx + q), LD(cy + q), LD(cz + q), LD(gc + q),               \
+                 cored ? LDL(l2c + q) : one, close_c, VALID);                                     \
     } while (0)
         __m512 u = _mm512_setzero_ps(), v = u, w = u;
-        for (q = 0; q + LANES <= nq; q += LANES) SEGS(_mm512_loadu_ps, SHIFTED);
+        /* each vector's close pairs (cored), taken in double after the loop */
+        __mmask16 close_s[BLOCK_SINGLE / LANES + 1] = {0}, close_c[BLOCK_SINGLE / LANES + 1] = {0};
+        for (q = 0; q + LANES <= nq; q += LANES) SEGS(_mm512_loadu_ps, SHIFTED, _mm512_loadu_ps, 0xffff);
         if (q < nq) {
             const __mmask16 m = (__mmask16)((1u << (nq - q)) - 1);
-            SEGS(MASKED, MASKED);
+            /* a length of 1 past the mask: 0 c2 / (core^2 + 0), not 0/0 */
+#define MASKED_ONE(p) _mm512_mask_loadu_ps(one, m, p)
+            SEGS(MASKED, MASKED, MASKED_ONE, m);
+#undef MASKED_ONE
         }
 #undef SEGS
 #undef SEGV
-        /* the block's 16 float lanes into the point's 16 double lanes */
+        /* the block's 16 float lanes into the point's 16 double lanes (and
+         * the close pairs into its first) */
         double *ul = UL + (size_t)i * 3 * LANES;
+        for (int e = 0; cored && e * LANES < nq; e++) {
+            for (unsigned m2 = close_s[e]; m2; m2 &= m2 - 1) {
+                const int qa = q0 + e * LANES + __builtin_ctz(m2);
+                seg_cored_double(L, qa, qa + 1, L->gs[qa], L->l2s[qa], PX[i], PY[i], PZ[i], &ul[0],
+                                 &ul[LANES], &ul[2 * LANES]);
+            }
+            for (unsigned m2 = close_c[e]; m2; m2 &= m2 - 1) {
+                const int qa = q0 + e * LANES + __builtin_ctz(m2);
+                seg_cored_double(L, qa, qa + nc, L->gc[qa], L->l2c[qa], PX[i], PY[i], PZ[i], &ul[0],
+                                 &ul[LANES], &ul[2 * LANES]);
+            }
+        }
         const __m512 c[3] = {u, v, w};
         for (int k = 0; k < 3; k++) {
             double *d = ul + k * LANES;
@@ -478,19 +570,24 @@ point_body_avx512(const dmf_uvlm_lattice *L, int seg_rows, double px, double py,
 /* tile_mixed with block_mixed_avx512: the lanes stay apart over the blocks
  * and are summed at the end, in lane order. */
 AVX512_TARGET static void
-tile_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int last_spanwise, int n,
+tile_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int cored, int last_spanwise, int n,
                   const double *PX, const double *PY, const double *PZ, float *restrict ws,
                   size_t stride, double *U)
 {
     const int np = L->nrows * L->ncols, nc = L->ncols;
     double UL[3 * LANES * TILE_POINTS];
     memset(UL, 0, sizeof UL);
+#define BLOCK(a, b, span)                                                                     \
+    do {                                                                                      \
+        if (cored) block_mixed_avx512(L, S, a, b, span, n, PX, PY, PZ, ws, stride, UL, 1);    \
+        else block_mixed_avx512(L, S, a, b, span, n, PX, PY, PZ, ws, stride, UL, 0);          \
+    } while (0)
     for (int q0 = 0; q0 < np - nc; q0 += BLOCK_SINGLE) {
         const int q1 = q0 + BLOCK_SINGLE < np - nc ? q0 + BLOCK_SINGLE : np - nc;
-        block_mixed_avx512(L, S, q0, q1, 0, n, PX, PY, PZ, ws, stride, UL);
+        BLOCK(q0, q1, 0);
     }
-    if (last_spanwise && np - 1 > np - nc)
-        block_mixed_avx512(L, S, np - nc > 0 ? np - nc : 0, np - 1, 1, n, PX, PY, PZ, ws, stride, UL);
+    if (last_spanwise && np - 1 > np - nc) BLOCK(np - nc > 0 ? np - nc : 0, np - 1, 1);
+#undef BLOCK
     for (int i = 0; i < 3 * n; i++) {
         double sum = 0;
         for (int l = 0; l < LANES; l++) sum += UL[i * LANES + l];
@@ -504,12 +601,16 @@ tile_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int last_spanw
  * far lattice but its last ends at its last row's points); U: their
  * velocities (x, y, z interleaved) without 1/(4 pi). */
 static inline __attribute__((always_inline)) void
-tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int last_spanwise, int n,
+tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int cored, int last_spanwise, int n,
            const double *PX, const double *PY, const double *PZ, float *restrict ws, size_t stride,
            double *U, const int use_fma)
 {
     const int np = L->nrows * L->ncols, nc = L->ncols;
-#define BLOCK(a, b, span) block_mixed(L, S, a, b, span, n, PX, PY, PZ, ws, stride, U, use_fma)
+#define BLOCK(a, b, span)                                                                     \
+    do {                                                                                      \
+        if (cored) block_mixed(L, S, a, b, span, n, PX, PY, PZ, ws, stride, U, use_fma, 1);   \
+        else block_mixed(L, S, a, b, span, n, PX, PY, PZ, ws, stride, U, use_fma, 0);         \
+    } while (0)
     for (int i = 0; i < 3 * n; i++) U[i] = 0;
     for (int q0 = 0; q0 < np - nc; q0 += BLOCK_SINGLE) {
         const int q1 = q0 + BLOCK_SINGLE < np - nc ? q0 + BLOCK_SINGLE : np - nc;
@@ -548,6 +649,12 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
         S->cx[q] = ax; S->cy[q] = ay; S->cz[q] = az;
         S->gc[q] = (float)L->gc[q];
     }
+    if (L->core2 > 0) {
+#pragma omp simd
+        for (int q = 0; q < np - 1; q++) S->l2s[q] = (float)L->l2s[q];
+#pragma omp simd
+        for (int q = 0; q < np - nc; q++) S->l2c[q] = (float)L->l2c[q];
+    }
 }
 
 #define DEFINE_POINT(name, attr, fmaflag, body, ...)                                                   \
@@ -563,8 +670,8 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
     {                                                                                         \
         body(L, rows, px, py, pz, ws, stride, u, v, w, fmaflag, 1);                           \
     }                                                                                         \
-    attr static void name##_tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int last, \
-                                       int n, const double *px, const double *py,             \
+    attr static void name##_tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int cored, \
+                                       int last, int n, const double *px, const double *py,   \
                                        const double *pz, float *ws, size_t stride, double *U) \
     {                                                                                         \
         __VA_ARGS__;                                                                          \
@@ -575,11 +682,11 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
     }
 
 #ifdef X86_DISPATCH
-DEFINE_POINT(pt_avx512, AVX512_TARGET, 1, point_body_avx512, tile_mixed_avx512(L, S, last, n, px, py, pz, ws, stride, U))
+DEFINE_POINT(pt_avx512, AVX512_TARGET, 1, point_body_avx512, tile_mixed_avx512(L, S, cored, last, n, px, py, pz, ws, stride, U))
 DEFINE_POINT(pt_avx2, __attribute__((target("avx2,fma"))), 1, point_body,
-             tile_mixed(L, S, last, n, px, py, pz, ws, stride, U, 1))
+             tile_mixed(L, S, cored, last, n, px, py, pz, ws, stride, U, 1))
 #endif
-DEFINE_POINT(pt_base, , 0, point_body, tile_mixed(L, S, last, n, px, py, pz, ws, stride, U, 0))
+DEFINE_POINT(pt_base, , 0, point_body, tile_mixed(L, S, cored, last, n, px, py, pz, ws, stride, U, 0))
 
 /* The compiled variants, best first: the first the CPU runs is used. */
 typedef struct {
@@ -660,8 +767,9 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     memset(w->segbuf, 0, segbytes);
     for (int t = 0; t < nthreads; t++) {
         seg_single *S = &w->seg[t];
-        float **arrays[SEG_SINGLE_ARRAYS] = {&S->sx, &S->sy, &S->sz, &S->gs, &S->cx, &S->cy, &S->cz,
-                                             &S->gc, &S->xh, &S->yh, &S->zh, &S->xl, &S->yl, &S->zl};
+        float **arrays[SEG_SINGLE_ARRAYS] = {&S->sx, &S->sy, &S->sz, &S->gs, &S->cx, &S->cy,
+                                             &S->cz, &S->gc, &S->xh, &S->yh, &S->zh, &S->xl,
+                                             &S->yl, &S->zl, &S->l2s, &S->l2c};
         for (int k = 0; k < SEG_SINGLE_ARRAYS; k++)
             *arrays[k] = w->segbuf + ((size_t)t * SEG_SINGLE_ARRAYS + k) * w->stride;
     }
@@ -693,6 +801,7 @@ static dmf_uvlm_lattice lattice_rows(const dmf_uvlm_lattice *L, int r0, int nrow
     dmf_uvlm_lattice P = *L;
     const size_t o = (size_t)r0 * L->ncols;
     P.x += o; P.y += o; P.z += o; P.gs += o; P.gc += o;
+    if (P.l2s) { P.l2s += o; P.l2c += o; }
     P.nrows = nrows;
     return P;
 }
@@ -715,11 +824,12 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
     /* Below ~30 k segment evaluations a fork/join costs more than it saves. */
     const int par = wk->active > 1 && (double)npts * np > 3e4;
     const point_fn fn = lat->core2 > 0 ? wk->cored : wk->plain;
-    /* mixed (the wing's solve; a cored lattice, the free wake's, is summed
-     * in double): the first NEAR_ROWS_DOUBLE point rows' segments, the
-     * largest terms at the collocation points, in double, the rest of the
-     * lattice in single precision */
-    const int near_rows = lat->mixed && lat->core2 == 0 ? NEAR_ROWS_DOUBLE : lat->nrows;
+    /* mixed, the wing's solve: the first NEAR_ROWS_DOUBLE point rows'
+     * segments, the largest terms at the collocation points, in double, the
+     * rest of the lattice in single precision; a cored lattice's (the free
+     * wake's, at its own points, where the core bounds every term) all in
+     * single precision */
+    const int near_rows = !lat->mixed ? lat->nrows : lat->core2 > 0 ? 0 : NEAR_ROWS_DOUBLE;
     if (lat->nrows <= near_rows + 1) {
         /* The points dealt out in chunks as threads finish, some eight per
          * thread (with a static half each, a core slowed by other work
@@ -744,6 +854,7 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
      * parts' sums are added in their order: the same bits on any number of
      * threads. */
     const dmf_uvlm_lattice far = lattice_rows(lat, near_rows, lat->nrows - near_rows);
+    const int cored = lat->core2 > 0;
     const int nparts = far.nrows - 1 >= 2 * FAR_PARTS ? FAR_PARTS : 1;
     double *const sums = wk->far_sums;
 #pragma omp parallel num_threads(wk->active) if (par)
@@ -758,15 +869,17 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
             double *U = sums + (size_t)k * 3 * npts;
             for (int i0 = 0; i0 < npts; i0 += TILE_POINTS) {
                 const int n = npts - i0 < TILE_POINTS ? npts - i0 : TILE_POINTS;
-                wk->tile_mixed(&P, seg, last, n, px + i0, py + i0, pz + i0, (float *)ws, 2 * stride,
-                               U + 3 * i0);
+                wk->tile_mixed(&P, seg, cored, last, n, px + i0, py + i0, pz + i0, (float *)ws,
+                               2 * stride, U + 3 * i0);
             }
         }
         /* then the near rows, point by point as threads finish: the one
          * whose part went faster (the cores' speeds differ) takes more */
 #pragma omp for schedule(dynamic, 1) nowait
-        for (int i = 0; i < npts; i++)
-            fn(lat, near_rows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
+        for (int i = 0; i < npts; i++) {
+            if (near_rows > 0) fn(lat, near_rows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
+            else u[i] = v[i] = wv[i] = 0;
+        }
     }
     for (int i = 0; i < npts; i++) {
         double su = 0, sv = 0, sw = 0;

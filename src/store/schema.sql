@@ -1,4 +1,4 @@
--- dymoflaps database schema, version 10 (PRAGMA user_version = 10): what a new
+-- dymoflaps database schema, version 11 (PRAGMA user_version = 11): what a new
 -- database gets.  An older one is brought here by src/store/migrate_*.sql.
 -- Written for people who query it with sqlite3: parameters are rows with a
 -- value and a unit, the view samples has one REAL column per variable.

@@ -519,7 +519,8 @@ static int move_v3_samples(dmf_store *st, char *err, size_t n)
 static const char *const migrations[DMF_SCHEMA_VERSION] = {NULL, dmf_migrate_1_2_sql, dmf_migrate_2_3_sql,
                                                             dmf_migrate_3_4_sql, dmf_migrate_4_5_sql,
                                                             dmf_migrate_5_6_sql, dmf_migrate_6_7_sql,
-                                                            dmf_migrate_7_8_sql, dmf_migrate_8_9_sql, dmf_migrate_9_10_sql};
+                                                            dmf_migrate_7_8_sql, dmf_migrate_8_9_sql, dmf_migrate_9_10_sql,
+                                                            dmf_migrate_10_11_sql};
 
 static int migrate_body(dmf_store *st, void *ctx, char *err, size_t n)
 {

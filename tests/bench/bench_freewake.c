@@ -27,11 +27,12 @@ static double user_seconds(void)
 typedef struct { double wall, user; double CL; } timing;
 
 /* nsteps steps after 100 of warm-up (the wake fills its 62 rows first). */
-static int run(double tol, int nsteps, timing *out)
+static int run(double tol, int wake_precision, int nsteps, timing *out)
 {
     dmf_uvlm_config c;
     dmf_uvlm_defaults(&c);
     c.wake = DMF_UVLM_WAKE_FREE;
+    c.wake_precision = wake_precision;
     c.tree_tol = tol;
     c.tree_min_points = 0; /* the tree even where the direct sum is faster (the default takes it) */
     c.kin.h0 = 0.05;
@@ -75,24 +76,29 @@ static double tree_error(const lattice *T, double tol)
 int main(void)
 {
     const int rounds = 3, nsteps = 300;
-    const double tols[2] = {0, DMF_UVLM_TREE_TOL};
-    timing tm[2] = {{0, 0, 0}, {0, 0, 0}};
+    /* the direct sum in double and mixed (uvlm.wake_precision), the tree */
+    const double tols[3] = {0, 0, DMF_UVLM_TREE_TOL};
+    const int precisions[3] = {DMF_UVLM_PRECISION_DOUBLE, DMF_UVLM_PRECISION_MIXED,
+                               DMF_UVLM_PRECISION_DOUBLE};
+    const char *const names[3] = {"direct sum, double", "direct sum, mixed", "tree, tol 1e-4"};
+    timing tm[3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
     for (int r = 0; r < rounds; r++)
-        for (int i = 0; i < 2; i++)
-            if (run(tols[i], nsteps, &tm[i]) != 0) return 1;
+        for (int i = 0; i < 3; i++)
+            if (run(tols[i], precisions[i], nsteps, &tm[i]) != 0) return 1;
     printf("option 2, free wake, drone wing 4x20 flapping (h0 0.05 m, 4 Hz), 62 rows, dt = "
            "0.00065 s, %d OpenMP threads, %d x %d steps each, alternating\n",
            omp_get_max_threads(), rounds, nsteps);
     const double steps = 307693;
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < 3; i++) {
         double w = tm[i].wall / rounds, u = tm[i].user / rounds;
         printf("  %-22s %8.3f ms/step wall %8.3f ms/step user CPU   200 s flight: %6.1f min wall "
-               "projected  CL %.6f\n", i == 0 ? "direct sum" : "tree, tol 1e-4", 1e3 * w, 1e3 * u,
-               w * steps / 60, tm[i].CL);
+               "projected  CL %.9f\n", names[i], 1e3 * w, 1e3 * u, w * steps / 60, tm[i].CL);
     }
-    printf("  tree / direct: %.2f wall, %.2f user CPU; the default takes the direct sum below %d "
+    printf("  double / mixed: %.2f wall (uvlm.wake_precision; the default is mixed); tree / direct "
+           "(double): %.2f wall, %.2f user CPU; the default takes the direct sum below %d "
            "lattice points (this one: %d)  [issue 14's target: the free-wake 200-s flight in < 3 min]\n",
-           tm[1].wall / tm[0].wall, tm[1].user / tm[0].user, DMF_UVLM_TREE_MIN_POINTS, (4 + 62 + 2) * 21);
+           tm[0].wall / tm[1].wall, tm[2].wall / tm[0].wall, tm[2].user / tm[0].user,
+           DMF_UVLM_TREE_MIN_POINTS, (4 + 62 + 2) * 21);
     static lattice T;
     rolled_wake(&T);
     printf("  tree code's error on a rolled wake of that size (max |dv| / rms |v|):");

@@ -299,6 +299,21 @@ assert_eq "migration 9 -> 10: integrity ok" "$(sqlite3 "$TMPD/v9.db" 'PRAGMA int
 assert_eq "migration 9 -> 10: the same tables and views as a new database" \
     "$(sqlite3 "$TMPD/v9.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")" \
     "$(sqlite3 "$TMPD/v0.db" "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master WHERE type IN ('table', 'view') ORDER BY name)")"
+# Version 10 -> 11: uvlm.wake_precision (mixed by default from 11 on); the
+# runs and sweeps stored before computed the free wake's velocities in
+# double, and their snapshots say so (tests/store/schema_v10.sql).
+sqlite3 "$TMPD/v10.db" < tests/store/schema_v10.sql && sqlite3 "$TMPD/v10.db" "PRAGMA user_version = 10;
+    INSERT INTO runs (id, case_name, vehicle_name, stepper, aero, dt, t_end, steps, store_every, status, version)
+    VALUES (1, 'a', 'a', 'ab2', 'uvlm', 0.1, 1, 10, 1, 'complete', '0.1.0');
+    INSERT INTO run_params (run, scope, name, unit, text) VALUES (1, 'case', 'uvlm.wake', '', 'free');
+    INSERT INTO sweeps (id, command, vehicle_name, case_name, points, status) VALUES (1, 'sweep init.z 0,100', 'a', 'a', 2, 'complete');
+    INSERT INTO sweep_base (sweep, scope, name, unit, text) VALUES (1, 'case', 'uvlm.wake', '', 'free');"
+run_dmf --db "$TMPD/v10.db" "$TOP/data/drone.dmf" -c 'db info; set aero uvlm; set init.theta 1.66; run 0.01'
+assert_match "migration 10 -> now: the database is at version $SCHEMA_VERSION" "$OUT" "^schema version $SCHEMA_VERSION$"
+assert_eq "migration 10 -> 11: the old run's and sweep's snapshots say double; a new run's says mixed" \
+    "$(sqlite3 "$TMPD/v10.db" "SELECT group_concat(text, ' ') FROM (SELECT run, text FROM run_params WHERE name = 'uvlm.wake_precision' ORDER BY run)"),$(sqlite3 "$TMPD/v10.db" "SELECT text FROM sweep_base WHERE sweep = 1 AND name = 'uvlm.wake_precision'")" \
+    "double mixed,double"
+assert_eq "migration 10 -> 11: integrity ok" "$(sqlite3 "$TMPD/v10.db" 'PRAGMA integrity_check; PRAGMA foreign_key_check')" "ok"
 newer=$((SCHEMA_VERSION + 1))
 sqlite3 "$TMPD/new.db" "CREATE TABLE future(x); PRAGMA user_version = $newer"
 before=$(cksum < "$TMPD/new.db")

@@ -107,16 +107,80 @@ static void test_mixed_kernel_within_bound(void **state)
     isa = dmf_uvlm_kernel_isa();
 }
 
-/* The free wake's lattice (a core) is summed in double whatever the
- * setting: the free wake's points lie on its own segments' lines, where
- * single precision loses the small distances. */
-static void test_cored_lattice_stays_double(void **state)
+/* The free wake's lattice (a core) at its own points, rolled up about the
+ * tips (uvlm.wake_precision mixed): all in single precision but the pairs
+ * close to a segment between its ends, in double.  Bound 1e-5 of the rms
+ * velocity (measured 2.5e-6 to 3.8e-6 for the three variants: where the
+ * roll-up brings points within a few core radii of other rows' segments,
+ * L x r1 keeps L's rounding, 6e-8 of |L| |r1|, against a cross product of
+ * |L| d; without the double pairs, 1.9e-4). */
+static void test_cored_mixed_within_bound(void **state)
 {
     (void)state;
     static lattice T;
     rolled_wake(&T);
     assert_true(T.L.core2 > 0);
-    assert_true(mixed_error(&T, 0) == 0);
+    for (int k = 0; k < NISA; k++) {
+        if (!use_isa(k)) continue;
+        double e0 = mixed_error(&T, 0), e1 = mixed_error(&T, 1e4);
+        print_message("%s: cored mixed error %.3g (at the origin), %.3g (10 km away)\n", isa, e0, e1);
+        assert_true(e0 < 1e-5);
+        assert_true(e1 < 1e-5);
+        assert_true(e0 > 0);
+    }
+    isa = dmf_uvlm_kernel_isa();
+}
+
+/* ... as reproducible: one thread or two, all the points or 13, the same
+ * bits in every variant. */
+static void test_cored_mixed_threads_change_no_bit(void **state)
+{
+    (void)state;
+    static lattice T;
+    static double u1[MAXP], v1[MAXP], w1[MAXP], u2[MAXP], v2[MAXP], w2[MAXP];
+    rolled_wake(&T);
+    T.L.mixed = 1;
+    const int counts[2] = {T.npts, 13};
+    for (int k = 0; k < NISA; k++) {
+        if (!use_isa(k)) continue;
+        for (int c = 0; c < 2; c++) {
+            induce(&T.L, 1, counts[c], T.px, T.py, T.pz, u1, v1, w1);
+            induce(&T.L, 2, counts[c], T.px, T.py, T.pz, u2, v2, w2);
+            assert_memory_equal(u1, u2, counts[c] * sizeof(double));
+            assert_memory_equal(v1, v2, counts[c] * sizeof(double));
+            assert_memory_equal(w1, w2, counts[c] * sizeof(double));
+        }
+    }
+    isa = dmf_uvlm_kernel_isa();
+}
+
+/* The drone's wing heaving (5 cm at 4 Hz) with a free wake for 300 steps
+ * (the wake fills its 62 rows and rolls up): its loads with the wake's
+ * velocities in mixed precision within 1e-7 of double's (in CL and in the
+ * force over the dynamic pressure and area, i.e. as coefficients: the
+ * kernel's 1e-5 on the wake's velocities, which move the wake some 1e-9 m
+ * per step; measured 1e-12). */
+static void test_mixed_free_wake_close_to_double(void **state)
+{
+    (void)state;
+    dmf_uvlm_forces f[2];
+    for (int p = 0; p < 2; p++) {
+        dmf_uvlm_config c;
+        dmf_uvlm_defaults(&c);
+        c.wake = DMF_UVLM_WAKE_FREE;
+        c.wake_precision = p ? DMF_UVLM_PRECISION_MIXED : DMF_UVLM_PRECISION_DOUBLE;
+        c.kin.h0 = 0.05;
+        c.kin.f = 4;
+        dmf_uvlm_motion m = {{-20 * cos(2 * DEG), 0, -20 * sin(2 * DEG)}, {0, 0, 0}, NULL};
+        dmf_uvlm *s = make(&c, &m);
+        for (int k = 1; k <= 300; k++) assert_int_equal(dmf_uvlm_advance(s, k * c.dt, &m, &f[p]), 0);
+        dmf_uvlm_destroy(s);
+    }
+    const double qS = 0.5 * 1.225 * 400 * 3.28 * 0.2;
+    print_message("free wake: CL %.12f (double) / %.12f (mixed)\n", f[0].CL, f[1].CL);
+    assert_true(f[0].CL != f[1].CL); /* the single-precision path ran */
+    assert_close(f[1].CL, f[0].CL, 1e-7);
+    for (int k = 0; k < 3; k++) assert_close(f[1].F[k] / qS, f[0].F[k] / qS, 1e-7);
 }
 
 static dmf_uvlm *pitching_wing(int precision, int threads, int symmetry, dmf_uvlm_forces *f)
@@ -222,7 +286,9 @@ int main(void)
     isa = dmf_uvlm_kernel_isa();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mixed_kernel_within_bound),
-        cmocka_unit_test(test_cored_lattice_stays_double),
+        cmocka_unit_test(test_cored_mixed_within_bound),
+        cmocka_unit_test(test_cored_mixed_threads_change_no_bit),
+        cmocka_unit_test(test_mixed_free_wake_close_to_double),
         cmocka_unit_test(test_mixed_solver_close_to_double),
         cmocka_unit_test(test_mixed_threads_change_no_bit),
         cmocka_unit_test(test_variants_threads_change_no_bit),
