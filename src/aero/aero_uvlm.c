@@ -506,12 +506,14 @@ static double uvlm_motion_period(const dmf_aero_setup *su)
 
 /* uvlm.precision mixed: the far wake's single-precision terms make the
  * loads ragged at a few 1e-9 of themselves from one state to the next
- * (tests/unit/test_uvlm_precision.c: within 3.1e-9 of double's); double:
+ * (tests/unit/test_uvlm_precision.c: within 3.1e-9 of double's), and a
+ * free wake's in uvlm.wake_precision mixed as much or less; double:
  * round-off. */
 static double uvlm_loads_resolution(const dmf_aero_setup *su)
 {
     const uvlm_case_config *cc = su->case_cfg;
-    return cc->precision == DMF_UVLM_PRECISION_MIXED ? 1e-8 : 0;
+    const int free_mixed = cc->wake == DMF_UVLM_WAKE_FREE && cc->wake_precision == DMF_UVLM_PRECISION_MIXED;
+    return cc->precision == DMF_UVLM_PRECISION_MIXED || free_mixed ? 1e-8 : 0;
 }
 
 const dmf_aero_type dmf_aero_uvlm = {
