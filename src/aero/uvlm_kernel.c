@@ -421,13 +421,42 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
         v = _mm512_fmadd_ps(k, ey, v);                                                            \
         w = _mm512_fmadd_ps(k, ez, w);                                                            \
     } while (0)
+/* Without a core both segments from point a share r1: k_s (L_s x r1) +
+ * k_c (L_c x r1) = (k_s L_s + k_c L_c) x r1, one cross product (as two
+ * fused multiply-adds into the sums) instead of two: 6 of ~59 vector
+ * instructions per 16 point pairs. */
+#define KPLAIN(K, LD, LDB, b, gg)                                                                 \
+    __m512 K;                                                                                     \
+    do {                                                                                          \
+        const __m512 xb = LDB(dx + (b)), yb = LDB(dy + (b)), zb = LDB(dz + (b)), ib = LDB(ir + (b)); \
+        const __m512 dot = _mm512_fmadd_ps(xa, xb, _mm512_fmadd_ps(ya, yb, _mm512_mul_ps(za, zb))); \
+        const __m512 iab = _mm512_mul_ps(ia, ib);                                                 \
+        const __m512 t = _mm512_max_ps(_mm512_fmadd_ps(dot, iab, one), tmin);                     \
+        K = _mm512_div_ps(_mm512_mul_ps(_mm512_mul_ps(gg, _mm512_add_ps(ia, ib)), iab), t);       \
+    } while (0)
 #define SEGS(LD, LDB1, LDL, VALID)                                                            \
     do {                                                                                          \
-        SEGV(LD, LDB1, q, q + 1, LD(sx + q), LD(sy + q), LD(sz + q), LD(gs + q),                  \
-             cored ? LDL(l2s + q) : one, close_s, VALID);                                         \
-        if (!spanwise_only)                                                                       \
-            SEGV(LD, LD, q, q + nc, LD(cx + q), LD(cy + q), LD(cz + q), LD(gc + q),               \
-                 cored ? LDL(l2c + q) : one, close_c, VALID);                                     \
+        if (cored) {                                                                              \
+            SEGV(LD, LDB1, q, q + 1, LD(sx + q), LD(sy + q), LD(sz + q), LD(gs + q),              \
+                 LDL(l2s + q), close_s, VALID);                                                   \
+            if (!spanwise_only)                                                                   \
+                SEGV(LD, LD, q, q + nc, LD(cx + q), LD(cy + q), LD(cz + q), LD(gc + q),           \
+                     LDL(l2c + q), close_c, VALID);                                               \
+        } else {                                                                                  \
+            const __m512 xa = LD(dx + q), ya = LD(dy + q), za = LD(dz + q), ia = LD(ir + q);      \
+            KPLAIN(ks, LD, LDB1, q + 1, LD(gs + q));                                              \
+            __m512 mx = _mm512_mul_ps(ks, LD(sx + q)), my = _mm512_mul_ps(ks, LD(sy + q)),        \
+                   mz = _mm512_mul_ps(ks, LD(sz + q));                                            \
+            if (!spanwise_only) {                                                                 \
+                KPLAIN(kc, LD, LD, q + nc, LD(gc + q));                                           \
+                mx = _mm512_fmadd_ps(kc, LD(cx + q), mx);                                         \
+                my = _mm512_fmadd_ps(kc, LD(cy + q), my);                                         \
+                mz = _mm512_fmadd_ps(kc, LD(cz + q), mz);                                         \
+            }                                                                                     \
+            u = _mm512_fnmadd_ps(mz, ya, _mm512_fmadd_ps(my, za, u));                             \
+            v = _mm512_fnmadd_ps(mx, za, _mm512_fmadd_ps(mz, xa, v));                             \
+            w = _mm512_fnmadd_ps(my, xa, _mm512_fmadd_ps(mx, ya, w));                             \
+        }                                                                                         \
     } while (0)
         __m512 u = _mm512_setzero_ps(), v = u, w = u;
         /* each vector's close pairs (cored), taken in double after the loop */
@@ -441,6 +470,7 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
 #undef MASKED_ONE
         }
 #undef SEGS
+#undef KPLAIN
 #undef SEGV
         /* the block's 16 float lanes into the point's 16 double lanes (and
          * the close pairs into its first) */
