@@ -506,7 +506,7 @@ static double uvlm_motion_period(const dmf_aero_setup *su)
 
 /* uvlm.precision mixed: the far wake's single-precision terms make the
  * loads ragged at a few 1e-9 of themselves from one state to the next
- * (tests/unit/test_uvlm_precision.c: within 3.1e-9 of double's), and a
+ * (tests/unit/test_uvlm_precision.c: within 6e-9 of double's), and a
  * free wake's in uvlm.wake_precision mixed as much or less; double:
  * round-off. */
 static double uvlm_loads_resolution(const dmf_aero_setup *su)

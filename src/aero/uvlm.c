@@ -693,6 +693,32 @@ static int half_span(const dmf_uvlm *s, const dmf_uvlm_motion *m)
            wind_symmetric(s, m->wind);
 }
 
+/* dgetrs for one right-hand side g (n): the row interchanges, then the two
+ * triangular solves column by column, the operations of the reference
+ * dtrsv in its order (the same bits), as loops the compiler vectorizes:
+ * through the reference BLAS they were ~2 % of the drone's step. */
+static void lu_solve(const double *LU, const int *ipiv, int n, double *g)
+{
+    for (int i = 0; i < n; i++) {
+        const int p = ipiv[i] - 1;
+        if (p != i) { double t = g[i]; g[i] = g[p]; g[p] = t; }
+    }
+    for (int j = 0; j < n; j++) { /* L, unit diagonal */
+        const double x = g[j];
+        if (x == 0) continue;
+        const double *col = LU + (size_t)j * n;
+#pragma omp simd
+        for (int i = j + 1; i < n; i++) g[i] -= x * col[i];
+    }
+    for (int j = n - 1; j >= 0; j--) { /* U */
+        if (g[j] == 0) continue;
+        const double *col = LU + (size_t)j * n;
+        const double x = g[j] /= col[j];
+#pragma omp simd
+        for (int i = 0; i < j; i++) g[i] -= x * col[i];
+    }
+}
+
 static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, evalres *E)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
@@ -767,15 +793,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
     double *g = half ? s->gam_h : s->gam_t;
     for (int i = 0; i < nx; i++)
         for (int j = 0; j < ncol; j++) g[i * ncol + j] = s->vkz[i * ny + j] - s->vpz[i * ny + j];
-    /* dgetrs for one right-hand side: the row interchanges, then the two
-     * triangular solves as matrix-vector ones (dtrsv: less overhead than
-     * dgetrs's dtrsm at this size; the same operations) */
-    const double *LU = half ? s->Ah_lu : s->A_lu;
-    lapack_int info = LAPACKE_dlaswp_work(LAPACK_COL_MAJOR, 1, g, nsolve, 1, nsolve,
-                                          half ? s->ipivh : s->ipiv, 1);
-    if (info != 0) return fail(s, DMF_UVLM_ESINGULAR, "uvlm: dlaswp failed%s", "");
-    cblas_dtrsv(CblasColMajor, CblasLower, CblasNoTrans, CblasUnit, nsolve, LU, nsolve, g, 1);
-    cblas_dtrsv(CblasColMajor, CblasUpper, CblasNoTrans, CblasNonUnit, nsolve, LU, nsolve, g, 1);
+    lu_solve(half ? s->Ah_lu : s->A_lu, half ? s->ipivh : s->ipiv, nsolve, g);
     for (int i = 0; half && i < nx; i++)
         for (int j = 0; j < ncol; j++)
             s->gam_t[i * ny + j] = s->gam_t[i * ny + ny - 1 - j] = g[i * ncol + j];

@@ -197,7 +197,7 @@ seg_cored_double(const dmf_uvlm_lattice *L, int a, int b, double g, double l2, d
 #define TMIN_SINGLE 1e-6f
 #define BLOCK_SINGLE 256
 #define LANES 16 /* a 512-bit vector of floats */
-#define NEAR_ROWS_DOUBLE 4
+#define NEAR_ROWS_DOUBLE 2 /* the shedding line and the row after it (4: 5 % slower, half the error) */
 #define TILE_POINTS 8 /* points that share a block while it is in the L1 cache */
 #define FAR_PARTS 2   /* the far lattice's parts: one per thread (see dmf_uvlm_induce) */
 
