@@ -461,6 +461,7 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
         __m512 u = _mm512_setzero_ps(), v = u, w = u;
         /* each vector's close pairs (cored), taken in double after the loop */
         __mmask16 close_s[BLOCK_SINGLE / LANES + 1] = {0}, close_c[BLOCK_SINGLE / LANES + 1] = {0};
+#pragma GCC unroll 2 /* 1.5 % (measured) */
         for (q = 0; q + LANES <= nq; q += LANES) SEGS(_mm512_loadu_ps, SHIFTED, _mm512_loadu_ps, 0xffff);
         if (q < nq) {
             const __mmask16 m = (__mmask16)((1u << (nq - q)) - 1);
