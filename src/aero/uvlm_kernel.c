@@ -904,9 +904,10 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
                                2 * stride, U + 3 * i0);
             }
         }
-        /* then the near rows, point by point as threads finish: the one
-         * whose part went faster (the cores' speeds differ) takes more */
-#pragma omp for schedule(dynamic, 1) nowait
+        /* then the near rows, eight points at a time as threads finish: the
+         * one whose part went faster (the cores' speeds differ) takes more
+         * (eight: a cache line of each output array is one thread's) */
+#pragma omp for schedule(dynamic, 8) nowait
         for (int i = 0; i < npts; i++) {
             if (near_rows > 0) fn(lat, near_rows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
             else u[i] = v[i] = wv[i] = 0;
