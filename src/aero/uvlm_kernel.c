@@ -291,7 +291,7 @@ block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int 
         if (spanwise_only) { /* the last row: one partial sum */
             float u = 0, v = 0, w = 0;
 #pragma omp simd reduction(+ : u, v, w)
-            for (int q = 0; q < nq; q++) SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q], cored ? l2s[q] : 1.0f, close_s);
+            for (int q = 0; q < nq; q++) SEGF(q, q + 1, sx[q], sy[q], sz[q], cored ? gs[q] : 1.0f, cored ? l2s[q] : 1.0f, close_s);
             U[3 * i] += u; U[3 * i + 1] += v; U[3 * i + 2] += w;
             CLOSE_PAIRS(0);
             continue;
@@ -303,15 +303,15 @@ block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int 
 #pragma omp simd
             for (int l = 0; l < LANES; l++) {
                 float u = ul[l], v = vl[l], w = wl[l];
-                SEGF(q + l, q + l + 1, sx[q + l], sy[q + l], sz[q + l], gs[q + l], cored ? l2s[q + l] : 1.0f, close_s);
-                SEGF(q + l, q + l + nc, cx[q + l], cy[q + l], cz[q + l], gc[q + l], cored ? l2c[q + l] : 1.0f, close_c);
+                SEGF(q + l, q + l + 1, sx[q + l], sy[q + l], sz[q + l], cored ? gs[q + l] : 1.0f, cored ? l2s[q + l] : 1.0f, close_s);
+                SEGF(q + l, q + l + nc, cx[q + l], cy[q + l], cz[q + l], cored ? gc[q + l] : 1.0f, cored ? l2c[q + l] : 1.0f, close_c);
                 ul[l] = u; vl[l] = v; wl[l] = w;
             }
         }
         for (int l = 0; q < nq; q++, l++) {
             float u = ul[l], v = vl[l], w = wl[l];
-            SEGF(q, q + 1, sx[q], sy[q], sz[q], gs[q], cored ? l2s[q] : 1.0f, close_s);
-            SEGF(q, q + nc, cx[q], cy[q], cz[q], gc[q], cored ? l2c[q] : 1.0f, close_c);
+            SEGF(q, q + 1, sx[q], sy[q], sz[q], cored ? gs[q] : 1.0f, cored ? l2s[q] : 1.0f, close_s);
+            SEGF(q, q + nc, cx[q], cy[q], cz[q], cored ? gc[q] : 1.0f, cored ? l2c[q] : 1.0f, close_c);
             ul[l] = u; vl[l] = v; wl[l] = w;
         }
         double bu = 0, bv = 0, bw = 0;
@@ -425,14 +425,14 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
  * k_c (L_c x r1) = (k_s L_s + k_c L_c) x r1, one cross product (as two
  * fused multiply-adds into the sums) instead of two: 6 of ~59 vector
  * instructions per 16 point pairs. */
-#define KPLAIN(K, LD, LDB, b, gg)                                                                 \
+#define KPLAIN(K, LD, LDB, b)                                                                     \
     __m512 K;                                                                                     \
     do {                                                                                          \
         const __m512 xb = LDB(dx + (b)), yb = LDB(dy + (b)), zb = LDB(dz + (b)), ib = LDB(ir + (b)); \
         const __m512 dot = _mm512_fmadd_ps(xa, xb, _mm512_fmadd_ps(ya, yb, _mm512_mul_ps(za, zb))); \
         const __m512 iab = _mm512_mul_ps(ia, ib);                                                 \
         const __m512 t = _mm512_max_ps(_mm512_fmadd_ps(dot, iab, one), tmin);                     \
-        K = _mm512_div_ps(_mm512_mul_ps(_mm512_mul_ps(gg, _mm512_add_ps(ia, ib)), iab), t);       \
+        K = _mm512_div_ps(_mm512_mul_ps(_mm512_add_ps(ia, ib), iab), t);                          \
     } while (0)
 #define SEGS(LD, LDB1, LDL, VALID)                                                            \
     do {                                                                                          \
@@ -444,11 +444,11 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
                      LDL(l2c + q), close_c, VALID);                                               \
         } else {                                                                                  \
             const __m512 xa = LD(dx + q), ya = LD(dy + q), za = LD(dz + q), ia = LD(ir + q);      \
-            KPLAIN(ks, LD, LDB1, q + 1, LD(gs + q));                                              \
+            KPLAIN(ks, LD, LDB1, q + 1); /* (the vectors carry the strengths) */                  \
             __m512 mx = _mm512_mul_ps(ks, LD(sx + q)), my = _mm512_mul_ps(ks, LD(sy + q)),        \
                    mz = _mm512_mul_ps(ks, LD(sz + q));                                            \
             if (!spanwise_only) {                                                                 \
-                KPLAIN(kc, LD, LD, q + nc, LD(gc + q));                                           \
+                KPLAIN(kc, LD, LD, q + nc);                                                       \
                 mx = _mm512_fmadd_ps(kc, LD(cx + q), mx);                                         \
                 my = _mm512_fmadd_ps(kc, LD(cy + q), my);                                         \
                 mz = _mm512_fmadd_ps(kc, LD(cz + q), mz);                                         \
@@ -666,21 +666,42 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
         S->yl[q] = (float)(L->y[q] - yh);
         S->zl[q] = (float)(L->z[q] - zh);
     }
+    /* Without a core the vectors carry their strengths, G (B - A): the
+     * kernel's terms are G times the rest, one multiplication fewer; a
+     * core's factor wants the lengths themselves. */
+    const int cored = L->core2 > 0;
+    if (cored) {
 #pragma omp simd
-    for (int q = 0; q < np - 1; q++) {
-        float ax = (float)(L->x[q + 1] - L->x[q]), ay = (float)(L->y[q + 1] - L->y[q]),
-              az = (float)(L->z[q + 1] - L->z[q]);
-        S->sx[q] = ax; S->sy[q] = ay; S->sz[q] = az;
-        S->gs[q] = (float)L->gs[q];
-    }
+        for (int q = 0; q < np - 1; q++) {
+            S->sx[q] = (float)(L->x[q + 1] - L->x[q]);
+            S->sy[q] = (float)(L->y[q + 1] - L->y[q]);
+            S->sz[q] = (float)(L->z[q + 1] - L->z[q]);
+            S->gs[q] = (float)L->gs[q];
+        }
 #pragma omp simd
-    for (int q = 0; q < np - nc; q++) {
-        float ax = (float)(L->x[q + nc] - L->x[q]), ay = (float)(L->y[q + nc] - L->y[q]),
-              az = (float)(L->z[q + nc] - L->z[q]);
-        S->cx[q] = ax; S->cy[q] = ay; S->cz[q] = az;
-        S->gc[q] = (float)L->gc[q];
+        for (int q = 0; q < np - nc; q++) {
+            S->cx[q] = (float)(L->x[q + nc] - L->x[q]);
+            S->cy[q] = (float)(L->y[q + nc] - L->y[q]);
+            S->cz[q] = (float)(L->z[q + nc] - L->z[q]);
+            S->gc[q] = (float)L->gc[q];
+        }
+    } else {
+#pragma omp simd
+        for (int q = 0; q < np - 1; q++) {
+            const double g = L->gs[q];
+            S->sx[q] = (float)(g * (L->x[q + 1] - L->x[q]));
+            S->sy[q] = (float)(g * (L->y[q + 1] - L->y[q]));
+            S->sz[q] = (float)(g * (L->z[q + 1] - L->z[q]));
+        }
+#pragma omp simd
+        for (int q = 0; q < np - nc; q++) {
+            const double g = L->gc[q];
+            S->cx[q] = (float)(g * (L->x[q + nc] - L->x[q]));
+            S->cy[q] = (float)(g * (L->y[q + nc] - L->y[q]));
+            S->cz[q] = (float)(g * (L->z[q + nc] - L->z[q]));
+        }
     }
-    if (L->core2 > 0) {
+    if (cored) {
 #pragma omp simd
         for (int q = 0; q < np - 1; q++) S->l2s[q] = (float)L->l2s[q];
 #pragma omp simd
