@@ -107,6 +107,7 @@ struct dmf_uvlm {
      * symmetry is off); its right-hand side and solution. */
     int nyh, nh;
     double *Ah_lu;
+    double *Th;           /* T folded onto the half span (half_matrix) */
     int *ipivh;
     double *gam_h;
     int sym;              /* the committed solution was solved on the half span */
@@ -843,7 +844,8 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
 #pragma omp parallel for schedule(static) num_threads(s->nthreads) if (par)
     for (int ka = 0; ka < nsolve; ka++) {
         const int k = ka / ncol * ny + ka % ncol;
-        s->wtr[k] = dot_lanes(s->T + (size_t)k * n, s->gam_t, n);
+        s->wtr[k] = half ? dot_lanes(s->Th + (size_t)ka * nsolve, s->gam_h, nsolve)
+                         : dot_lanes(s->T + (size_t)k * n, s->gam_t, n);
     }
     vec3 V = v3p(m->v);
     double Vn = v3_norm(V);
@@ -1101,7 +1103,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
                       &s->uz, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
                       &s->vkx, &s->vky, &s->vkz, &s->vpx, &s->vpy, &s->vpz, &s->Sx, &s->Sy,
-                      &s->Sz, &s->Ah_lu, &s->gam_h};
+                      &s->Sz, &s->Ah_lu, &s->Th, &s->gam_h};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(*arr[i]);
     free(s->ipiv);
     free(s->ipivh);
@@ -1240,7 +1242,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     s->nyh = (ny + 1) / 2;
     s->nh = s->nx * s->nyh;
     if (symmetry_possible(cfg)) {
-        AL(s->Ah_lu, (size_t)s->nh * s->nh); AL(s->gam_h, s->nh);
+        AL(s->Ah_lu, (size_t)s->nh * s->nh); AL(s->Th, (size_t)s->nh * s->nh); AL(s->gam_h, s->nh);
         s->ipivh = calloc((size_t)s->nh, sizeof *s->ipivh);
         ok &= s->ipivh != NULL;
     }
@@ -1324,6 +1326,9 @@ static void half_matrix(dmf_uvlm *s)
             int k = kh / nyh * ny + kh % nyh;
             double a = s->A_lu[(size_t)l * n + k];
             s->Ah_lu[(size_t)lh * nh + kh] = lm != l ? a + s->A_lu[(size_t)lm * n + k] : a;
+            /* the trailing segments' downwash matrix (row-major) likewise */
+            double t = s->T[(size_t)k * n + l];
+            s->Th[(size_t)kh * nh + lh] = lm != l ? t + s->T[(size_t)k * n + lm] : t;
         }
     }
 }
