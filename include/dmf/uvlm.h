@@ -317,6 +317,11 @@ typedef struct {
      * (uvlm.wake_precision mixed, the free wake at its own points) all but
      * the pairs close to a segment between its ends, taken in double */
     int mixed;
+    /* NULL, or an id per point row: a row whose id is nonzero and was the
+     * id of a row in an earlier call on the same work has that row's points
+     * and strengths (the kernel keeps its single-precision copy of the far
+     * rows between calls and makes only the rows that changed) */
+    const long *row_ids;
 } dmf_uvlm_lattice;
 
 typedef struct dmf_uvlm_work dmf_uvlm_work;

@@ -135,6 +135,11 @@ struct dmf_uvlm {
     double *ring_saved;                  /* RING_SAVES x np1, then 2 rows of scratch */
     double *ring_saved_at[RING_SAVES];
     int ring_nsaved;
+    /* Committed point row k's serial number is ring_serial - k (each push
+     * a new one, never 0); lattice_ids: a solve's lattice's rows' (0 where
+     * the call writes them), for the kernel's single-precision copy. */
+    long ring_serial;
+    long *lattice_ids;
     double *gfar;         /* ny */
     double *fex, *fey, *fez; /* far row's end: the starting vortex's line, fixed in the air */
     double *vwx, *vwy, *vwz; /* free wake: velocity at Wp */
@@ -376,6 +381,7 @@ static void wake_ring_sync_circulations(dmf_uvlm *s, int k0, int k1)
  * (and still to be written). */
 static void wake_ring_push(dmf_uvlm *s)
 {
+    s->ring_serial++;
     s->ring_head = s->ring_head > 1 ? s->ring_head - 1 : s->ring_C;
     s->ring_ghead = s->ring_ghead > 1 ? s->ring_ghead - 1 : s->ring_Cg;
     wake_ring_views(s);
@@ -596,6 +602,12 @@ static int ring_lattice(dmf_uvlm *s, const pose *P, double tau, int *first, int 
         ring_overwrite(s, s->ring_y + o, s->fey);
         ring_overwrite(s, s->ring_z + o, s->fez);
     }
+    /* the rows the call does not write, committed rows 2 on (row 1's
+     * strengths change with each commit): their serial numbers */
+    for (int r = 0; r < npr; r++) {
+        const int v = *first + r;
+        s->lattice_ids[r] = v >= 2 && r < npr - 2 ? s->ring_serial - v : 0;
+    }
     /* the first two and last two rows' strengths; the others are regular */
     double *gs = s->ring_saved + (size_t)RING_SAVES * np1, *gc = gs + np1;
     for (int r = 0; r < npr; r++) {
@@ -770,11 +782,12 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
         /* no core at the collocation points: the wing's own matrix has none,
          * and the segment on the shedding line must cancel the wing's
          * trailing segment exactly (the core is for wake-on-wake only) */
-        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, s->np1, 0, mixed(s)};
+        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, s->np1, 0, mixed(s), NULL};
         if (in_rings) {
             size_t o = ((size_t)s->ring_head + first) * s->np1;
             L.x = s->ring_x + o; L.y = s->ring_y + o; L.z = s->ring_z + o;
             L.gs = s->ring_gs + o; L.gc = s->ring_gc + o;
+            L.row_ids = s->lattice_ids;
         } else {
             strengths(s, npr, 0);
         }
@@ -940,7 +953,7 @@ static void wake_velocities(dmf_uvlm *s)
     strengths(s, tot, 1);
     dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, s->ll2s, s->ll2c, tot, np1,
                           s->cfg.core * s->cfg.core,
-                          s->cfg.wake_precision == DMF_UVLM_PRECISION_MIXED};
+                          s->cfg.wake_precision == DMF_UVLM_PRECISION_MIXED, NULL};
     int npts = (s->nr + 1) * np1;
     /* A symmetric flight's wake is the mirror image of itself to the last
      * bit: the velocities of one half's points (and the middle column's)
@@ -1107,6 +1120,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(*arr[i]);
     free(s->ipiv);
     free(s->ipivh);
+    free(s->lattice_ids);
     dmf_uvlm_work_free(s->work);
     dmf_uvlm_tree_free(s->tree);
     free(s);
@@ -1228,6 +1242,9 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     AL(s->ring_z, 2 * (size_t)s->ring_C * np1); AL(s->ring_g, 2 * (size_t)s->ring_Cg * ny);
     AL(s->ring_gs, 2 * (size_t)s->ring_C * np1); AL(s->ring_gc, 2 * (size_t)s->ring_C * np1);
     AL(s->ring_saved, (size_t)(RING_SAVES + 2) * np1);
+    s->lattice_ids = calloc((size_t)N + 4, sizeof *s->lattice_ids);
+    ok &= s->lattice_ids != NULL;
+    s->ring_serial = MAX_ROWS + 1; /* > any row index: serials stay > 0 */
     AL(s->gfar, ny);
     AL(s->fex, np1); AL(s->fey, np1); AL(s->fez, np1);
     AL(s->vwx, wpts); AL(s->vwy, wpts); AL(s->vwz, wpts); AL(s->windc, 3 * (size_t)n); AL(s->strip_c, ny);
@@ -1442,7 +1459,7 @@ static int preroll_solve(dmf_uvlm *s, const pose *P0, const dmf_uvlm_motion *m0)
         for (int j = 0; j < ny; j++) s->gfar[j] = j == jj;
         int nrings, npr = wake_lattice(s, P0, 0, 0, &nrings);
         strengths(s, npr, 0);
-        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0, mixed(s)};
+        dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, NULL, NULL, npr, np1, 0, mixed(s), NULL};
         dmf_uvlm_induce(s->work, &L, n, s->cx, s->cy, s->cz, s->ux, s->uy, s->uz);
         for (int k = 0; k < n; k++)
             Wv[(size_t)jj * n + k] = m3_tmul_v(&P0->Q, v3(s->ux[k], s->uy[k], s->uz[k])).z;

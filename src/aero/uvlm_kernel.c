@@ -62,8 +62,11 @@ struct dmf_uvlm_work {
     point_fn plain, cored;
     tile_fn_mixed tile_mixed;
     segments_fn segments;
-    float *segbuf; /* the seg_single arrays, stride floats each, one set per thread */
-    seg_single *seg; /* nthreads: each thread's own, made where it is read */
+    float *segbuf; /* the seg_single arrays, stride floats each, one set per far part */
+    seg_single *seg; /* FAR_PARTS: each part's, made by the thread that sums it */
+    /* what each part's set holds: its rows' ids (the lattice's row_ids), 0
+     * where not known (valid 0: nothing known) */
+    struct part_cache { long *ids; int rows, ncols, cored, valid; } *cache;
     double *far_sums; /* FAR_PARTS x 3 x maxpts: each far part's sums at the points */
 };
 
@@ -789,6 +792,7 @@ int dmf_uvlm_work_set_isa(dmf_uvlm_work *w, const char *isa)
     for (size_t i = 0; i < sizeof variants / sizeof variants[0]; i++) {
         const kernel_variant *kv = &variants[i];
         if (strcmp(kv->isa, isa) != 0 || (kv->supported && !kv->supported())) continue;
+        for (int k = 0; w->cache && k < FAR_PARTS; k++) w->cache[k].valid = 0;
         w->plain = kv->plain;
         w->cored = kv->cored;
         w->tile_mixed = kv->tile_mixed;
@@ -809,15 +813,18 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     dmf_uvlm_work_set_isa(w, pick()->isa);
     w->stride = ((size_t)maxpts + 15) / 16 * 16;
     size_t bytes = (size_t)nthreads * 4 * w->stride * sizeof(double);
-    size_t segbytes = (size_t)nthreads * SEG_SINGLE_ARRAYS * w->stride * sizeof(float);
+    size_t segbytes = (size_t)FAR_PARTS * SEG_SINGLE_ARRAYS * w->stride * sizeof(float);
     w->buf = aligned_alloc(64, (bytes + 63) / 64 * 64);
     w->segbuf = aligned_alloc(64, (segbytes + 63) / 64 * 64);
-    w->seg = calloc((size_t)nthreads, sizeof *w->seg);
+    w->seg = calloc(FAR_PARTS, sizeof *w->seg);
+    w->cache = calloc(FAR_PARTS, sizeof *w->cache);
     w->far_sums = malloc((size_t)FAR_PARTS * 3 * (size_t)maxpts * sizeof(double));
-    if (!w->buf || !w->segbuf || !w->seg || !w->far_sums) { dmf_uvlm_work_free(w); return NULL; }
+    int ok = w->buf && w->segbuf && w->seg && w->cache && w->far_sums;
+    for (int k = 0; ok && k < FAR_PARTS; k++) ok = (w->cache[k].ids = calloc((size_t)maxpts, sizeof(long))) != NULL;
+    if (!ok) { dmf_uvlm_work_free(w); return NULL; }
     memset(w->buf, 0, bytes);
     memset(w->segbuf, 0, segbytes);
-    for (int t = 0; t < nthreads; t++) {
+    for (int t = 0; t < FAR_PARTS; t++) {
         seg_single *S = &w->seg[t];
         float **arrays[SEG_SINGLE_ARRAYS] = {&S->sx, &S->sy, &S->sz, &S->gs, &S->cx, &S->cy,
                                              &S->cz, &S->gc, &S->xh, &S->yh, &S->zh, &S->xl,
@@ -839,6 +846,8 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w)
     free(w->buf);
     free(w->segbuf);
     free(w->seg);
+    for (int k = 0; w->cache && k < FAR_PARTS; k++) free(w->cache[k].ids);
+    free(w->cache);
     free(w->far_sums);
     free(w);
 }
@@ -854,6 +863,7 @@ static dmf_uvlm_lattice lattice_rows(const dmf_uvlm_lattice *L, int r0, int nrow
     const size_t o = (size_t)r0 * L->ncols;
     P.x += o; P.y += o; P.z += o; P.gs += o; P.gc += o;
     if (P.l2s) { P.l2s += o; P.l2c += o; }
+    if (P.row_ids) P.row_ids += r0;
     P.nrows = nrows;
     return P;
 }
@@ -864,6 +874,74 @@ static dmf_uvlm_lattice far_part(const dmf_uvlm_lattice *far, int k, int nparts,
     const int r0 = starts * k / nparts, r1 = starts * (k + 1) / nparts;
     *last = k == nparts - 1;
     return lattice_rows(far, r0, r1 - r0 + 1);
+}
+
+/* S's arrays from point row r on. */
+static seg_single seg_from_row(const seg_single *S, int r, int nc)
+{
+    const size_t o = (size_t)r * nc;
+    seg_single R = *S;
+    float **arrays[SEG_SINGLE_ARRAYS] = {&R.sx, &R.sy, &R.sz, &R.gs, &R.cx, &R.cy, &R.cz, &R.gc,
+                                         &R.xh, &R.yh, &R.zh, &R.xl, &R.yl, &R.zl, &R.l2s, &R.l2c};
+    for (int k = 0; k < SEG_SINGLE_ARRAYS; k++) *arrays[k] += o;
+    return R;
+}
+
+#define MAX_SHIFT 4 /* rows a part's content may have moved between calls */
+/* Far part k (lattice P) in single precision in its set.  Where P has row
+ * ids, the rows the set holds from the last call (moved by the rows
+ * committed since) are kept and only the others made: a prescribed wake
+ * moves by one row a step, and a call writes only its first and last
+ * rows (measured: the drone's call on two threads, 1.6 us of ~30 per
+ * thread to make a whole part; the same bits, tests/unit/test_uvlm_rings.c). */
+static void make_part(dmf_uvlm_work *wk, int k, const dmf_uvlm_lattice *P, int cored)
+{
+    struct part_cache *c = &wk->cache[k];
+    seg_single *S = &wk->seg[k];
+    const int rows = P->nrows, nc = P->ncols;
+    const long *ids = P->row_ids;
+    /* new row r is old row r - shift: found from the first old row known */
+    int found = 0, shift = 0;
+    if (ids && c->valid && c->ncols == nc && c->cored == cored) {
+        int j0 = 0;
+        while (j0 < c->rows && c->ids[j0] == 0) j0++;
+        for (int r = j0 - MAX_SHIFT; j0 < c->rows && r <= j0 + MAX_SHIFT && !found; r++)
+            if (r >= 0 && r < rows && ids[r] == c->ids[j0]) { found = 1; shift = r - j0; }
+    }
+    if (!found) { /* all of it */
+        wk->segments(P, S);
+    } else {
+        /* the new rows [lo, hi) that old rows hold, moved into place */
+        const int lo = shift > 0 ? shift : 0, hi = rows < c->rows + shift ? rows : c->rows + shift;
+        if (shift != 0 && hi > lo) {
+            float *arrays[SEG_SINGLE_ARRAYS] = {S->sx, S->sy, S->sz, S->gs, S->cx, S->cy, S->cz, S->gc,
+                                                S->xh, S->yh, S->zh, S->xl, S->yl, S->zl, S->l2s, S->l2c};
+            for (int a = 0; a < SEG_SINGLE_ARRAYS; a++)
+                if (cored || (a != 3 && a != 7 && a < 14)) /* no core: no strengths, no lengths */
+                    memmove(arrays[a] + (size_t)lo * nc, arrays[a] + (size_t)(lo - shift) * nc,
+                            (size_t)(hi - lo) * nc * sizeof(float));
+        }
+        /* row r is what old row r - shift was when it and the row after it
+         * (its chordwise segments' ends) are */
+#define SAME(r) ((r) >= lo && (r) < hi && ids[r] != 0 && ids[r] == c->ids[(r) - shift])
+#define KEPT(r) (SAME(r) && ((r) == rows - 1 || SAME((r) + 1)))
+        for (int r = 0; r < rows;) {
+            if (KEPT(r)) { r++; continue; }
+            int e = r + 1; /* rows r..e-1 to make, with row e's points for their segments */
+            while (e < rows && !KEPT(e)) e++;
+            const dmf_uvlm_lattice R = lattice_rows(P, r, (e < rows ? e + 1 : rows) - r);
+            seg_single Sr = seg_from_row(S, r, nc);
+            wk->segments(&R, &Sr);
+            r = e;
+        }
+#undef KEPT
+#undef SAME
+    }
+    c->valid = ids != NULL;
+    c->rows = rows;
+    c->ncols = nc;
+    c->cored = cored;
+    if (ids) memcpy(c->ids, ids, (size_t)rows * sizeof(long));
 }
 
 /* dmf_uvlm_induce at up to maxpts points. */
@@ -913,11 +991,11 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
     {
         const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
         double *ws = buf + (size_t)tid * 4 * stride;
-        seg_single *seg = &wk->seg[tid];
         for (int k = tid; k < nparts; k += nth) {
             int last;
             const dmf_uvlm_lattice P = far_part(&far, k, nparts, &last);
-            wk->segments(&P, seg);
+            make_part(wk, k, &P, cored);
+            const seg_single *seg = &wk->seg[k];
             double *U = sums + (size_t)k * 3 * npts;
             for (int i0 = 0; i0 < npts; i0 += TILE_POINTS) {
                 const int n = npts - i0 < TILE_POINTS ? npts - i0 : TILE_POINTS;

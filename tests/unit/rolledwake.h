@@ -36,7 +36,7 @@ static inline void strengths(lattice *T, const double *circ, int nrows, int ncol
         T->l2c[q] = pow(T->x[b] - T->x[q], 2) + pow(T->y[b] - T->y[q], 2) + pow(T->z[b] - T->z[q], 2);
     }
     T->L = (dmf_uvlm_lattice){T->x, T->y, T->z, T->gs, T->gc, T->l2s, T->l2c, nrows, ncols,
-                              core * core, 0};
+                              core * core, 0, NULL};
 }
 
 /* The drone's wing (b 3.28 m, c 0.2 m, 4 x 20) and a 62-row wake at

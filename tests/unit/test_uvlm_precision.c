@@ -86,7 +86,7 @@ static void wing_and_wake(lattice *T)
         }
     const size_t o = 4 * 21;
     T->L = (dmf_uvlm_lattice){T->x + o, T->y + o, T->z + o, T->gs + o, T->gc + o, NULL, NULL,
-                              T->L.nrows - 4, 21, 0, 0};
+                              T->L.nrows - 4, 21, 0, 0, NULL};
 }
 
 static void test_mixed_kernel_within_bound(void **state)

@@ -113,7 +113,7 @@ static void test_regularized_core(void **state)
     T.y[0] = T.y[1] = T.z[0] = T.z[1] = 0;
     T.gs[0] = G; T.gs[1] = 0; T.gc[0] = T.gc[1] = 0;
     T.l2s[0] = 4 * Lh * Lh; T.l2s[1] = T.l2c[0] = T.l2c[1] = 0;
-    T.L = (dmf_uvlm_lattice){T.x, T.y, T.z, T.gs, T.gc, T.l2s, T.l2c, 1, 2, rc * rc, 0};
+    T.L = (dmf_uvlm_lattice){T.x, T.y, T.z, T.gs, T.gc, T.l2s, T.l2c, 1, 2, rc * rc, 0, NULL};
     const double hs[] = {0, 0.25 * rc, rc, 4 * rc, 100 * rc};
     T.npts = 5;
     for (int i = 0; i < 5; i++) { T.px[i] = 0; T.py[i] = 0; T.pz[i] = hs[i]; }
