@@ -127,7 +127,7 @@ static const dmf_param uvlm_params[] = {
             "round-off at half the cost) or off (always the full span)"),
     CCHOICE("uvlm.precision", precision, precision_names, "mixed",
             "option 2: the Biot-Savart terms in double or mixed precision (single-precision "
-            "terms summed in double: 1.5 to 1.8 times as fast, the error in the man page)"),
+            "terms summed in double: about twice as fast, the error in the man page)"),
     CCHOICE("uvlm.wake_precision", wake_precision, precision_names, "mixed",
             "option 2, free wake: the wake's velocities (its roll-up) from its direct sum in double "
             "or mixed precision (1.6 times as fast, within 1e-5 of the rms velocity; the tree "

@@ -4,11 +4,11 @@
  * The bounds: a float carries 6e-8 relative; each term of the sum is good
  * to a few of those, and terms of both signs cancel in a wake (the sides of
  * a ring), so the sum may lose a factor of ten or so: 1e-6 of the rms
- * velocity is the bound on the lattice (measured: 2.3e-7 to 3.3e-7 for the
+ * velocity is the bound on the lattice (measured: 1.7e-7 to 3.1e-7 for the
  * three variants of the kernel, each tested where the CPU runs it, with the
  * nearest two rows in double; 1.3e-7 to 1.7e-7 with four).  The solver
  * keeps those rows in double, where the largest terms are, so its
- * circulations are closer, 1e-8 relative (measured: 1.2e-9), and its loads
+ * circulations are closer, 1e-8 relative (measured: 0.85e-9), and its loads
  * 5e-8 (measured: 6e-9; the load is a difference of the
  * circulation's rate and the wake's velocities, which may give back part of
  * the gain).  The kernel's partial sums are 16 lanes of 16 terms whether or
