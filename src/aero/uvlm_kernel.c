@@ -37,10 +37,11 @@
 typedef void (*point_fn)(const dmf_uvlm_lattice *, int seg_rows, double, double, double, double *,
                          size_t, double *, double *, double *);
 
-/* The lattice in single precision (mixed): each segment's vector B - A and
- * its strength, each point as a float and the float of its remainder (x =
- * xh + xl to ~1e-14 relative), made at each call: each part of the far
- * lattice by the thread that sums it (dmf_uvlm_induce). */
+/* The lattice in single precision (mixed): each segment's vector B - A
+ * (without a core times its strength), each point as a float and the float
+ * of its remainder (x = xh + xl to ~1e-14 relative); each part of the far
+ * lattice made by the thread that sums it and kept between calls
+ * (dmf_uvlm_induce, make_part). */
 typedef struct {
     float *sx, *sy, *sz, *gs; /* spanwise, q -> q+1 */
     float *cx, *cy, *cz, *gc; /* chordwise, q -> q+ncols */
@@ -48,6 +49,16 @@ typedef struct {
     float *l2s, *l2c; /* squared lengths, a cored lattice's (the free wake's) */
 } seg_single;
 #define SEG_SINGLE_ARRAYS 16
+#define SEG_PLAIN_ARRAYS 12 /* the first 12 of seg_arrays: all a lattice without a core has */
+
+/* S's arrays, those of a lattice without a core first. */
+static void seg_arrays(seg_single *S, float **a[SEG_SINGLE_ARRAYS])
+{
+    float **all[SEG_SINGLE_ARRAYS] = {&S->xh, &S->yh, &S->zh, &S->xl, &S->yl, &S->zl,
+                                      &S->sx, &S->sy, &S->sz, &S->cx, &S->cy, &S->cz,
+                                      &S->gs, &S->gc, &S->l2s, &S->l2c};
+    memcpy(a, all, sizeof all);
+}
 
 typedef void (*tile_fn_mixed)(const dmf_uvlm_lattice *, const seg_single *, int, int, int,
                               const double *, const double *, const double *, float *, size_t,
@@ -825,10 +836,8 @@ dmf_uvlm_work *dmf_uvlm_work_new(int nthreads, int maxpts)
     memset(w->buf, 0, bytes);
     memset(w->segbuf, 0, segbytes);
     for (int t = 0; t < FAR_PARTS; t++) {
-        seg_single *S = &w->seg[t];
-        float **arrays[SEG_SINGLE_ARRAYS] = {&S->sx, &S->sy, &S->sz, &S->gs, &S->cx, &S->cy,
-                                             &S->cz, &S->gc, &S->xh, &S->yh, &S->zh, &S->xl,
-                                             &S->yl, &S->zl, &S->l2s, &S->l2c};
+        float **arrays[SEG_SINGLE_ARRAYS];
+        seg_arrays(&w->seg[t], arrays);
         for (int k = 0; k < SEG_SINGLE_ARRAYS; k++)
             *arrays[k] = w->segbuf + ((size_t)t * SEG_SINGLE_ARRAYS + k) * w->stride;
     }
@@ -852,10 +861,6 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w)
     free(w);
 }
 
-/* The far lattice's part k of nparts: the segments that start at its
- * point rows [r0, r1) (and at r1, the last row, spanwise, when it is the
- * last part), as a lattice of the rows r0..r1.  Cut at whole rows, about
- * the same number of segments each. */
 /* The lattice of L's point rows r0 .. r0 + nrows - 1. */
 static dmf_uvlm_lattice lattice_rows(const dmf_uvlm_lattice *L, int r0, int nrows)
 {
@@ -868,6 +873,10 @@ static dmf_uvlm_lattice lattice_rows(const dmf_uvlm_lattice *L, int r0, int nrow
     return P;
 }
 
+/* The far lattice's part k of nparts: the segments that start at its
+ * point rows [r0, r1) (and at r1, the last row, spanwise, when it is the
+ * last part), as a lattice of the rows r0..r1.  Cut at whole rows, about
+ * the same number of segments each. */
 static dmf_uvlm_lattice far_part(const dmf_uvlm_lattice *far, int k, int nparts, int *last)
 {
     const int starts = far->nrows - 1; /* rows that start chordwise segments */
@@ -881,8 +890,8 @@ static seg_single seg_from_row(const seg_single *S, int r, int nc)
 {
     const size_t o = (size_t)r * nc;
     seg_single R = *S;
-    float **arrays[SEG_SINGLE_ARRAYS] = {&R.sx, &R.sy, &R.sz, &R.gs, &R.cx, &R.cy, &R.cz, &R.gc,
-                                         &R.xh, &R.yh, &R.zh, &R.xl, &R.yl, &R.zl, &R.l2s, &R.l2c};
+    float **arrays[SEG_SINGLE_ARRAYS];
+    seg_arrays(&R, arrays);
     for (int k = 0; k < SEG_SINGLE_ARRAYS; k++) *arrays[k] += o;
     return R;
 }
@@ -914,12 +923,11 @@ static void make_part(dmf_uvlm_work *wk, int k, const dmf_uvlm_lattice *P, int c
         /* the new rows [lo, hi) that old rows hold, moved into place */
         const int lo = shift > 0 ? shift : 0, hi = rows < c->rows + shift ? rows : c->rows + shift;
         if (shift != 0 && hi > lo) {
-            float *arrays[SEG_SINGLE_ARRAYS] = {S->sx, S->sy, S->sz, S->gs, S->cx, S->cy, S->cz, S->gc,
-                                                S->xh, S->yh, S->zh, S->xl, S->yl, S->zl, S->l2s, S->l2c};
-            for (int a = 0; a < SEG_SINGLE_ARRAYS; a++)
-                if (cored || (a != 3 && a != 7 && a < 14)) /* no core: no strengths, no lengths */
-                    memmove(arrays[a] + (size_t)lo * nc, arrays[a] + (size_t)(lo - shift) * nc,
-                            (size_t)(hi - lo) * nc * sizeof(float));
+            float **arrays[SEG_SINGLE_ARRAYS];
+            seg_arrays(S, arrays);
+            for (int a = 0; a < (cored ? SEG_SINGLE_ARRAYS : SEG_PLAIN_ARRAYS); a++)
+                memmove(*arrays[a] + (size_t)lo * nc, *arrays[a] + (size_t)(lo - shift) * nc,
+                        (size_t)(hi - lo) * nc * sizeof(float));
         }
         /* row r is what old row r - shift was when it and the row after it
          * (its chordwise segments' ends) are */
@@ -980,7 +988,7 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
      * that made them, and each thread makes only its own, half of the
      * lattice on two threads; the drone's call on two threads, 38 -> 34 us:
      * dealt out by points, every thread made the whole lattice and worked
-     * on tiles of two points), then the near rows point by point.  The
+     * on tiles of two points), then the near rows in chunks.  The
      * parts' sums are added in their order: the same bits on any number of
      * threads. */
     const dmf_uvlm_lattice far = lattice_rows(lat, near_rows, lat->nrows - near_rows);
