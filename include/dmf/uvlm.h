@@ -312,8 +312,9 @@ typedef struct {
     int nrows, ncols;
     double core2;
     /* 1: single-precision terms summed in double: without a core
-     * (uvlm.precision mixed) all but the first NEAR_ROWS_DOUBLE rows', the
-     * largest at a wing's collocation points; with one
+     * (uvlm.precision mixed) all but the spanwise segments of the first
+     * NEAR_SPANWISE_DOUBLE rows (uvlm_kernel.c), the terms that cancel at
+     * a wing's collocation points; with one
      * (uvlm.wake_precision mixed, the free wake at its own points) all but
      * the pairs close to a segment between its ends, taken in double */
     int mixed;

@@ -27,6 +27,7 @@
 #include <lapacke.h>
 #include <omp.h>
 #include "dmf/uvlm.h"
+#include "clones.h"
 #include "dmf/uvlm_tree.h"
 #include "dmf/vec.h"
 
@@ -710,7 +711,7 @@ static int half_span(const dmf_uvlm *s, const dmf_uvlm_motion *m)
  * triangular solves column by column, the operations of the reference
  * dtrsv in its order (the same bits), as loops the compiler vectorizes:
  * through the reference BLAS they were ~2 % of the drone's step. */
-static void lu_solve(const double *LU, const int *ipiv, int n, double *g)
+DMF_CLONES static void lu_solve(const double *LU, const int *ipiv, int n, double *g)
 {
     for (int i = 0; i < n; i++) {
         const int p = ipiv[i] - 1;
@@ -837,7 +838,7 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
 /* a . b with vector partial sums (omp simd: an order fixed by the build):
  * one running sum is a chain of dependent additions, 2 us of a 45-us step
  * for the drone's 40 x 80 downwash product (measured). */
-static double dot_lanes(const double *a, const double *b, int n)
+DMF_CLONES static double dot_lanes(const double *a, const double *b, int n)
 {
     double acc = 0;
 #pragma omp simd simdlen(8) reduction(+ : acc)

@@ -211,7 +211,15 @@ seg_cored_double(const dmf_uvlm_lattice *L, int a, int b, double g, double l2, d
 #define TMIN_SINGLE 1e-6f
 #define BLOCK_SINGLE 256
 #define LANES 16 /* a 512-bit vector of floats */
-#define NEAR_ROWS_DOUBLE 2 /* the shedding line and the row after it (4: 5 % slower, half the error) */
+/* The spanwise segments of the first point rows (the shedding line and the
+ * row after it) in double: lines across the span just behind the last
+ * collocation points, 1 + cos small there, and the shedding line's term
+ * cancels most of the wing's trailing segment.  All the other segments of
+ * these rows in single precision: with the two rows all in double the
+ * drone's step was 5 % slower for about the same kernel error (1.7e-7 to
+ * 3.1e-7 of the rms against 2.2e-7 to 3.0e-7, circulations 0.9e-9 against
+ * 2e-9 from double's); with the shedding line's segments alone, 7e-7. */
+#define NEAR_SPANWISE_DOUBLE 2
 #define TILE_POINTS 8 /* points that share a block while it is in the L1 cache */
 #define FAR_PARTS 2   /* the far lattice's parts: one per thread (see dmf_uvlm_induce) */
 
@@ -877,12 +885,13 @@ static dmf_uvlm_lattice lattice_rows(const dmf_uvlm_lattice *L, int r0, int nrow
  * point rows [r0, r1) (and at r1, the last row, spanwise, when it is the
  * last part), as a lattice of the rows r0..r1.  Cut at whole rows, about
  * the same number of segments each. */
-static dmf_uvlm_lattice far_part(const dmf_uvlm_lattice *far, int k, int nparts, int *last)
+static dmf_uvlm_lattice far_part(const dmf_uvlm_lattice *far, int k, int nparts, int *r0, int *last)
 {
     const int starts = far->nrows - 1; /* rows that start chordwise segments */
-    const int r0 = starts * k / nparts, r1 = starts * (k + 1) / nparts;
+    const int r1 = starts * (k + 1) / nparts;
+    *r0 = starts * k / nparts;
     *last = k == nparts - 1;
-    return lattice_rows(far, r0, r1 - r0 + 1);
+    return lattice_rows(far, *r0, r1 - *r0 + 1);
 }
 
 /* S's arrays from point row r on. */
@@ -952,6 +961,16 @@ static void make_part(dmf_uvlm_work *wk, int k, const dmf_uvlm_lattice *P, int c
     if (ids) memcpy(c->ids, ids, (size_t)rows * sizeof(long));
 }
 
+/* Part k's spanwise segments of its rows [0, nrows) out of its single-
+ * precision copy (a lattice without a core: the vectors carry the
+ * strengths), those rows not to be kept for the next call. */
+static void drop_spanwise(dmf_uvlm_work *wk, int k, int nrows, int nc)
+{
+    seg_single *S = &wk->seg[k];
+    for (int q = 0; q < nrows * nc; q++) S->sx[q] = S->sy[q] = S->sz[q] = 0;
+    for (int r = 0; r < nrows && r < wk->cache[k].rows; r++) wk->cache[k].ids[r] = 0;
+}
+
 /* dmf_uvlm_induce at up to maxpts points. */
 static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, const double *px,
                           const double *py, const double *pz, double *u, double *v, double *wv)
@@ -962,13 +981,7 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
     /* Below ~30 k segment evaluations a fork/join costs more than it saves. */
     const int par = wk->active > 1 && (double)npts * np > 3e4;
     const point_fn fn = lat->core2 > 0 ? wk->cored : wk->plain;
-    /* mixed, the wing's solve: the first NEAR_ROWS_DOUBLE point rows'
-     * segments, the largest terms at the collocation points, in double, the
-     * rest of the lattice in single precision; a cored lattice's (the free
-     * wake's, at its own points, where the core bounds every term) all in
-     * single precision */
-    const int near_rows = !lat->mixed ? lat->nrows : lat->core2 > 0 ? 0 : NEAR_ROWS_DOUBLE;
-    if (lat->nrows <= near_rows + 1) {
+    if (!lat->mixed || lat->nrows < 2) {
         /* The points dealt out in chunks as threads finish, some eight per
          * thread (with a static half each, a core slowed by other work
          * keeps the other waiting). */
@@ -982,27 +995,36 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
         }
         return;
     }
-    /* Mixed: the far lattice in FAR_PARTS parts of whole rows, each made in
+    /* Mixed: the lattice in FAR_PARTS parts of whole rows, each made in
      * single precision and summed at all the points by one thread (part k by
      * thread k mod threads: a part's segments stay in the cache of the core
      * that made them, and each thread makes only its own, half of the
      * lattice on two threads; the drone's call on two threads, 38 -> 34 us:
      * dealt out by points, every thread made the whole lattice and worked
-     * on tiles of two points), then the near rows in chunks.  The
-     * parts' sums are added in their order: the same bits on any number of
-     * threads. */
-    const dmf_uvlm_lattice far = lattice_rows(lat, near_rows, lat->nrows - near_rows);
+     * on tiles of two points), then, without a core, the first rows'
+     * spanwise segments in double (NEAR_SPANWISE_DOUBLE) in chunks of
+     * points; a cored lattice (the free wake at its own points, where the
+     * core bounds every term) all in single precision.  The parts' sums are
+     * added in their order: the same bits on any number of threads. */
     const int cored = lat->core2 > 0;
-    const int nparts = far.nrows - 1 >= 2 * FAR_PARTS ? FAR_PARTS : 1;
+    const int nparts = lat->nrows - 1 >= 2 * FAR_PARTS ? FAR_PARTS : 1;
+    const int near_rows = cored ? 0 : lat->nrows < NEAR_SPANWISE_DOUBLE ? lat->nrows : NEAR_SPANWISE_DOUBLE;
+    /* those rows' spanwise segments, as one row of theirs (gs is 0 at a
+     * row's end: no segment joins the rows) */
+    dmf_uvlm_lattice near = lattice_rows(lat, 0, 1);
+    near.ncols = near_rows * lat->ncols;
     double *const sums = wk->far_sums;
 #pragma omp parallel num_threads(wk->active) if (par)
     {
         const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
         double *ws = buf + (size_t)tid * 4 * stride;
         for (int k = tid; k < nparts; k += nth) {
-            int last;
-            const dmf_uvlm_lattice P = far_part(&far, k, nparts, &last);
+            int r0, last;
+            const dmf_uvlm_lattice P = far_part(lat, k, nparts, &r0, &last);
             make_part(wk, k, &P, cored);
+            /* the part's rows among the near ones (all that start its
+             * spanwise segments) */
+            if (r0 < near_rows) drop_spanwise(wk, k, near_rows - r0, P.ncols);
             const seg_single *seg = &wk->seg[k];
             double *U = sums + (size_t)k * 3 * npts;
             for (int i0 = 0; i0 < npts; i0 += TILE_POINTS) {
@@ -1011,12 +1033,12 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
                                2 * stride, U + 3 * i0);
             }
         }
-        /* then the near rows, eight points at a time as threads finish: the
-         * one whose part went faster (the cores' speeds differ) takes more
-         * (eight: a cache line of each output array is one thread's) */
+        /* then the near segments, eight points at a time as threads finish:
+         * the one whose part went faster (the cores' speeds differ) takes
+         * more (eight: a cache line of each output array is one thread's) */
 #pragma omp for schedule(dynamic, 8) nowait
         for (int i = 0; i < npts; i++) {
-            if (near_rows > 0) fn(lat, near_rows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
+            if (near_rows > 0) fn(&near, 1, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
             else u[i] = v[i] = wv[i] = 0;
         }
     }

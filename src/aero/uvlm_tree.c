@@ -26,6 +26,7 @@
 #include <string.h>
 #include <omp.h>
 #include "dmf/uvlm_tree.h"
+#include "clones.h"
 
 #define LEAF_SEGS 16
 #define GROUP_PTS 16
@@ -324,11 +325,6 @@ static void lists(const dmf_uvlm_tree *t, const double *c, double r, const mac *
     *nnear = nn;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define CLONES
-#endif
 
 /* 1/sqrt(r2), r2 > 0, in multiply-adds that vectorize (sqrt and division
  * are the slow part of the direct sum): the bit-level first guess
@@ -383,7 +379,7 @@ near_sum(const double *restrict near, int nn, int ms, double core2, double px, d
 }
 
 /* Velocity at P (times 4 pi) of the near segments and the far cells. */
-CLONES static void point_sum(const double *restrict near, int nn, int ms, double core2,
+DMF_CLONES static void point_sum(const double *restrict near, int nn, int ms, double core2,
                              const double *restrict far, int nf, int mc, double px, double py,
                              double pz, double out[3])
 {

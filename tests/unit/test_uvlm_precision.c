@@ -4,14 +4,15 @@
  * The bounds: a float carries 6e-8 relative; each term of the sum is good
  * to a few of those, and terms of both signs cancel in a wake (the sides of
  * a ring), so the sum may lose a factor of ten or so: 1e-6 of the rms
- * velocity is the bound on the lattice (measured: 1.7e-7 to 3.1e-7 for the
+ * velocity is the bound on the lattice (measured: 2.2e-7 to 3.0e-7 for the
  * three variants of the kernel, each tested where the CPU runs it, with the
- * nearest two rows in double; 1.3e-7 to 1.7e-7 with four).  The solver
- * keeps those rows in double, where the largest terms are, so its
- * circulations are closer, 1e-8 relative (measured: 0.85e-9), and its loads
- * 5e-8 (measured: 6e-9; the load is a difference of the
- * circulation's rate and the wake's velocities, which may give back part of
- * the gain).  The kernel's partial sums are 16 lanes of 16 terms whether or
+ * spanwise segments of the nearest two rows in double; 1.7e-7 to 3.1e-7
+ * with those rows all in double, 6e-7 to 7e-7 with the shedding line's
+ * alone).  The solver keeps those segments in double, where the largest
+ * terms are, so its circulations are closer, 1e-8 relative (measured:
+ * 1.5e-9 to 2.2e-9), and its loads 5e-8 (measured: 3e-9; the load is a
+ * difference of the circulation's rate and the wake's velocities, which
+ * may give back part of the gain).  The kernel's partial sums are 16 lanes of 16 terms whether or
  * not the compiler vectorizes it: the baseline variant, which gcc -O2
  * vectorizes only for SSE2, measures about the same errors. */
 #include <stdlib.h>
@@ -218,8 +219,9 @@ static void test_mixed_solver_close_to_double(void **state)
             gmax = fmax(gmax, fabs(gd[k]));
             emax = fmax(emax, fabs(gm[k] - gd[k]));
         }
-        print_message("symmetry %d: CL %.12f / %.12f, Gamma error %.3g relative\n", symmetry, fd.CL,
-                      fm.CL, emax / gmax);
+        print_message("symmetry %d: CL %.12f / %.12f, Gamma error %.3g, CL %.3g, Fx %.3g relative\n",
+                      symmetry, fd.CL, fm.CL, emax / gmax, fabs(fm.CL / fd.CL - 1),
+                      fabs(fm.F[0] / fd.F[0] - 1));
         assert_true(emax > 0);
         assert_true(emax < 1e-8 * gmax);
         assert_rel(fm.CL, fd.CL, 5e-8);
