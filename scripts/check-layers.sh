@@ -30,6 +30,7 @@ stepper.h core
 descriptor.h core
 clock.h core
 progress.h core
+team.h core
 aero.h aero
 aero_linear.h aero
 wing.h aero

@@ -121,6 +121,7 @@
 
 #include <stddef.h>
 #include "dmf/progress.h"
+#include "dmf/team.h"
 
 typedef enum { DMF_UVLM_WAKE_PRESCRIBED, DMF_UVLM_WAKE_FREE } dmf_uvlm_wake_model;
 typedef enum { DMF_UVLM_START_PREROLLED, DMF_UVLM_START_IMPULSIVE } dmf_uvlm_start;
@@ -333,6 +334,10 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w);
 /* Threads the next dmf_uvlm_induce calls use, 1 to the nthreads of
  * dmf_uvlm_work_new (the results do not depend on it). */
 void dmf_uvlm_work_set_threads(dmf_uvlm_work *w, int nthreads);
+/* The helper threads of w's calls (nthreads - 1, made at the first call
+ * that wants them; NULL with one thread): shared with the solver's other
+ * loops of a step, so that no other threads spin beside them. */
+dmf_team *dmf_uvlm_work_team(dmf_uvlm_work *w);
 /* The kernel's instruction set, the best of "avx512+fma", "avx2+fma" and
  * "baseline" that the CPU runs; dmf_uvlm_work_set_isa makes w use another
  * that it runs (tests compare them): 0, or -1 when the CPU does not. */
@@ -340,7 +345,8 @@ const char *dmf_uvlm_kernel_isa(void);
 int dmf_uvlm_work_set_isa(dmf_uvlm_work *w, const char *isa);
 
 /* Velocity (u, v, w) induced at npts points (px, py, pz) by the lattice,
- * including the 1/(4 pi).  OpenMP over the points; no allocation. */
+ * including the 1/(4 pi), on the work's threads (dmf_uvlm_work_team); no
+ * allocation (but the team's, at the first call on several threads). */
 void dmf_uvlm_induce(dmf_uvlm_work *w, const dmf_uvlm_lattice *lat, int npts, const double *px,
                      const double *py, const double *pz, double *u, double *v, double *wv);
 

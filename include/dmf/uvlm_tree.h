@@ -33,6 +33,7 @@
 #ifndef DMF_UVLM_TREE_H
 #define DMF_UVLM_TREE_H
 
+#include "dmf/team.h"
 #include "dmf/uvlm.h"
 
 #define DMF_UVLM_TREE_TOL 1e-4 /* the default relative error */
@@ -48,6 +49,10 @@ typedef struct dmf_uvlm_tree dmf_uvlm_tree;
  * points, evaluated by up to nthreads threads (< 1: one).  NULL when out of
  * memory. */
 dmf_uvlm_tree *dmf_uvlm_tree_new(int maxpts, int maxeval, int nthreads);
+/* The threads the tree's calls share with other work (the solver's
+ * kernel: dmf_uvlm_work_team), instead of a team of its own; t does not
+ * free it. */
+void dmf_uvlm_tree_use_team(dmf_uvlm_tree *t, dmf_team *team);
 void dmf_uvlm_tree_free(dmf_uvlm_tree *t);
 
 /* Velocity (u, v, w) induced at npts points by the lattice, like

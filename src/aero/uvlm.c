@@ -846,6 +846,22 @@ DMF_CLONES static double dot_lanes(const double *a, const double *b, int n)
     return acc;
 }
 
+typedef struct {
+    dmf_uvlm *s;
+    int half, ncol, nsolve;
+} downwash_rows;
+
+/* Row ka of the trailing-segment downwash product. */
+static void downwash_row(void *arg, int ka, int tid)
+{
+    (void)tid;
+    const downwash_rows *D = arg;
+    dmf_uvlm *s = D->s;
+    const int k = ka / D->ncol * s->ny + ka % D->ncol;
+    s->wtr[k] = D->half ? dot_lanes(s->Th + (size_t)ka * D->nsolve, s->gam_h, D->nsolve)
+                        : dot_lanes(s->T + (size_t)k * s->n, s->gam_t, s->n);
+}
+
 static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres *E)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
@@ -853,14 +869,12 @@ static void loads(dmf_uvlm *s, const pose *P, const dmf_uvlm_motion *m, evalres 
     /* The half span: its columns, each counted twice but the middle one
      * of an odd ny. */
     const int half = E->half, ncol = half ? s->nyh : ny, nsolve = nx * ncol;
-    /* trailing-segment downwash */
+    /* trailing-segment downwash (on the kernel's threads: others would
+     * spin beside them) */
     const int par = n >= 256;
-#pragma omp parallel for schedule(static) num_threads(s->nthreads) if (par)
-    for (int ka = 0; ka < nsolve; ka++) {
-        const int k = ka / ncol * ny + ka % ncol;
-        s->wtr[k] = half ? dot_lanes(s->Th + (size_t)ka * nsolve, s->gam_h, nsolve)
-                         : dot_lanes(s->T + (size_t)k * n, s->gam_t, n);
-    }
+    downwash_rows D = {s, half, ncol, nsolve};
+    dmf_team_for(par ? dmf_uvlm_work_team(s->work) : NULL, par ? s->nthreads : 1, nsolve, 16,
+                 downwash_row, &D);
     vec3 V = v3p(m->v);
     double Vn = v3_norm(V);
     vec3 eD = Vn > 0 ? v3_scale(V, -1 / Vn) : v3(1, 0, 0);
@@ -1132,31 +1146,47 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
  * computed alone: the blocks change no bit).  0 or ECANCELLED. */
 #define REPORTS_PER_STAGE 50
 #define MIN_BLOCK 64 /* collocation points: a small lattice is one block */
+typedef struct {
+    dmf_uvlm *s;
+    double *A;
+    int k0;
+} matrix_columns;
+
+/* Column k0 + c of the influence matrix A (column-major) and row k0 + c of
+ * the downwash matrix T. */
+static void matrix_column(void *arg, int c, int tid)
+{
+    (void)tid;
+    const matrix_columns *M = arg;
+    dmf_uvlm *s = M->s;
+    const int nx = s->nx, ny = s->ny, n = s->n, k = M->k0 + c;
+    int ik = k / ny, jk = k % ny;
+    vec3 P = colloc(s, ik, jk);
+    for (int l = 0; l < n; l++) {
+        int i = l / ny, j = l % ny;
+        vec3 a = v3(s->xi_row[i], s->eta[j], 0), b = v3(s->xi_row[i], s->eta[j + 1], 0);
+        vec3 cc = v3(s->xi_row[i + 1], s->eta[j + 1], 0), d = v3(s->xi_row[i + 1], s->eta[j], 0);
+        double tr = seg_vel(P, b, cc).z + seg_vel(P, d, a).z;
+        double te = seg_vel(P, cc, d).z;
+        M->A[(size_t)l * n + k] = seg_vel(P, a, b).z + te + tr;
+        /* induced-drag downwash: the chordwise segments, and the last
+         * ring's trailing segment, which with the first wake segment
+         * (in the wake velocity) carries the net shed circulation */
+        s->T[(size_t)k * n + l] = tr + (i == nx - 1 ? te : 0);
+    }
+}
+
 static int build_matrices(dmf_uvlm *s, double *A, const char *stage)
 {
-    const int nx = s->nx, ny = s->ny, n = s->n;
+    const int n = s->n;
     const int block = n / REPORTS_PER_STAGE > MIN_BLOCK ? n / REPORTS_PER_STAGE : MIN_BLOCK;
     for (int k0 = 0; k0 < n; k0 += block) {
         int rc = report(s, stage, (double)k0 / n);
         if (rc != 0) return rc;
         const int k1 = k0 + block < n ? k0 + block : n;
-#pragma omp parallel for schedule(static) num_threads(s->nthreads)
-        for (int k = k0; k < k1; k++) {
-            int ik = k / ny, jk = k % ny;
-            vec3 P = colloc(s, ik, jk);
-            for (int l = 0; l < n; l++) {
-                int i = l / ny, j = l % ny;
-                vec3 a = v3(s->xi_row[i], s->eta[j], 0), b = v3(s->xi_row[i], s->eta[j + 1], 0);
-                vec3 c = v3(s->xi_row[i + 1], s->eta[j + 1], 0), d = v3(s->xi_row[i + 1], s->eta[j], 0);
-                double tr = seg_vel(P, b, c).z + seg_vel(P, d, a).z;
-                double te = seg_vel(P, c, d).z;
-                A[(size_t)l * n + k] = seg_vel(P, a, b).z + te + tr; /* column-major */
-                /* induced-drag downwash: the chordwise segments, and the last
-                 * ring's trailing segment, which with the first wake segment
-                 * (in the wake velocity) carries the net shed circulation */
-                s->T[(size_t)k * n + l] = tr + (i == nx - 1 ? te : 0);
-            }
-        }
+        /* on the kernel's threads, as every loop of the solver's */
+        matrix_columns M = {s, A, k0};
+        dmf_team_for(dmf_uvlm_work_team(s->work), s->nthreads, k1 - k0, 1, matrix_column, &M);
     }
     return 0;
 }
@@ -1274,6 +1304,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     if (cfg->wake == DMF_UVLM_WAKE_FREE && cfg->tree_tol > 0 && s->maxlat >= cfg->tree_min_points) {
         s->tree = dmf_uvlm_tree_new(s->maxlat, (int)wpts, s->nthreads);
         ok &= s->tree != NULL;
+        if (s->tree && s->work) dmf_uvlm_tree_use_team(s->tree, dmf_uvlm_work_team(s->work));
     }
     if (!ok || !s->ipiv || !s->work) {
         dmf_uvlm_destroy(s);

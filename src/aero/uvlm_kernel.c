@@ -27,8 +27,8 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <omp.h>
 #include "dmf/uvlm.h"
+#include "dmf/team.h"
 
 
 /* The velocity at one point of the segments of the first seg_rows point
@@ -79,6 +79,7 @@ struct dmf_uvlm_work {
      * where not known (valid 0: nothing known) */
     struct part_cache { long *ids; int rows, ncols, cored, valid; } *cache;
     double *far_sums; /* FAR_PARTS x 3 x maxpts: each far part's sums at the points */
+    dmf_team *team;   /* the calls' helper threads (dmf_uvlm_work_team) */
 };
 
 #define EPS2 1e-24   /* m^2, keeps 1/|r| finite at a lattice point */
@@ -866,6 +867,7 @@ void dmf_uvlm_work_free(dmf_uvlm_work *w)
     for (int k = 0; w->cache && k < FAR_PARTS; k++) free(w->cache[k].ids);
     free(w->cache);
     free(w->far_sums);
+    dmf_team_free(w->team);
     free(w);
 }
 
@@ -971,13 +973,86 @@ static void drop_spanwise(dmf_uvlm_work *wk, int k, int nrows, int nc)
     for (int r = 0; r < nrows && r < wk->cache[k].rows; r++) wk->cache[k].ids[r] = 0;
 }
 
+dmf_team *dmf_uvlm_work_team(dmf_uvlm_work *w)
+{
+    if (!w->team && w->nthreads > 1) w->team = dmf_team_new(w->nthreads - 1);
+    return w->team;
+}
+
+/* A call in double (induce_points): point i by thread tid. */
+typedef struct {
+    dmf_uvlm_work *wk;
+    const dmf_uvlm_lattice *lat;
+    point_fn fn;
+    const double *px, *py, *pz;
+    double *u, *v, *wv;
+} double_call;
+
+static void double_point(void *arg, int i, int tid)
+{
+    const double_call *c = arg;
+    double *ws = c->wk->buf + (size_t)tid * 4 * c->wk->stride;
+    c->fn(c->lat, c->lat->nrows, c->px[i], c->py[i], c->pz[i], ws, c->wk->stride, &c->u[i], &c->v[i], &c->wv[i]);
+}
+
+/* One mixed call (induce_points), shared by the team's threads. */
+typedef struct {
+    dmf_uvlm_work *wk;
+    const dmf_uvlm_lattice *lat;
+    dmf_uvlm_lattice near; /* the near spanwise segments, as one row */
+    int npts, nparts, near_rows, cored;
+    const double *px, *py, *pz;
+    double *u, *v, *wv;
+    point_fn fn;
+    _Alignas(64) int next_chunk; /* the near segments' next chunk of points (off the line the threads read) */
+} mixed_call;
+
+#define NEAR_CHUNK 8 /* points: a cache line of each output array is one thread's */
+
+/* Thread tid's share of a mixed call: far part k by thread k mod nth (a
+ * part's segments stay in the cache of the core that made them, and each
+ * thread makes only its own, half of the lattice on two threads; the
+ * drone's call on two threads, 38 -> 34 us: dealt out by points, every
+ * thread made the whole lattice and worked on tiles of two points), then
+ * the near segments a chunk of points at a time as threads finish: the one
+ * whose part went faster (the cores' speeds differ) takes more.  A cored
+ * lattice (the free wake at its own points, where the core bounds every
+ * term) is all in single precision. */
+static void mixed_thread(void *arg, int tid, int nth)
+{
+    mixed_call *c = arg;
+    dmf_uvlm_work *wk = c->wk;
+    const int npts = c->npts;
+    double *ws = wk->buf + (size_t)tid * 4 * wk->stride;
+    for (int k = tid; k < c->nparts; k += nth) {
+        int r0, last;
+        const dmf_uvlm_lattice P = far_part(c->lat, k, c->nparts, &r0, &last);
+        make_part(wk, k, &P, c->cored);
+        /* the part's rows among the near ones (all that start its
+         * spanwise segments) */
+        if (r0 < c->near_rows) drop_spanwise(wk, k, c->near_rows - r0, P.ncols);
+        const seg_single *seg = &wk->seg[k];
+        double *U = wk->far_sums + (size_t)k * 3 * npts;
+        for (int i0 = 0; i0 < npts; i0 += TILE_POINTS) {
+            const int n = npts - i0 < TILE_POINTS ? npts - i0 : TILE_POINTS;
+            wk->tile_mixed(&P, seg, c->cored, last, n, c->px + i0, c->py + i0, c->pz + i0, (float *)ws,
+                           2 * wk->stride, U + 3 * i0);
+        }
+    }
+    for (int i0; (i0 = NEAR_CHUNK * __atomic_fetch_add(&c->next_chunk, 1, __ATOMIC_RELAXED)) < npts;)
+        for (int i = i0; i < i0 + NEAR_CHUNK && i < npts; i++) {
+            if (c->near_rows > 0)
+                c->fn(&c->near, 1, c->px[i], c->py[i], c->pz[i], ws, wk->stride, &c->u[i], &c->v[i], &c->wv[i]);
+            else
+                c->u[i] = c->v[i] = c->wv[i] = 0;
+        }
+}
+
 /* dmf_uvlm_induce at up to maxpts points. */
 static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int npts, const double *px,
                           const double *py, const double *pz, double *u, double *v, double *wv)
 {
     const int np = lat->nrows * lat->ncols;
-    const size_t stride = wk->stride;
-    double *const buf = wk->buf;
     /* Below ~30 k segment evaluations a fork/join costs more than it saves. */
     const int par = wk->active > 1 && (double)npts * np > 3e4;
     const point_fn fn = lat->core2 > 0 ? wk->cored : wk->plain;
@@ -985,63 +1060,25 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
         /* The points dealt out in chunks as threads finish, some eight per
          * thread (with a static half each, a core slowed by other work
          * keeps the other waiting). */
+        double_call call = {wk, lat, fn, px, py, pz, u, v, wv};
         const int chunk = npts / (8 * wk->active) > 1 ? npts / (8 * wk->active) : 1;
-        const int nchunks = (npts + chunk - 1) / chunk;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(wk->active) if (par)
-        for (int c = 0; c < nchunks; c++) {
-            double *ws = buf + (size_t)omp_get_thread_num() * 4 * stride;
-            for (int i = c * chunk; i < npts && i < (c + 1) * chunk; i++)
-                fn(lat, lat->nrows, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
-        }
+        dmf_team_for(par ? dmf_uvlm_work_team(wk) : NULL, par ? wk->active : 1, npts, chunk, double_point, &call);
         return;
     }
     /* Mixed: the lattice in FAR_PARTS parts of whole rows, each made in
-     * single precision and summed at all the points by one thread (part k by
-     * thread k mod threads: a part's segments stay in the cache of the core
-     * that made them, and each thread makes only its own, half of the
-     * lattice on two threads; the drone's call on two threads, 38 -> 34 us:
-     * dealt out by points, every thread made the whole lattice and worked
-     * on tiles of two points), then, without a core, the first rows'
-     * spanwise segments in double (NEAR_SPANWISE_DOUBLE) in chunks of
-     * points; a cored lattice (the free wake at its own points, where the
-     * core bounds every term) all in single precision.  The parts' sums are
-     * added in their order: the same bits on any number of threads. */
-    const int cored = lat->core2 > 0;
-    const int nparts = lat->nrows - 1 >= 2 * FAR_PARTS ? FAR_PARTS : 1;
-    const int near_rows = cored ? 0 : lat->nrows < NEAR_SPANWISE_DOUBLE ? lat->nrows : NEAR_SPANWISE_DOUBLE;
+     * single precision and summed at all the points by one thread
+     * (mixed_thread), then, without a core, the first rows' spanwise
+     * segments in double.  The parts' sums are added in their order: the
+     * same bits on any number of threads. */
+    mixed_call call = {wk, lat, lattice_rows(lat, 0, 1), npts, 0, 0, lat->core2 > 0, px, py, pz, u, v, wv, fn, 0};
+    call.nparts = lat->nrows - 1 >= 2 * FAR_PARTS ? FAR_PARTS : 1;
+    call.near_rows = call.cored ? 0 : lat->nrows < NEAR_SPANWISE_DOUBLE ? lat->nrows : NEAR_SPANWISE_DOUBLE;
     /* those rows' spanwise segments, as one row of theirs (gs is 0 at a
      * row's end: no segment joins the rows) */
-    dmf_uvlm_lattice near = lattice_rows(lat, 0, 1);
-    near.ncols = near_rows * lat->ncols;
+    call.near.ncols = call.near_rows * lat->ncols;
+    dmf_team_run(par ? dmf_uvlm_work_team(wk) : NULL, par ? wk->active : 1, mixed_thread, &call);
+    const int nparts = call.nparts;
     double *const sums = wk->far_sums;
-#pragma omp parallel num_threads(wk->active) if (par)
-    {
-        const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
-        double *ws = buf + (size_t)tid * 4 * stride;
-        for (int k = tid; k < nparts; k += nth) {
-            int r0, last;
-            const dmf_uvlm_lattice P = far_part(lat, k, nparts, &r0, &last);
-            make_part(wk, k, &P, cored);
-            /* the part's rows among the near ones (all that start its
-             * spanwise segments) */
-            if (r0 < near_rows) drop_spanwise(wk, k, near_rows - r0, P.ncols);
-            const seg_single *seg = &wk->seg[k];
-            double *U = sums + (size_t)k * 3 * npts;
-            for (int i0 = 0; i0 < npts; i0 += TILE_POINTS) {
-                const int n = npts - i0 < TILE_POINTS ? npts - i0 : TILE_POINTS;
-                wk->tile_mixed(&P, seg, cored, last, n, px + i0, py + i0, pz + i0, (float *)ws,
-                               2 * stride, U + 3 * i0);
-            }
-        }
-        /* then the near segments, eight points at a time as threads finish:
-         * the one whose part went faster (the cores' speeds differ) takes
-         * more (eight: a cache line of each output array is one thread's) */
-#pragma omp for schedule(dynamic, 8) nowait
-        for (int i = 0; i < npts; i++) {
-            if (near_rows > 0) fn(&near, 1, px[i], py[i], pz[i], ws, stride, &u[i], &v[i], &wv[i]);
-            else u[i] = v[i] = wv[i] = 0;
-        }
-    }
     for (int i = 0; i < npts; i++) {
         double su = 0, sv = 0, sw = 0;
         for (int k = 0; k < nparts; k++) {

@@ -24,9 +24,9 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <omp.h>
 #include "dmf/uvlm_tree.h"
 #include "clones.h"
+#include "dmf/team.h"
 
 #define LEAF_SEGS 16
 #define GROUP_PTS 16
@@ -58,6 +58,7 @@ typedef struct {
     double *near;  /* 8 x maxseg: ax ay az bx by bz g l2 */
     int *stack;
     long direct, expansions;
+    char pad[64]; /* the counts, written by each group, off the next thread's line */
 } scratch;
 
 struct dmf_uvlm_tree {
@@ -78,6 +79,10 @@ struct dmf_uvlm_tree {
     int nleaves;
     scratch *scr;
     dmf_uvlm_tree_stats stats;
+    /* the threads of a call: dmf_uvlm_tree_use_team's, or its own (made
+     * at the first call on several) */
+    dmf_team *team;
+    int own_team;
 };
 
 static const int SYM[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
@@ -489,6 +494,7 @@ void dmf_uvlm_tree_free(dmf_uvlm_tree *t)
         free(t->scr[i].far); free(t->scr[i].near); free(t->scr[i].stack);
     }
     free(t->scr);
+    if (t->own_team) dmf_team_free(t->team);
     free(t);
 }
 
@@ -512,6 +518,38 @@ static double reference_velocity(dmf_uvlm_tree *t, int npts, const double *px, c
     return ns > 0 ? sqrt(sum / ns) : 0;
 }
 
+typedef struct {
+    dmf_uvlm_tree *t;
+    const mac *m;
+    double core2;
+} tree_call;
+
+/* The velocities at target group g's points (thread tid's scratch). */
+static void group_sum(void *arg, int g, int tid)
+{
+    const tree_call *c = arg;
+    dmf_uvlm_tree *t = c->t;
+    scratch *sc = &t->scr[tid];
+    const node *G = &t->groups[t->leaves[g]];
+    int nf, nn;
+    lists(t, G->c, G->r, c->m, sc, &nf, &nn);
+    for (int i = G->first; i < G->first + G->count; i++) {
+        double r[3];
+        point_sum(sc->near, nn, t->maxseg, c->core2, sc->far, nf, t->maxcells, t->tp[0][i], t->tp[1][i],
+                  t->tp[2][i], r);
+        for (int d = 0; d < 3; d++) t->tv[d][i] = INV4PI * r[d];
+    }
+    sc->direct += (long)nn * G->count;
+    sc->expansions += (long)nf * G->count;
+}
+
+void dmf_uvlm_tree_use_team(dmf_uvlm_tree *t, dmf_team *team)
+{
+    if (t->own_team) dmf_team_free(t->team);
+    t->team = team;
+    t->own_team = 0;
+}
+
 int dmf_uvlm_tree_induce(dmf_uvlm_tree *t, const dmf_uvlm_lattice *lat, double tol, int npts,
                          const double *px, const double *py, const double *pz, double *u,
                          double *v, double *w)
@@ -528,23 +566,18 @@ int dmf_uvlm_tree_induce(dmf_uvlm_tree *t, const dmf_uvlm_lattice *lat, double t
     const double core2 = lat->core2 > 0 ? lat->core2 : 0;
     double vref = tol > 0 ? reference_velocity(t, npts, px, py, pz, core2) : 0;
     const mac m = {0, isfinite(vref) ? 0.5 * tol * vref : 0, sqrt(core2)};
-    long direct = 0, expansions = 0;
     const int par = t->nthreads > 1 && (double)npts * ns > 3e4;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(t->nthreads) if (par) \
-    reduction(+ : direct, expansions)
-    for (int g = 0; g < t->nleaves; g++) {
-        scratch *sc = &t->scr[omp_get_thread_num()];
-        const node *G = &t->groups[t->leaves[g]];
-        int nf, nn;
-        lists(t, G->c, G->r, &m, sc, &nf, &nn);
-        for (int i = G->first; i < G->first + G->count; i++) {
-            double r[3];
-            point_sum(sc->near, nn, t->maxseg, core2, sc->far, nf, t->maxcells, t->tp[0][i],
-                      t->tp[1][i], t->tp[2][i], r);
-            for (int d = 0; d < 3; d++) t->tv[d][i] = INV4PI * r[d];
-        }
-        direct += (long)nn * G->count;
-        expansions += (long)nf * G->count;
+    if (par && !t->team) {
+        t->team = dmf_team_new(t->nthreads - 1);
+        t->own_team = 1;
+    }
+    tree_call call = {t, &m, core2};
+    for (int k = 0; k < t->nthreads; k++) t->scr[k].direct = t->scr[k].expansions = 0;
+    dmf_team_for(t->team, par ? t->nthreads : 1, t->nleaves, 1, group_sum, &call);
+    long direct = 0, expansions = 0;
+    for (int k = 0; k < t->nthreads; k++) {
+        direct += t->scr[k].direct;
+        expansions += t->scr[k].expansions;
     }
     for (int i = 0; i < npts; i++) {
         int j = t->tidx[i];

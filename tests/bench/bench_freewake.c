@@ -86,7 +86,7 @@ int main(void)
         for (int i = 0; i < 3; i++)
             if (run(tols[i], precisions[i], nsteps, &tm[i]) != 0) return 1;
     printf("option 2, free wake, drone wing 4x20 flapping (h0 0.05 m, 4 Hz), 62 rows, dt = "
-           "0.00065 s, %d OpenMP threads, %d x %d steps each, alternating\n",
+           "0.00065 s, %d threads, %d x %d steps each, alternating\n",
            omp_get_max_threads(), rounds, nsteps);
     const double steps = 307693;
     for (int i = 0; i < 3; i++) {

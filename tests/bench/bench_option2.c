@@ -86,7 +86,7 @@ static double flight(const char *precision, double U[DMF_NSTATE], long *steps, d
     double wall = bench_flight(&v, &c, steps, U);
     *cpu = cpu_now() - c0;
     if (wall >= 0)
-        printf("option 2, drone, fixed wing, 200 s at dt = %g s, uvlm.precision %s, %d OpenMP threads: "
+        printf("option 2, drone, fixed wing, 200 s at dt = %g s, uvlm.precision %s, %d threads: "
                "%ld steps, %.1f s wall (%.1f s CPU), %.1f us/step  [seed: about 3 days; target < 10 s]\n",
                c.dt, precision, omp_get_max_threads(), *steps, wall, *cpu, 1e6 * wall / *steps);
     return wall;

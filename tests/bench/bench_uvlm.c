@@ -7,7 +7,7 @@
  * the projected wall time of the seed's 200 s flight (307 693 steps) at
  * 4 x 20, and the Biot-Savart kernel's achieved rate beside the machine's
  * peak, measured here by a loop of independent fused multiply-adds on all
- * OpenMP threads.  Kernel flops are nominal: 11 per lattice point and 28
+ * threads.  Kernel flops are nominal: 11 per lattice point and 28
  * per vortex segment for each evaluation point (a division and the
  * Newton steps of 1/sqrt counted as the operations they replace). */
 #include <math.h>
@@ -107,7 +107,7 @@ int main(void)
     const int cases[3][3] = {{4, 20, 4000}, {8, 40, 400}, {16, 80, 40}};
     result r[3];
     printf("option 2 (vortex lattice), drone fixed wing, U = 20 m/s, dt = 0.00065 s, prescribed "
-           "wake, %d OpenMP threads\n", omp_get_max_threads());
+           "wake, %d threads\n", omp_get_max_threads());
     printf("  %-6s %5s %12s %12s %12s %10s %9s\n", "panels", "rows", "us/step", "kernel us",
            "trial us", "create s", "CL");
     for (int i = 0; i < 3; i++) {
