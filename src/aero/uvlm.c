@@ -101,6 +101,10 @@ struct dmf_uvlm {
                          vortex term, deta_j / (eta_m_{j+1} - eta_m_{j-1}) (1/2 uniform) */
     double *A_lu;     /* n x n LU (column-major, LAPACK) */
     int *ipiv;
+    /* the inverses of the full and half systems (column-major), up to
+     * INVERSE_MAX_N unknowns (NULL beyond: the LU factors solve), and the
+     * product's result */
+    double *A_inv, *Ah_inv, *g_inv;
     double *T;        /* n x n row-major: normal velocity of the chordwise segments */
     /* The half span (uvlm.h, Symmetry): columns j < nyh = ceil(ny/2), nh =
      * nx nyh collocation points (k_h = i nyh + j); the LU factors of the
@@ -733,6 +737,20 @@ DMF_CLONES static void lu_solve(const double *LU, const int *ipiv, int n, double
     }
 }
 
+/* x = Ainv b (Ainv n x n, column-major): the columns' multiples summed in
+ * order, element by element (the same bits in every clone); for the
+ * drone's 40 unknowns ~0.1 us against ~0.5 us for the two triangular
+ * solves, whose inner loops are 1 to 39 long. */
+DMF_CLONES static void inverse_apply(const double *Ainv, int n, const double *b, double *x)
+{
+    for (int i = 0; i < n; i++) x[i] = 0;
+    for (int j = 0; j < n; j++) {
+        const double bj = b[j], *col = Ainv + (size_t)j * n;
+#pragma omp simd
+        for (int i = 0; i < n; i++) x[i] += col[i] * bj;
+    }
+}
+
 static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, evalres *E)
 {
     const int nx = s->nx, ny = s->ny, n = s->n;
@@ -808,7 +826,13 @@ static int evaluate(dmf_uvlm *s, double t, const dmf_uvlm_motion *m, int mode, e
     double *g = half ? s->gam_h : s->gam_t;
     for (int i = 0; i < nx; i++)
         for (int j = 0; j < ncol; j++) g[i * ncol + j] = s->vkz[i * ny + j] - s->vpz[i * ny + j];
-    lu_solve(half ? s->Ah_lu : s->A_lu, half ? s->ipivh : s->ipiv, nsolve, g);
+    const double *inv = half ? s->Ah_inv : s->A_inv;
+    if (inv) {
+        inverse_apply(inv, nsolve, g, s->g_inv);
+        memcpy(g, s->g_inv, (size_t)nsolve * sizeof *g);
+    } else {
+        lu_solve(half ? s->Ah_lu : s->A_lu, half ? s->ipivh : s->ipiv, nsolve, g);
+    }
     for (int i = 0; half && i < nx; i++)
         for (int j = 0; j < ncol; j++)
             s->gam_t[i * ny + j] = s->gam_t[i * ny + ny - 1 - j] = g[i * ncol + j];
@@ -1131,7 +1155,7 @@ void dmf_uvlm_destroy(dmf_uvlm *s)
                       &s->ll2s, &s->ll2c, &s->lcirc, &s->cx, &s->cy, &s->cz, &s->ux, &s->uy,
                       &s->uz, &s->gam_t, &s->phi_t, &s->dphi_t, &s->wtr, &s->strip_t,
                       &s->vkx, &s->vky, &s->vkz, &s->vpx, &s->vpy, &s->vpz, &s->Sx, &s->Sy,
-                      &s->Sz, &s->Ah_lu, &s->Th, &s->gam_h};
+                      &s->Sz, &s->Ah_lu, &s->Th, &s->gam_h, &s->A_inv, &s->Ah_inv, &s->g_inv};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(*arr[i]);
     free(s->ipiv);
     free(s->ipivh);
@@ -1199,6 +1223,7 @@ static int build_matrices(dmf_uvlm *s, double *A, const char *stage)
  * bits with the reference LAPACK (stage NULL: no reports).  0, ECANCELLED
  * or ESINGULAR. */
 #define LU_PANEL 64
+#define INVERSE_MAX_N 256 /* unknowns (512 KB; its set-up 2x the factors'): beyond, the two triangular solves cost the same per step */
 static int lu_factor(dmf_uvlm *s, double *A, lapack_int *ipiv, lapack_int n, const char *stage)
 {
     for (lapack_int j = 0; j < n; j += LU_PANEL) {
@@ -1222,6 +1247,18 @@ static int lu_factor(dmf_uvlm *s, double *A, lapack_int *ipiv, lapack_int n, con
                     Ajj, n, Aright + j, n);
         cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, rest, rest, jb, -1.0, Ajj + jb, n,
                     Aright + j, n, 1.0, Aright + j + jb, n);
+    }
+    return 0;
+}
+
+/* inv = A^-1 from A's LU factors (LAPACK's dgetri). */
+static int invert(dmf_uvlm *s, double *inv, const double *lu, const lapack_int *ipiv, lapack_int n)
+{
+    memcpy(inv, lu, (size_t)n * n * sizeof *inv);
+    lapack_int info = LAPACKE_dgetri(LAPACK_COL_MAJOR, n, inv, n, ipiv);
+    if (info != 0) {
+        snprintf(s->err, sizeof s->err, "uvlm: the influence matrix is singular (dgetri info %d)", (int)info);
+        return DMF_UVLM_ESINGULAR;
     }
     return 0;
 }
@@ -1265,6 +1302,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
 #define AL(p, cnt) do { (p) = dalloc(cnt); ok &= (p) != NULL; } while (0)
     AL(s->xi_row, s->nx + 1); AL(s->eta, np1); AL(s->eta_c, ny); AL(s->eta_m, ny); AL(s->deta, ny); AL(s->dgy_w, ny); AL(s->A_lu, (size_t)n * n); AL(s->T, (size_t)n * n);
     AL(s->gam, n); AL(s->phi, n); AL(s->phi_prev, n); AL(s->dphi, n);
+    if (n <= INVERSE_MAX_N) { AL(s->A_inv, (size_t)n * n); AL(s->g_inv, n); }
     /* the rings: point rows 0..N and a spare, rings 0..N-1 and a spare */
     s->ring_C = N + 2;
     s->ring_Cg = N + 1;
@@ -1291,6 +1329,7 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     s->nh = s->nx * s->nyh;
     if (symmetry_possible(cfg)) {
         AL(s->Ah_lu, (size_t)s->nh * s->nh); AL(s->Th, (size_t)s->nh * s->nh); AL(s->gam_h, s->nh);
+        if (s->A_inv) AL(s->Ah_inv, (size_t)s->nh * s->nh);
         s->ipivh = calloc((size_t)s->nh, sizeof *s->ipivh);
         ok &= s->ipivh != NULL;
     }
@@ -1400,8 +1439,11 @@ static int build_geometry(dmf_uvlm *s, double U)
     if (rc == 0 && s->Ah_lu) {
         half_matrix(s);
         rc = lu_factor(s, s->Ah_lu, s->ipivh, s->nh, NULL); /* an eighth of the work: unreported */
+        if (rc == 0 && s->Ah_inv) rc = invert(s, s->Ah_inv, s->Ah_lu, s->ipivh, s->nh);
     }
-    return rc != 0 ? rc : lu_factor(s, s->A_lu, s->ipiv, s->n, "its LU factors");
+    if (rc == 0) rc = lu_factor(s, s->A_lu, s->ipiv, s->n, "its LU factors");
+    if (rc == 0 && s->A_inv) rc = invert(s, s->A_inv, s->A_lu, s->ipiv, s->n);
+    return rc;
 }
 
 /* The pose at t0 (air frame = wing axes at t0), Wp[0] on its shedding
