@@ -23,7 +23,7 @@
 #include <sys/syscall.h>
 #include "dmf/team.h"
 
-#define SPIN_SECONDS 2e-4 /* 200 us: a step's serial part is ~5 us */
+#define SPIN_SECONDS 1e-3 /* 1 ms: a step's serial part is ~5 us, the tree code's build ~0.5 ms */
 #if defined(__x86_64__) || defined(__i386__)
 #define CPU_RELAX() __builtin_ia32_pause()
 #else

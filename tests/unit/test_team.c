@@ -56,18 +56,18 @@ static void sleep_ms(int ms)
 }
 
 /* Calls far apart: the helpers have slept on the futex in between (they
- * spin 200 us) and are woken by the call. */
+ * spin 1 ms) and are woken by the call. */
 static void test_calls_after_sleep(void **state)
 {
     (void)state;
     dmf_team *team = dmf_team_new(2);
     tally t = {{0}, {0}, {0}};
     for (int c = 1; c <= 20; c++) {
-        sleep_ms(3);
+        sleep_ms(5);
         dmf_team_run(team, 3, count, &t);
         for (int k = 0; k < 3; k++) assert_int_equal(t.runs[k], c);
     }
-    sleep_ms(3);
+    sleep_ms(5);
     dmf_team_free(team); /* joins helpers that sleep */
 }
 
