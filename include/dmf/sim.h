@@ -128,6 +128,11 @@ int dmf_sim_reserve(dmf_sim *sim, long nsteps);
 
 /* Make sim->now.loads valid (evaluates the model once if needed). */
 int dmf_sim_current_loads(dmf_sim *sim);
+/* Record the current state in the trace now if its sample is due (the
+ * loads current: dmf_sim_current_loads), as the next step would before it
+ * steps: a sink that writes the trace (the store's chunks) then has the
+ * sample of the state it writes. */
+void dmf_sim_record_due(dmf_sim *sim);
 
 /* The run's inputs (sim_inputs.c): the case's schedules parsed and
  * checked against the aero model, the gust field built (-1 with err);

@@ -45,9 +45,10 @@ struct dmf_team {
     int nth;
     int quit;
     int oversubscribed; /* more threads than CPUs */
+    unsigned calls_done; /* the count done reaches when this call's helpers are */
     /* each on its own cache line: the helpers spin on the first */
     _Alignas(64) unsigned generation;
-    _Alignas(64) int done;
+    _Alignas(64) unsigned done; /* helpers' finished calls, all of them */
     _Alignas(64) int sleepers;
 };
 
@@ -101,7 +102,7 @@ static void *helper_main(void *p)
 /* Make a call of the team's (quit or work) known to every helper. */
 static void release(dmf_team *t)
 {
-    __atomic_store_n(&t->done, 0, __ATOMIC_RELAXED);
+    t->calls_done += (unsigned)t->nhelpers;
     __atomic_fetch_add(&t->generation, 1, __ATOMIC_SEQ_CST);
     if (__atomic_load_n(&t->sleepers, __ATOMIC_SEQ_CST) > 0)
         futex(&t->generation, FUTEX_WAKE_PRIVATE, INT_MAX);
@@ -145,13 +146,15 @@ void dmf_team_run(dmf_team *t, int nth, dmf_team_fn fn, void *arg)
         fn(arg, 0, 1);
         return;
     }
-    t->fn = fn;
-    t->arg = arg;
-    t->nth = nth;
+    /* written only when they change (a step's calls repeat them): the
+     * helpers then read them from their own caches */
+    if (t->fn != fn) t->fn = fn;
+    if (t->arg != arg) t->arg = arg;
+    if (t->nth != nth) t->nth = nth;
     release(t);
     fn(arg, 0, nth);
     /* every helper, the idle ones too: the next call may rewrite fn */
-    while (__atomic_load_n(&t->done, __ATOMIC_ACQUIRE) < t->nhelpers) {
+    while (__atomic_load_n(&t->done, __ATOMIC_ACQUIRE) != t->calls_done) {
         if (t->oversubscribed) sched_yield();
         else CPU_RELAX();
     }

@@ -154,6 +154,10 @@ static int store_chunk_sink(void *ctx, dmf_sim *sim)
     dmf_workspace *w = c->w;
     if (now - c->wrote < CHUNK_WALL && sim->trace.n - w->run_written < CHUNK_SAMPLES) return 0;
     if (dmf_sim_current_loads(sim) != 0) return 0; /* the loop stops on it and says why */
+    /* the sample of the state this chunk writes, when one is due (else the
+     * next step would record it, after a kill -9 at this chunk lost: the
+     * samples one store.dt and a step short of the stored state) */
+    dmf_sim_record_due(sim);
     char err[1024];
     int failed = dmf_store_run_update(w->store, w->run_id, sim, &w->run_written, "running", NULL,
                                       now - c->mark, err, sizeof err) != 0;

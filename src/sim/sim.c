@@ -252,6 +252,11 @@ static int call_sinks(dmf_sim *sim, const dmf_sink *sinks, int nsinks, int last)
     return stop;
 }
 
+void dmf_sim_record_due(dmf_sim *sim)
+{
+    if (sim->now_loads_ok && record_due(sim)) record(sim);
+}
+
 dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks, int nsinks,
                                volatile sig_atomic_t *stop)
 {

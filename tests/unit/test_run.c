@@ -74,6 +74,48 @@ static void test_interrupted_by_a_sink(void **state)
     dmf_ws_free(&w);
 }
 
+/* A sink that records the due sample of the state it sees (as the store's
+ * chunks do, so that a kill -9 right after one leaves the samples up to the
+ * stored state): the sample is the current state's, and the trace is the
+ * one a run without the sink keeps (no sample twice, none moved). */
+typedef struct { long recorded, calls; int wrong; } record_tally;
+
+static int record_now(void *ctx, dmf_sim *sim)
+{
+    record_tally *t = ctx;
+    const size_t n = sim->trace.n;
+    assert_int_equal(dmf_sim_current_loads(sim), 0);
+    dmf_sim_record_due(sim);
+    t->calls++;
+    if (sim->trace.n > n) {
+        t->recorded++;
+        t->wrong |= sim->trace.s[sim->trace.n - 1].t != sim->now.t;
+    }
+    return 0;
+}
+
+static void test_sink_records_the_due_sample(void **state)
+{
+    (void)state;
+    dmf_workspace a, b;
+    jetstar_workspace(&a);
+    jetstar_workspace(&b);
+    record_tally t = {0, 0, 0};
+    dmf_sink sink = {&t, 1, record_now};
+    dmf_run_result res;
+    assert_int_equal(dmf_ws_advance(&a, 3000, &sink, 1, NULL, &res), 0);
+    assert_int_equal(dmf_ws_advance(&b, 3000, NULL, 0, NULL, &res), 0);
+    assert_int_equal(t.calls, 3000);
+    assert_true(t.recorded > 0);
+    assert_false(t.wrong);
+    assert_int_equal(a.sim->trace.n, b.sim->trace.n);
+    assert_int_equal(t.recorded, (long)a.sim->trace.n - 1); /* all but the initial state's */
+    for (size_t k = 0; k < a.sim->trace.n; k++)
+        assert_memory_equal(&a.sim->trace.s[k], &b.sim->trace.s[k], sizeof a.sim->trace.s[k]);
+    dmf_ws_free(&a);
+    dmf_ws_free(&b);
+}
+
 /* A run that ends by an error of its aero model is stored as 'error' with
  * the model's message (it was 'interrupted').  The model is swapped in as
  * test_sim_failure.c does: the registry builds only registered models. */
@@ -204,6 +246,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_advance_stores_the_run),
         cmocka_unit_test(test_interrupted_by_a_sink),
+        cmocka_unit_test(test_sink_records_the_due_sample),
         cmocka_unit_test(test_error_is_stored_as_error),
         cmocka_unit_test(test_unstored_run_warns),
         cmocka_unit_test(test_objects),
