@@ -22,6 +22,13 @@ void dmf_team_run(dmf_team *t, int nth, dmf_team_fn fn, void *arg);
  * out in chunks of `chunk` as threads finish (OpenMP's schedule(dynamic)):
  * for loops whose iterations do not depend on one another. */
 typedef void (*dmf_team_body)(void *arg, int i, int tid);
+/* The first index of the next chunk of `chunk` that a thread takes from a
+ * counter its team shares (0 at the start of the call): a loop inside a
+ * dmf_team_fn that deals out its indices as threads finish. */
+static inline int dmf_team_next_chunk(int *counter, int chunk)
+{
+    return chunk * __atomic_fetch_add(counter, 1, __ATOMIC_RELAXED);
+}
 void dmf_team_for(dmf_team *t, int nth, int n, int chunk, dmf_team_body body, void *arg);
 
 #endif

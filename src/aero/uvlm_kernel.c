@@ -883,17 +883,17 @@ static dmf_uvlm_lattice lattice_rows(const dmf_uvlm_lattice *L, int r0, int nrow
     return P;
 }
 
-/* The far lattice's part k of nparts: the segments that start at its
- * point rows [r0, r1) (and at r1, the last row, spanwise, when it is the
- * last part), as a lattice of the rows r0..r1.  Cut at whole rows, about
- * the same number of segments each. */
-static dmf_uvlm_lattice far_part(const dmf_uvlm_lattice *far, int k, int nparts, int *r0, int *last)
+/* Part k of nparts of lattice L: the segments that start at its point rows
+ * [r0, r1) (and at r1, the last row, spanwise, when it is the last part),
+ * as a lattice of the rows r0..r1.  Cut at whole rows, about the same
+ * number of segments each. */
+static dmf_uvlm_lattice far_part(const dmf_uvlm_lattice *L, int k, int nparts, int *r0, int *last)
 {
-    const int starts = far->nrows - 1; /* rows that start chordwise segments */
+    const int starts = L->nrows - 1; /* rows that start chordwise segments */
     const int r1 = starts * (k + 1) / nparts;
     *r0 = starts * k / nparts;
     *last = k == nparts - 1;
-    return lattice_rows(far, *r0, r1 - *r0 + 1);
+    return lattice_rows(L, *r0, r1 - *r0 + 1);
 }
 
 /* S's arrays from point row r on. */
@@ -1039,7 +1039,7 @@ static void mixed_thread(void *arg, int tid, int nth)
                            2 * wk->stride, U + 3 * i0);
         }
     }
-    for (int i0; (i0 = NEAR_CHUNK * __atomic_fetch_add(&c->next_chunk, 1, __ATOMIC_RELAXED)) < npts;)
+    for (int i0; (i0 = dmf_team_next_chunk(&c->next_chunk, NEAR_CHUNK)) < npts;)
         for (int i = i0; i < i0 + NEAR_CHUNK && i < npts; i++) {
             if (c->near_rows > 0)
                 c->fn(&c->near, 1, c->px[i], c->py[i], c->pz[i], ws, wk->stride, &c->u[i], &c->v[i], &c->wv[i]);
@@ -1070,12 +1070,14 @@ static void induce_points(dmf_uvlm_work *wk, const dmf_uvlm_lattice *lat, int np
      * (mixed_thread), then, without a core, the first rows' spanwise
      * segments in double.  The parts' sums are added in their order: the
      * same bits on any number of threads. */
-    mixed_call call = {wk, lat, lattice_rows(lat, 0, 1), npts, 0, 0, lat->core2 > 0, px, py, pz, u, v, wv, fn, 0};
-    call.nparts = lat->nrows - 1 >= 2 * FAR_PARTS ? FAR_PARTS : 1;
-    call.near_rows = call.cored ? 0 : lat->nrows < NEAR_SPANWISE_DOUBLE ? lat->nrows : NEAR_SPANWISE_DOUBLE;
+    const int cored = lat->core2 > 0;
+    const int near_rows = cored ? 0 : lat->nrows < NEAR_SPANWISE_DOUBLE ? lat->nrows : NEAR_SPANWISE_DOUBLE;
+    mixed_call call = {.wk = wk, .lat = lat, .near = lattice_rows(lat, 0, 1), .npts = npts,
+                       .nparts = lat->nrows - 1 >= 2 * FAR_PARTS ? FAR_PARTS : 1, .near_rows = near_rows,
+                       .cored = cored, .px = px, .py = py, .pz = pz, .u = u, .v = v, .wv = wv, .fn = fn};
     /* those rows' spanwise segments, as one row of theirs (gs is 0 at a
      * row's end: no segment joins the rows) */
-    call.near.ncols = call.near_rows * lat->ncols;
+    call.near.ncols = near_rows * lat->ncols;
     dmf_team_run(par ? dmf_uvlm_work_team(wk) : NULL, par ? wk->active : 1, mixed_thread, &call);
     const int nparts = call.nparts;
     double *const sums = wk->far_sums;

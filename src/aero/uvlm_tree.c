@@ -330,7 +330,6 @@ static void lists(const dmf_uvlm_tree *t, const double *c, double r, const mac *
     *nnear = nn;
 }
 
-
 /* 1/sqrt(r2), r2 > 0, in multiply-adds that vectorize (sqrt and division
  * are the slow part of the direct sum): the bit-level first guess
  * (relative error < 3.5 %) and four Newton steps (each squares the error,

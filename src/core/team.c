@@ -171,7 +171,7 @@ static void loop_thread(void *p, int tid, int nth)
 {
     (void)nth;
     struct team_loop *L = p;
-    for (int i0; (i0 = L->chunk * __atomic_fetch_add(&L->next, 1, __ATOMIC_RELAXED)) < L->n;)
+    for (int i0; (i0 = dmf_team_next_chunk(&L->next, L->chunk)) < L->n;)
         for (int i = i0; i < i0 + L->chunk && i < L->n; i++) L->body(L->arg, i, tid);
 }
 

@@ -278,7 +278,7 @@ dmf_run_status dmf_sim_advance(dmf_sim *sim, long nsteps, const dmf_sink *sinks,
     for (long k = 0; k < nsteps; k++) {
         if (k == 0 && stop_due(sim)) break; /* already there: not a step more */
         if (dmf_sim_current_loads(sim) != 0) { status = DMF_RUN_ERROR; break; }
-        if (record_due(sim)) record(sim);
+        dmf_sim_record_due(sim);
         before = sim->st;
         if (sim->stepper->step(sim->stepper, &sim->st, sim_rhs, sim, sim->now.t, dt,
                                sim->now.U, sim->dU, next) != 0) {
