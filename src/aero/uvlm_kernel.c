@@ -23,6 +23,7 @@
  * instruction, and the kernel is bound by the vector instructions issued,
  * so the far part of a lattice in single precision costs about 60 % of
  * double's (see "mixed precision" below for what keeps it accurate). */
+#include <sched.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -38,7 +39,7 @@ typedef void (*point_fn)(const dmf_uvlm_lattice *, int seg_rows, double, double,
                          size_t, double *, double *, double *);
 
 /* The lattice in single precision (mixed): each segment's vector B - A
- * (without a core times its strength), each point as a float and the float
+ * times its strength, each point as a float and the float
  * of its remainder (x = xh + xl to ~1e-14 relative); each part of the far
  * lattice made by the thread that sums it and kept between calls
  * (dmf_uvlm_induce, make_part). */
@@ -47,8 +48,9 @@ typedef struct {
     float *cx, *cy, *cz, *gc; /* chordwise, q -> q+ncols */
     float *xh, *yh, *zh, *xl, *yl, *zl;
     float *l2s, *l2c; /* squared lengths, a cored lattice's (the free wake's) */
+    float *ts;        /* a cored lattice's 1 + cos offset, spanwise: 1, 5 at a row's end (no segment) */
 } seg_single;
-#define SEG_SINGLE_ARRAYS 16
+#define SEG_SINGLE_ARRAYS 17
 #define SEG_PLAIN_ARRAYS 12 /* the first 12 of seg_arrays: all a lattice without a core has */
 
 /* S's arrays, those of a lattice without a core first. */
@@ -56,7 +58,7 @@ static void seg_arrays(seg_single *S, float **a[SEG_SINGLE_ARRAYS])
 {
     float **all[SEG_SINGLE_ARRAYS] = {&S->xh, &S->yh, &S->zh, &S->xl, &S->yl, &S->zl,
                                       &S->sx, &S->sy, &S->sz, &S->cx, &S->cy, &S->cz,
-                                      &S->gs, &S->gc, &S->l2s, &S->l2c};
+                                      &S->gs, &S->gc, &S->l2s, &S->l2c, &S->ts};
     memcpy(a, all, sizeof all);
 }
 
@@ -190,6 +192,9 @@ point_body(const dmf_uvlm_lattice *L, int seg_rows, double px, double py, double
  * difference of nearly equal floats: such a pair, rare, is taken in
  * double (seg_cored_double). */
 #define TCLOSE_SINGLE 0.1f
+/* A cored segment's least G^2 l^2 (m^6/s^2) in single precision: its
+ * factor's c2 and core^2 G^2 l^2 stay normal floats. */
+#define GL2_MIN 1e-24
 
 /* Segment a -> b of cored lattice L at P, in double (point_body's terms),
  * added to (u, v, w) without 1/(4 pi). */
@@ -286,7 +291,7 @@ block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int 
         float iab = ir[a] * ir[b];                                                \
         float t0 = MADDF(dot, iab, 1.0f);                                         \
         float t = t0 > TMIN_SINGLE ? t0 : TMIN_SINGLE;                            \
-        float k = (g) * (ir[a] + ir[b]) * iab / t;                                \
+        float k = (ir[a] + ir[b]) * iab / t; /* (l carries g) */                  \
         if (cored) { /* close pairs: in double after the loop */                 \
             float c2 = MADDF(ex, ex, MADDF(ey, ey, ez * ez));                     \
             int cl = (g) != 0 && t0 < TCLOSE_SINGLE;                              \
@@ -380,6 +385,7 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
     const float *sx = S->sx + q0, *sy = S->sy + q0, *sz = S->sz + q0, *gs = S->gs + q0;
     const float *cx = S->cx + q0, *cy = S->cy + q0, *cz = S->cz + q0, *gc = S->gc + q0;
     const float *l2s = cored ? S->l2s + q0 : NULL, *l2c = cored ? S->l2c + q0 : NULL;
+    const float *ts = cored ? S->ts + q0 : NULL;
     const __m512 core2 = _mm512_set1_ps((float)L->core2);
     const int nq = q1 - q0, nr = qe - q0;
     const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f),
@@ -414,35 +420,55 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
             PREP(MASKED);
         }
 #undef PREP
-        /* segment from the points at a to those at b (loaded by LDB), vector l,
-         * strength gg */
-#define SEGV(LD, LDB, a, b, lx, ly, lz, gg, ll, CLOSE, VALID)                                       \
+        /* segment from the points at a to those at b (loaded by LDB), vector l
+         * times its strength, ll its squared length times the strength's
+         * square; 1 + cos offset by tt - 1: its term k, t0 = 1 + cos */
+#define SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, tt)                                               \
+    const __m512 xa = LD(dx + (a)), ya = LD(dy + (a)), za = LD(dz + (a)), ia = LD(ir + (a));       \
+    const __m512 xb = LDB(dx + (b)), yb = LDB(dy + (b)), zb = LDB(dz + (b)), ib = LDB(ir + (b));   \
+    const __m512 ex = _mm512_fmsub_ps(ly, za, _mm512_mul_ps(lz, ya));                             \
+    const __m512 ey = _mm512_fmsub_ps(lz, xa, _mm512_mul_ps(lx, za));                             \
+    const __m512 ez = _mm512_fmsub_ps(lx, ya, _mm512_mul_ps(ly, xa));                             \
+    const __m512 dot = _mm512_fmadd_ps(xa, xb, _mm512_fmadd_ps(ya, yb, _mm512_mul_ps(za, zb)));   \
+    const __m512 iab = _mm512_mul_ps(ia, ib);                                                     \
+    const __m512 t0 = _mm512_fmadd_ps(dot, iab, tt);                                              \
+    const __m512 t = _mm512_max_ps(t0, tmin);                                                     \
+    const __m512 num = _mm512_mul_ps(_mm512_add_ps(ia, ib), iab);                                 \
+    /* the core's factor c2 / (core^2 l^2 + c2) */                                                \
+    const __m512 c2 = _mm512_fmadd_ps(ex, ex, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ez, ez)));    \
+    __m512 k = _mm512_div_ps(_mm512_mul_ps(num, c2), _mm512_mul_ps(t, _mm512_fmadd_ps(core2, ll, c2)))
+#define SEG_ADD()                                                                                 \
     do {                                                                                          \
-        const __m512 xa = LD(dx + (a)), ya = LD(dy + (a)), za = LD(dz + (a)), ia = LD(ir + (a));   \
-        const __m512 xb = LDB(dx + (b)), yb = LDB(dy + (b)), zb = LDB(dz + (b)), ib = LDB(ir + (b)); \
-        const __m512 ex = _mm512_fmsub_ps(ly, za, _mm512_mul_ps(lz, ya));                         \
-        const __m512 ey = _mm512_fmsub_ps(lz, xa, _mm512_mul_ps(lx, za));                         \
-        const __m512 ez = _mm512_fmsub_ps(lx, ya, _mm512_mul_ps(ly, xa));                         \
-        const __m512 dot = _mm512_fmadd_ps(xa, xb, _mm512_fmadd_ps(ya, yb, _mm512_mul_ps(za, zb))); \
-        const __m512 iab = _mm512_mul_ps(ia, ib);                                                 \
-        const __m512 t0 = _mm512_fmadd_ps(dot, iab, one);                                       \
-        const __m512 t = _mm512_max_ps(t0, tmin);                                                 \
-        const __m512 num = _mm512_mul_ps(_mm512_mul_ps(gg, _mm512_add_ps(ia, ib)), iab);        \
-        __m512 k;                                                                                 \
-        if (cored) { /* the core's factor c2 / (core^2 l^2 + c2) */                               \
-            const __m512 c2 = _mm512_fmadd_ps(ex, ex, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ez, ez))); \
-            k = _mm512_div_ps(_mm512_mul_ps(num, c2), _mm512_mul_ps(t, _mm512_fmadd_ps(core2, ll, c2))); \
-            /* (a row's last point to the next row's first is no segment: g = 0) */              \
-            const __mmask16 close = _mm512_mask_cmp_ps_mask(                                      \
-                _mm512_cmp_ps_mask(gg, zero, _CMP_NEQ_UQ) & (VALID), t0, tclose, _CMP_LT_OQ);    \
-            k = _mm512_maskz_mov_ps((__mmask16)~close, k);                                        \
-            CLOSE[(a) / LANES] = close;                                                           \
-        } else {                                                                                  \
-            k = _mm512_div_ps(num, t);                                                            \
-        }                                                                                         \
         u = _mm512_fmadd_ps(k, ex, u);                                                            \
         v = _mm512_fmadd_ps(k, ey, v);                                                            \
         w = _mm512_fmadd_ps(k, ez, w);                                                            \
+    } while (0)
+        /* ... the pairs close to its line between its ends (strength gg:
+         * 0 is no segment) marked in CLOSE and left out */
+#define SEGV(LD, LDB, a, b, lx, ly, lz, gg, ll, CLOSE, VALID)                                     \
+    do {                                                                                          \
+        SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, one);                                             \
+        /* (a row's last point to the next row's first is no segment: g = 0) */                  \
+        const __mmask16 close = _mm512_mask_cmp_ps_mask(                                          \
+            _mm512_cmp_ps_mask(gg, zero, _CMP_NEQ_UQ) & (VALID), t0, tclose, _CMP_LT_OQ);        \
+        k = _mm512_maskz_mov_ps((__mmask16)~close, k);                                            \
+        CLOSE[(a) / LANES] = close;                                                               \
+        SEG_ADD();                                                                                \
+    } while (0)
+/* ... without the close pairs' masks: 1 + cos offset by tt (1, or 5 at a
+ * row's end, where g = 0 and no pair is close) and its least value kept in
+ * tm.  When no pair of the block is close, the same terms as SEGV's. */
+#define SEGV_FAST(LD, LDB, a, b, lx, ly, lz, ll, tt)                                              \
+    do {                                                                                          \
+        SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, tt);                                              \
+        tm = _mm512_min_ps(tm, t0);                                                               \
+        SEG_ADD();                                                                                \
+    } while (0)
+#define SEGS_FAST(LD, LDB1, LDL)                                                                  \
+    do {                                                                                          \
+        SEGV_FAST(LD, LDB1, q, q + 1, LD(sx + q), LD(sy + q), LD(sz + q), LDL(l2s + q), LDL(ts + q)); \
+        if (!spanwise_only)                                                                       \
+            SEGV_FAST(LD, LD, q, q + nc, LD(cx + q), LD(cy + q), LD(cz + q), LDL(l2c + q), one);  \
     } while (0)
 /* Without a core both segments from point a share r1: k_s (L_s x r1) +
  * k_c (L_c x r1) = (k_s L_s + k_c L_c) x r1, one cross product (as two
@@ -482,24 +508,46 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
         }                                                                                         \
     } while (0)
         __m512 u = _mm512_setzero_ps(), v = u, w = u;
+        /* a length of 1 past the mask: 0 c2 / (core^2 + 0), not 0/0 */
+#define MASKED_ONE(p) _mm512_mask_loadu_ps(one, m, p)
+        /* A cored block first without the close pairs' masks (4 of ~40
+         * vector instructions a segment): the block again with them only
+         * where a pair is close (none on a flapping wake's blocks but at
+         * its own segments' lines). */
+        int masks = !cored;
+        if (cored) {
+            __m512 tm = one;
+#pragma GCC unroll 2
+            for (q = 0; q + LANES <= nq; q += LANES) SEGS_FAST(_mm512_loadu_ps, SHIFTED, _mm512_loadu_ps);
+            if (q < nq) {
+                const __mmask16 m = (__mmask16)((1u << (nq - q)) - 1);
+                SEGS_FAST(MASKED, MASKED, MASKED_ONE);
+            }
+            masks = _mm512_cmp_ps_mask(tm, tclose, _CMP_LT_OQ) != 0;
+        }
         /* each vector's close pairs (cored), taken in double after the loop */
         __mmask16 close_s[BLOCK_SINGLE / LANES + 1] = {0}, close_c[BLOCK_SINGLE / LANES + 1] = {0};
+        if (masks) {
+            u = v = w = _mm512_setzero_ps();
 #pragma GCC unroll 2 /* 1.5 % (measured) */
-        for (q = 0; q + LANES <= nq; q += LANES) SEGS(_mm512_loadu_ps, SHIFTED, _mm512_loadu_ps, 0xffff);
-        if (q < nq) {
-            const __mmask16 m = (__mmask16)((1u << (nq - q)) - 1);
-            /* a length of 1 past the mask: 0 c2 / (core^2 + 0), not 0/0 */
-#define MASKED_ONE(p) _mm512_mask_loadu_ps(one, m, p)
-            SEGS(MASKED, MASKED, MASKED_ONE, m);
-#undef MASKED_ONE
+            for (q = 0; q + LANES <= nq; q += LANES) SEGS(_mm512_loadu_ps, SHIFTED, _mm512_loadu_ps, 0xffff);
+            if (q < nq) {
+                const __mmask16 m = (__mmask16)((1u << (nq - q)) - 1);
+                SEGS(MASKED, MASKED, MASKED_ONE, m);
+            }
         }
+#undef MASKED_ONE
 #undef SEGS
+#undef SEGS_FAST
+#undef SEGV_FAST
+#undef SEG_ADD
+#undef SEG_TERM
 #undef KPLAIN
 #undef SEGV
         /* the block's 16 float lanes into the point's 16 double lanes (and
          * the close pairs into its first) */
         double *ul = UL + (size_t)i * 3 * LANES;
-        for (int e = 0; cored && e * LANES < nq; e++) {
+        for (int e = 0; cored && masks && e * LANES < nq; e++) {
             for (unsigned m2 = close_s[e]; m2; m2 &= m2 - 1) {
                 const int qa = q0 + e * LANES + __builtin_ctz(m2);
                 seg_cored_double(L, qa, qa + 1, L->gs[qa], L->l2s[qa], PX[i], PY[i], PZ[i], &ul[0],
@@ -689,46 +737,42 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
         S->yl[q] = (float)(L->y[q] - yh);
         S->zl[q] = (float)(L->z[q] - zh);
     }
-    /* Without a core the vectors carry their strengths, G (B - A): the
-     * kernel's terms are G times the rest, one multiplication fewer; a
-     * core's factor wants the lengths themselves. */
+    /* The vectors carry their strengths, G (B - A): the kernel's terms are
+     * G times the rest, one multiplication fewer.  A core's factor, c2 /
+     * (core^2 l^2 + c2) with c2 = |L x r1|^2, is the same with G L for L
+     * and G^2 l^2 for l^2; a strength so small that G^2 l^2 is near the
+     * floats' least (its terms below 1e-12 of a unit's) is 0, with l^2 = 1
+     * for the factor's 0 / core^2 (gs, gc keep the strengths: the close
+     * pairs' test). */
     const int cored = L->core2 > 0;
-    if (cored) {
 #pragma omp simd
-        for (int q = 0; q < np - 1; q++) {
-            S->sx[q] = (float)(L->x[q + 1] - L->x[q]);
-            S->sy[q] = (float)(L->y[q + 1] - L->y[q]);
-            S->sz[q] = (float)(L->z[q + 1] - L->z[q]);
-            S->gs[q] = (float)L->gs[q];
-        }
+    for (int q = 0; q < np - 1; q++) {
+        const double g = L->gs[q];
+        S->sx[q] = (float)(g * (L->x[q + 1] - L->x[q]));
+        S->sy[q] = (float)(g * (L->y[q + 1] - L->y[q]));
+        S->sz[q] = (float)(g * (L->z[q + 1] - L->z[q]));
+    }
 #pragma omp simd
-        for (int q = 0; q < np - nc; q++) {
-            S->cx[q] = (float)(L->x[q + nc] - L->x[q]);
-            S->cy[q] = (float)(L->y[q + nc] - L->y[q]);
-            S->cz[q] = (float)(L->z[q + nc] - L->z[q]);
-            S->gc[q] = (float)L->gc[q];
-        }
-    } else {
-#pragma omp simd
-        for (int q = 0; q < np - 1; q++) {
-            const double g = L->gs[q];
-            S->sx[q] = (float)(g * (L->x[q + 1] - L->x[q]));
-            S->sy[q] = (float)(g * (L->y[q + 1] - L->y[q]));
-            S->sz[q] = (float)(g * (L->z[q + 1] - L->z[q]));
-        }
-#pragma omp simd
-        for (int q = 0; q < np - nc; q++) {
-            const double g = L->gc[q];
-            S->cx[q] = (float)(g * (L->x[q + nc] - L->x[q]));
-            S->cy[q] = (float)(g * (L->y[q + nc] - L->y[q]));
-            S->cz[q] = (float)(g * (L->z[q + nc] - L->z[q]));
-        }
+    for (int q = 0; q < np - nc; q++) {
+        const double g = L->gc[q];
+        S->cx[q] = (float)(g * (L->x[q + nc] - L->x[q]));
+        S->cy[q] = (float)(g * (L->y[q + nc] - L->y[q]));
+        S->cz[q] = (float)(g * (L->z[q + nc] - L->z[q]));
     }
     if (cored) {
-#pragma omp simd
-        for (int q = 0; q < np - 1; q++) S->l2s[q] = (float)L->l2s[q];
-#pragma omp simd
-        for (int q = 0; q < np - nc; q++) S->l2c[q] = (float)L->l2c[q];
+        for (int q = 0; q < np - 1; q++) {
+            const double gl2 = L->gs[q] * L->gs[q] * L->l2s[q];
+            S->gs[q] = (float)L->gs[q];
+            S->l2s[q] = gl2 >= GL2_MIN ? (float)gl2 : 1.0f;
+            if (!(gl2 >= GL2_MIN)) S->sx[q] = S->sy[q] = S->sz[q] = 0;
+            S->ts[q] = (q + 1) % nc == 0 ? 5.0f : 1.0f;
+        }
+        for (int q = 0; q < np - nc; q++) {
+            const double gl2 = L->gc[q] * L->gc[q] * L->l2c[q];
+            S->gc[q] = (float)L->gc[q];
+            S->l2c[q] = gl2 >= GL2_MIN ? (float)gl2 : 1.0f;
+            if (!(gl2 >= GL2_MIN)) S->cx[q] = S->cy[q] = S->cz[q] = 0;
+        }
     }
 }
 
@@ -1005,6 +1049,7 @@ typedef struct {
     double *u, *v, *wv;
     point_fn fn;
     _Alignas(64) int next_chunk; /* the near segments' next chunk of points (off the line the threads read) */
+    int next_part, parts_made;   /* a cored lattice's parts taken and made */
 } mixed_call;
 
 #define NEAR_CHUNK 8 /* points: a cache line of each output array is one thread's */
@@ -1018,12 +1063,15 @@ typedef struct {
  * whose part went faster (the cores' speeds differ) takes more.  A cored
  * lattice (the free wake at its own points, where the core bounds every
  * term) is all in single precision. */
+static void cored_thread(mixed_call *c, int tid);
+
 static void mixed_thread(void *arg, int tid, int nth)
 {
     mixed_call *c = arg;
     dmf_uvlm_work *wk = c->wk;
     const int npts = c->npts;
     double *ws = wk->buf + (size_t)tid * 4 * wk->stride;
+    if (c->cored) { cored_thread(c, tid); return; }
     for (int k = tid; k < c->nparts; k += nth) {
         int r0, last;
         const dmf_uvlm_lattice P = far_part(c->lat, k, c->nparts, &r0, &last);
@@ -1046,6 +1094,37 @@ static void mixed_thread(void *arg, int tid, int nth)
             else
                 c->u[i] = c->v[i] = c->wv[i] = 0;
         }
+}
+
+/* Thread tid's share of a cored call (a free wake at its own points): the
+ * parts made as threads take them, then, when all are, the points a tile
+ * at a time as threads finish, each tile through every part in order
+ * (the same sums as mixed_thread's).  Every copy is remade at each call
+ * (the points move), so no core keeps its own; the cores' speeds differ,
+ * and a static half each kept the faster one waiting (~5 % of a step). */
+static void cored_thread(mixed_call *c, int tid)
+{
+    dmf_uvlm_work *wk = c->wk;
+    const int npts = c->npts;
+    float *ws = (float *)(wk->buf + (size_t)tid * 4 * wk->stride);
+    for (int k; (k = dmf_team_next_chunk(&c->next_part, 1)) < c->nparts;) {
+        int r0, last;
+        const dmf_uvlm_lattice P = far_part(c->lat, k, c->nparts, &r0, &last);
+        make_part(wk, k, &P, 1);
+        __atomic_add_fetch(&c->parts_made, 1, __ATOMIC_RELEASE);
+    }
+    for (int spins = 0; __atomic_load_n(&c->parts_made, __ATOMIC_ACQUIRE) < c->nparts; spins++)
+        if (spins > 1000) sched_yield(); /* the thread making one is not running */
+    for (int i0; (i0 = dmf_team_next_chunk(&c->next_chunk, TILE_POINTS)) < npts;) {
+        const int n = npts - i0 < TILE_POINTS ? npts - i0 : TILE_POINTS;
+        for (int i = i0; i < i0 + n; i++) c->u[i] = c->v[i] = c->wv[i] = 0; /* no near segments */
+        for (int k = 0; k < c->nparts; k++) {
+            int r0, last;
+            const dmf_uvlm_lattice P = far_part(c->lat, k, c->nparts, &r0, &last);
+            wk->tile_mixed(&P, &wk->seg[k], 1, last, n, c->px + i0, c->py + i0, c->pz + i0, ws,
+                           2 * wk->stride, wk->far_sums + (size_t)k * 3 * npts + 3 * i0);
+        }
+    }
 }
 
 /* dmf_uvlm_induce at up to maxpts points. */

@@ -27,12 +27,14 @@ static double user_seconds(void)
 typedef struct { double wall, user; double CL; } timing;
 
 /* nsteps steps after 100 of warm-up (the wake fills its 62 rows first). */
-static int run(double tol, int wake_precision, int nsteps, timing *out)
+static int run(double tol, int precision, int nsteps, timing *out)
 {
     dmf_uvlm_config c;
     dmf_uvlm_defaults(&c);
     c.wake = DMF_UVLM_WAKE_FREE;
-    c.wake_precision = wake_precision;
+    /* the solve's terms and the wake's velocities alike (uvlm.precision,
+     * uvlm.wake_precision: a user's flight has both mixed) */
+    c.precision = c.wake_precision = precision;
     c.tree_tol = tol;
     c.tree_min_points = 0; /* the tree even where the direct sum is faster (the default takes it) */
     c.kin.h0 = 0.05;
@@ -76,7 +78,7 @@ static double tree_error(const lattice *T, double tol)
 int main(void)
 {
     const int rounds = 3, nsteps = 300;
-    /* the direct sum in double and mixed (uvlm.wake_precision), the tree */
+    /* the direct sum in double and mixed, the tree (its near field in double) */
     const double tols[3] = {0, 0, DMF_UVLM_TREE_TOL};
     const int precisions[3] = {DMF_UVLM_PRECISION_DOUBLE, DMF_UVLM_PRECISION_MIXED,
                                DMF_UVLM_PRECISION_DOUBLE};
@@ -94,7 +96,7 @@ int main(void)
         printf("  %-22s %8.3f ms/step wall %8.3f ms/step user CPU   200 s flight: %6.1f min wall "
                "projected  CL %.9f\n", names[i], 1e3 * w, 1e3 * u, w * steps / 60, tm[i].CL);
     }
-    printf("  double / mixed: %.2f wall (uvlm.wake_precision; the default is mixed); tree / direct "
+    printf("  double / mixed: %.2f wall (uvlm.precision and uvlm.wake_precision; the defaults are mixed); tree / direct "
            "(double): %.2f wall, %.2f user CPU; the default takes the direct sum below %d "
            "lattice points (this one: %d)  [issue 14's target: the free-wake 200-s flight in < 3 min]\n",
            tm[0].wall / tm[1].wall, tm[2].wall / tm[0].wall, tm[2].user / tm[0].user,

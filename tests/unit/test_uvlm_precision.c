@@ -112,7 +112,7 @@ static void test_mixed_kernel_within_bound(void **state)
 /* The free wake's lattice (a core) at its own points, rolled up about the
  * tips (uvlm.wake_precision mixed): all in single precision but the pairs
  * close to a segment between its ends, in double.  Bound 1e-5 of the rms
- * velocity (measured 2.5e-6 to 3.8e-6 for the three variants: where the
+ * velocity (measured 2.1e-6 to 2.3e-6 for the three variants: where the
  * roll-up brings points within a few core radii of other rows' segments,
  * L x r1 keeps L's rounding, 6e-8 of |L| |r1|, against a cross product of
  * |L| d; without the double pairs, 1.9e-4). */
