@@ -215,7 +215,12 @@ seg_cored_double(const dmf_uvlm_lattice *L, int a, int b, double g, double l2, d
     *w += k * cz;
 }
 #define TMIN_SINGLE 1e-6f
-#define BLOCK_SINGLE 256
+/* Segments a block (in the L1 cache with its points' r, 1/|r|: ~40 KB)
+ * and points that share it: each point's r of a block's next row is made
+ * again by the next block, and each block ends in a double sum per point
+ * (measured, one thread: 256 x 8 -> 512 x 16, the rolled wake 1.85 ->
+ * 1.76 ms, the drone's collocation points 48.5 -> 46.5 us). */
+#define BLOCK_SINGLE 512
 #define LANES 16 /* a 512-bit vector of floats */
 /* The spanwise segments of the first point rows (the shedding line and the
  * row after it) in double: lines across the span just behind the last
@@ -226,7 +231,7 @@ seg_cored_double(const dmf_uvlm_lattice *L, int a, int b, double g, double l2, d
  * 3.1e-7 of the rms against 2.2e-7 to 3.0e-7, circulations 0.9e-9 against
  * 2e-9 from double's); with the shedding line's segments alone, 7e-7. */
 #define NEAR_SPANWISE_DOUBLE 2
-#define TILE_POINTS 8 /* points that share a block while it is in the L1 cache */
+#define TILE_POINTS 16
 #define FAR_PARTS 2   /* the far lattice's parts: one per thread (see dmf_uvlm_induce) */
 
 /* 1/sqrt(r2) in single precision: the bit-level guess, three Newton steps
@@ -422,8 +427,8 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
 #undef PREP
         /* segment from the points at a to those at b (loaded by LDB), vector l
          * times its strength, ll its squared length times the strength's
-         * square; 1 + cos offset by tt - 1: its term k, t0 = 1 + cos */
-#define SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, tt)                                               \
+         * square; 1 + cos offset by tt - 1 (t0), held by HOLD: its term k */
+#define SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, tt, HOLD)                                         \
     const __m512 xa = LD(dx + (a)), ya = LD(dy + (a)), za = LD(dz + (a)), ia = LD(ir + (a));       \
     const __m512 xb = LDB(dx + (b)), yb = LDB(dy + (b)), zb = LDB(dz + (b)), ib = LDB(ir + (b));   \
     const __m512 ex = _mm512_fmsub_ps(ly, za, _mm512_mul_ps(lz, ya));                             \
@@ -432,7 +437,7 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
     const __m512 dot = _mm512_fmadd_ps(xa, xb, _mm512_fmadd_ps(ya, yb, _mm512_mul_ps(za, zb)));   \
     const __m512 iab = _mm512_mul_ps(ia, ib);                                                     \
     const __m512 t0 = _mm512_fmadd_ps(dot, iab, tt);                                              \
-    const __m512 t = _mm512_max_ps(t0, tmin);                                                     \
+    const __m512 t = HOLD(t0);                                                                    \
     const __m512 num = _mm512_mul_ps(_mm512_add_ps(ia, ib), iab);                                 \
     /* the core's factor c2 / (core^2 l^2 + c2) */                                                \
     const __m512 c2 = _mm512_fmadd_ps(ex, ex, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ez, ez)));    \
@@ -443,11 +448,13 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
         v = _mm512_fmadd_ps(k, ey, v);                                                            \
         w = _mm512_fmadd_ps(k, ez, w);                                                            \
     } while (0)
+#define HELD(t0) _mm512_max_ps((t0), tmin)
+#define AS_IS(t0) (t0)
         /* ... the pairs close to its line between its ends (strength gg:
          * 0 is no segment) marked in CLOSE and left out */
 #define SEGV(LD, LDB, a, b, lx, ly, lz, gg, ll, CLOSE, VALID)                                     \
     do {                                                                                          \
-        SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, one);                                             \
+        SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, one, HELD);                                       \
         /* (a row's last point to the next row's first is no segment: g = 0) */                  \
         const __mmask16 close = _mm512_mask_cmp_ps_mask(                                          \
             _mm512_cmp_ps_mask(gg, zero, _CMP_NEQ_UQ) & (VALID), t0, tclose, _CMP_LT_OQ);        \
@@ -457,10 +464,12 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
     } while (0)
 /* ... without the close pairs' masks: 1 + cos offset by tt (1, or 5 at a
  * row's end, where g = 0 and no pair is close) and its least value kept in
- * tm.  When no pair of the block is close, the same terms as SEGV's. */
+ * tm.  When no pair of the block is close, the same terms as SEGV's (1 +
+ * cos >= TCLOSE_SINGLE needs no hold at TMIN_SINGLE); else the block is
+ * summed again, its terms here whatever they are. */
 #define SEGV_FAST(LD, LDB, a, b, lx, ly, lz, ll, tt)                                              \
     do {                                                                                          \
-        SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, tt);                                              \
+        SEG_TERM(LD, LDB, a, b, lx, ly, lz, ll, tt, AS_IS);                                       \
         tm = _mm512_min_ps(tm, t0);                                                               \
         SEG_ADD();                                                                                \
     } while (0)
@@ -542,6 +551,8 @@ block_mixed_avx512(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q
 #undef SEGV_FAST
 #undef SEG_ADD
 #undef SEG_TERM
+#undef HELD
+#undef AS_IS
 #undef KPLAIN
 #undef SEGV
         /* the block's 16 float lanes into the point's 16 double lanes (and
