@@ -103,9 +103,9 @@
  *
  * Threads: the kernel call of each solve runs on the team of cfg.threads
  * or on one thread, whichever was faster when last timed (the fastest of
- * 4 calls each way, every 2048 calls, up to 64 times less often while one
- * thread wins; the fastest, because other work only slows a call: a sum
- * let one slow call put a third of a flight on one thread): on a machine
+ * 8 calls each way, every 2048 calls; the fastest, because other work
+ * only slows a call: a sum let one slow call put a third of a flight on
+ * one thread, and so did probes spaced out while one thread won): on a machine
  * shared with other work a team
  * that waits at each step's barrier for a descheduled thread can be many
  * times slower than one thread.  The results do not depend on it.

@@ -164,10 +164,10 @@ struct dmf_uvlm {
     dmf_uvlm_tree *tree;  /* free wake with tree_tol > 0 on a lattice of tree_min_points or more */
     int nthreads;
     /* The solve's kernel call on the team or on one thread (uvlm.h,
-     * Threads): calls so far, the next probe's and the gap to it, the
+     * Threads): calls so far, the next probe's, the
      * choice, the probe's fastest call each way (other work only slows a
      * call, so the fastest is what each way can do). */
-    long solve_calls, probe_at, probe_gap;
+    long solve_calls, probe_at;
     int solve_team;
     double probe_s[2];
     dmf_uvlm_stats stats;
@@ -626,8 +626,12 @@ static int ring_lattice(dmf_uvlm *s, const pose *P, double tau, int *first, int 
     return npr;
 }
 
-#define PROBE_CALLS 4  /* timed each way */
-#define REPROBE 2048   /* calls to the next probe, doubled (to 64 times) while one thread wins */
+#define PROBE_CALLS 8  /* timed each way */
+/* Calls to the next probe.  Not lengthened while one thread wins: on a
+ * loaded host a probe can find the team slower for a moment, and a verdict
+ * kept for 64 times as long cost a 200-s flight up to 40 % of its calls
+ * on one thread; probing costs ~0.3 % of a call's time. */
+#define REPROBE 2048
 /* The team or one thread for a solve's kernel call (the free wake's calls
  * always take the team): during a probe alternately one and the other,
  * timed, then the faster. */
@@ -656,9 +660,7 @@ static void kernel(dmf_uvlm *s, int solve, const dmf_uvlm_lattice *L, int npts, 
         if (el < s->probe_s[probing - 1]) s->probe_s[probing - 1] = el;
         if (s->solve_calls == s->probe_at + 2 * PROBE_CALLS) {
             s->solve_team = s->probe_s[1] < s->probe_s[0];
-            s->probe_gap = s->solve_team ? REPROBE : 2 * s->probe_gap > 64 * REPROBE ? 64 * REPROBE
-                                                                                  : 2 * s->probe_gap;
-            s->probe_at = s->solve_calls + s->probe_gap;
+            s->probe_at = s->solve_calls + REPROBE;
             s->probe_s[0] = s->probe_s[1] = INFINITY;
         }
     }
@@ -1338,7 +1340,6 @@ static dmf_uvlm *alloc_solver(const dmf_uvlm_config *cfg, int N, char *err, size
     s->nthreads = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
     s->work = dmf_uvlm_work_new(s->nthreads, s->maxlat);
     s->solve_team = 1;
-    s->probe_gap = REPROBE;
     s->probe_s[0] = s->probe_s[1] = INFINITY;
     if (cfg->wake == DMF_UVLM_WAKE_FREE && cfg->tree_tol > 0 && s->maxlat >= cfg->tree_min_points) {
         s->tree = dmf_uvlm_tree_new(s->maxlat, (int)wpts, s->nthreads);

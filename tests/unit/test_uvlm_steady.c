@@ -347,7 +347,7 @@ static void test_no_side_effects_and_reproducible(void **state)
 }
 
 /* The team or one thread for each solve, timed and chosen anew every
- * 2048 steps or more (uvlm.h, Threads), changes no bit: 2100 steps of the
+ * 2048 steps (uvlm.h, Threads), changes no bit: 2100 steps of the
  * drone's wing (54 000 segment evaluations per solve: parallel) across
  * the first re-probe, two threads against one, full and half span. */
 static void test_thread_choice_changes_no_bit(void **state)
