@@ -30,5 +30,9 @@ static inline int dmf_team_next_chunk(int *counter, int chunk)
     return chunk * __atomic_fetch_add(counter, 1, __ATOMIC_RELAXED);
 }
 void dmf_team_for(dmf_team *t, int nth, int n, int chunk, dmf_team_body body, void *arg);
+/* Inside a dmf_team_fn: wait until *counter (counted up by the call's
+ * threads with __atomic_add_fetch, release) reaches target, spinning,
+ * then yielding the CPU. */
+void dmf_team_wait_count(const int *counter, int target);
 
 #endif

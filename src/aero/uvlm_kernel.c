@@ -23,7 +23,6 @@
  * instruction, and the kernel is bound by the vector instructions issued,
  * so the far part of a lattice in single precision costs about 60 % of
  * double's (see "mixed precision" below for what keeps it accurate). */
-#include <sched.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -1124,8 +1123,7 @@ static void cored_thread(mixed_call *c, int tid)
         make_part(wk, k, &P, 1);
         __atomic_add_fetch(&c->parts_made, 1, __ATOMIC_RELEASE);
     }
-    for (int spins = 0; __atomic_load_n(&c->parts_made, __ATOMIC_ACQUIRE) < c->nparts; spins++)
-        if (spins > 1000) sched_yield(); /* the thread making one is not running */
+    dmf_team_wait_count(&c->parts_made, c->nparts);
     for (int i0; (i0 = dmf_team_next_chunk(&c->next_chunk, TILE_POINTS)) < npts;) {
         const int n = npts - i0 < TILE_POINTS ? npts - i0 : TILE_POINTS;
         for (int i = i0; i < i0 + n; i++) c->u[i] = c->v[i] = c->wv[i] = 0; /* no near segments */

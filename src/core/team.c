@@ -24,6 +24,7 @@
 #include "dmf/team.h"
 
 #define SPIN_SECONDS 1e-3 /* 1 ms: a step's serial part is ~5 us, the tree code's build ~0.5 ms */
+#define WAIT_PAUSES 1000  /* dmf_team_wait_count's pauses (some 10-100 us) before it yields */
 #if defined(__x86_64__) || defined(__i386__)
 #define CPU_RELAX() __builtin_ia32_pause()
 #else
@@ -179,4 +180,11 @@ void dmf_team_for(dmf_team *t, int nth, int n, int chunk, dmf_team_body body, vo
 {
     struct team_loop L = {body, arg, n, chunk > 0 ? chunk : 1, 0};
     dmf_team_run(t, nth, loop_thread, &L);
+}
+
+void dmf_team_wait_count(const int *counter, int target)
+{
+    for (int spins = 0; __atomic_load_n(counter, __ATOMIC_ACQUIRE) < target; spins++)
+        if (spins < WAIT_PAUSES) CPU_RELAX();
+        else sched_yield(); /* the thread that counts is not running */
 }

@@ -1,7 +1,7 @@
 /* test_team.c - the kernel's helper threads (dmf/team.h): every thread of
  * a call runs once with its own tid, calls after the helpers have gone to
- * sleep still run on all of them, and the caller returns only when every
- * thread has finished. */
+ * sleep still run on all of them, the caller returns only when every
+ * thread has finished, and threads of a call can wait for one another. */
 #include <stdlib.h>
 #include <time.h>
 #include "testutil.h"
@@ -84,12 +84,49 @@ static void test_no_team_runs_on_caller(void **state)
     dmf_team_free(NULL);
 }
 
+/* dmf_team_wait_count: each thread writes its own value, counts it, and
+ * waits for all; then every thread sees every value (the count's release
+ * and acquire), in each of many calls (a thread that waited too little
+ * would read an old value: the values change with each call). */
+typedef struct {
+    int values[MAXTH];
+    int seen[MAXTH][MAXTH];
+    int counted, call;
+} exchange;
+
+static void exchange_values(void *arg, int tid, int nth)
+{
+    exchange *x = arg;
+    double a = 1;
+    for (int i = 0; i < 500 * (nth - tid); i++) a = a * 1.0000001 + 1e-9; /* tid 0 the slowest */
+    x->values[tid] = x->call * MAXTH + tid + (a < 0);
+    __atomic_add_fetch(&x->counted, 1, __ATOMIC_RELEASE);
+    dmf_team_wait_count(&x->counted, nth);
+    for (int k = 0; k < nth; k++) x->seen[tid][k] = x->values[k];
+}
+
+static void test_wait_count_sees_every_thread(void **state)
+{
+    (void)state;
+    dmf_team *team = dmf_team_new(MAXTH - 1);
+    const int nth = 1 + dmf_team_helpers(team);
+    exchange x = {{0}, {{0}}, 0, 0};
+    for (x.call = 1; x.call <= 2000; x.call++) {
+        x.counted = 0;
+        dmf_team_run(team, nth, exchange_values, &x);
+        for (int t = 0; t < nth; t++)
+            for (int k = 0; k < nth; k++) assert_int_equal(x.seen[t][k], x.call * MAXTH + k);
+    }
+    dmf_team_free(team);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_thread_once_per_call),
         cmocka_unit_test(test_calls_after_sleep),
         cmocka_unit_test(test_no_team_runs_on_caller),
+        cmocka_unit_test(test_wait_count_sees_every_thread),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
