@@ -995,7 +995,13 @@ static void wake_velocities(dmf_uvlm *s)
     dmf_uvlm_lattice L = {s->lx, s->ly, s->lz, s->lgs, s->lgc, s->ll2s, s->ll2c, tot, np1,
                           s->cfg.core * s->cfg.core,
                           s->cfg.wake_precision == DMF_UVLM_PRECISION_MIXED, NULL};
-    int npts = (s->nr + 1) * np1;
+    /* Once the wake is full its last point row is dropped at the next step
+     * (the far wake's end stays where the first dropped row was, or there
+     * is none): its velocities are not found (1/64 of the sum at 62 rows)
+     * but 0. */
+    const int rows = s->nr == s->N && (s->has_far || !s->cfg.far_wake) ? s->nr : s->nr + 1;
+    for (size_t q = (size_t)rows * np1; q < (size_t)(s->nr + 1) * np1; q++) s->vwx[q] = s->vwy[q] = s->vwz[q] = 0;
+    int npts = rows * np1;
     /* A symmetric flight's wake is the mirror image of itself to the last
      * bit: the velocities of one half's points (and the middle column's)
      * are found, the other half's are their mirror images (u, -v, w), so
@@ -1005,7 +1011,7 @@ static void wake_velocities(dmf_uvlm *s)
     double *u = s->vwx, *v = s->vwy, *w = s->vwz;
     if (half) {
         npts = 0;
-        for (int r = 0; r <= s->nr; r++)
+        for (int r = 0; r < rows; r++)
             for (int j = 0; j < nh; j++, npts++) {
                 size_t q = (size_t)r * np1 + j;
                 s->cx[npts] = s->wx[q]; s->cy[npts] = s->wy[q]; s->cz[npts] = s->wz[q];
@@ -1021,7 +1027,7 @@ static void wake_velocities(dmf_uvlm *s)
         s->stats.seconds += omp_get_wtime() - t0;
         s->stats.calls++;
     }
-    for (int r = 0, k = 0; half && r <= s->nr; r++)
+    for (int r = 0, k = 0; half && r < rows; r++)
         for (int j = 0; j < nh; j++, k++) {
             size_t q = (size_t)r * np1 + j, qm = (size_t)r * np1 + (np1 - 1 - j);
             s->vwx[q] = s->vwx[qm] = s->ux[k];
