@@ -8,9 +8,11 @@
  * span, against Katz & Plotkin's Program 16 (1.59 ms per step here,
  * gfortran -O2, frozen wake, the same rows), in mixed precision (the
  * default) and in double; then the 200-s flight in both, and how far apart
- * their final states are (the mixed kernel's cost in accuracy). */
+ * their final states are (the mixed kernel's cost in accuracy); then the
+ * same flight with a free wake (uvlm.wake free, issue 14: under 3 min). */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 #include <time.h>
 #include <omp.h>
 #include "dmf/aero.h"
@@ -65,9 +67,10 @@ static int solver_ms(int precision, int threads, int symmetry, int nsteps, doubl
     return 0;
 }
 
-/* The 200-s flight at uvlm.precision `precision`; its final state in U.
- * Returns the wall time (s), or -1. */
-static double flight(const char *precision, double U[DMF_NSTATE], long *steps, double *cpu)
+/* The 200-s flight at uvlm.precision `precision` with uvlm.wake `wake`;
+ * its final state in U.  Returns the wall time (s), or -1. */
+static double flight(const char *precision, const char *wake, double U[DMF_NSTATE], long *steps,
+                     double *cpu)
 {
     dmf_vehicle v;
     dmf_case c;
@@ -78,17 +81,20 @@ static double flight(const char *precision, double U[DMF_NSTATE], long *steps, d
     dmf_param_target t = {&v, &c, &s};
     if (dmf_param_set(dmf_param_find("aero"), t, "uvlm", err, sizeof err) != 0 ||
         dmf_param_set(dmf_param_find("init.theta"), t, "1.66", err, sizeof err) != 0 || /* 4.2.1 */
-        dmf_param_set(dmf_param_find("uvlm.precision"), t, precision, err, sizeof err) != 0) {
+        dmf_param_set(dmf_param_find("uvlm.precision"), t, precision, err, sizeof err) != 0 ||
+        dmf_param_set(dmf_param_find("uvlm.wake"), t, wake, err, sizeof err) != 0) {
         fprintf(stderr, "bench_option2: %s\n", err);
         return -1;
     }
     double c0 = cpu_now();
     double wall = bench_flight(&v, &c, steps, U);
     *cpu = cpu_now() - c0;
+    const int free_wake = strcmp(wake, "free") == 0;
     if (wall >= 0)
-        printf("option 2, drone, fixed wing, 200 s at dt = %g s, uvlm.precision %s, %d threads: "
-               "%ld steps, %.1f s wall (%.1f s CPU), %.1f us/step  [seed: about 3 days; target < 10 s]\n",
-               c.dt, precision, omp_get_max_threads(), *steps, wall, *cpu, 1e6 * wall / *steps);
+        printf("option 2, drone, fixed wing, 200 s at dt = %g s, uvlm.precision %s, uvlm.wake %s, %d "
+               "threads: %ld steps, %.1f s wall (%.1f s CPU), %.1f us/step  [seed: about 3 days; "
+               "target < %s]\n", c.dt, precision, wake, omp_get_max_threads(), *steps, wall, *cpu,
+               1e6 * wall / *steps, free_wake ? "3 min" : "10 s");
     return wall;
 }
 
@@ -123,12 +129,18 @@ int main(void)
             }
 
     long steps;
-    double Um[DMF_NSTATE], Ud[DMF_NSTATE], cpu;
-    if (flight("mixed", Um, &steps, &cpu) < 0 || flight("double", Ud, &steps, &cpu) < 0) return 1;
+    double Um[DMF_NSTATE], Ud[DMF_NSTATE], Uf[DMF_NSTATE], cpu;
+    if (flight("mixed", "prescribed", Um, &steps, &cpu) < 0 ||
+        flight("double", "prescribed", Ud, &steps, &cpu) < 0)
+        return 1;
     printf("  final state (mixed): x = %.10g m, z = %.10g m, uI = %.10g m/s, wI = %.10g m/s\n", Um[DMF_X],
            Um[DMF_Z], Um[DMF_U], Um[DMF_W]);
     printf("  mixed against double, relative: position %.2g, velocity %.2g, quaternion %.2g  "
            "[target <= 1e-6]\n", rel_diff(Um, Ud, DMF_X, DMF_X + 3), rel_diff(Um, Ud, DMF_U, DMF_U + 3),
            rel_diff(Um, Ud, DMF_Q1, DMF_Q1 + 4));
+    /* the same flight with the wake rolling up (issue 14: under 3 min) */
+    if (flight("mixed", "free", Uf, &steps, &cpu) < 0) return 1;
+    printf("  free wake against the prescribed one, relative: position %.2g, velocity %.2g\n",
+           rel_diff(Uf, Um, DMF_X, DMF_X + 3), rel_diff(Uf, Um, DMF_U, DMF_U + 3));
     return 0;
 }
