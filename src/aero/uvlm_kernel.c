@@ -285,7 +285,8 @@ block_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int q0, int q1, int 
     }
 #define MADDF(a, b, c) (use_fma ? fmaf((a), (b), (c)) : (a) * (b) + (c))
 #define MSUBF(a, b, c) (use_fma ? fmaf((a), (b), -(c)) : (a) * (b) - (c))
-    /* segment a -> b with vector (lx, ly, lz), strength g */
+    /* segment a -> b with vector (lx, ly, lz) times its strength; g the
+     * strength (0: no segment, never a close pair) */
 #define SEGF(a, b, lx, ly, lz, g, l2, CLOSE)                                   \
     do {                                                                          \
         float ex = MSUBF(ly, dz[a], lz * dy[a]);                                  \
@@ -732,6 +733,18 @@ tile_mixed(const dmf_uvlm_lattice *L, const seg_single *S, int cored, int last_s
 #undef BLOCK
 }
 
+/* A cored segment of strength g and squared length l2 in single precision:
+ * g, G^2 l^2 (gl2) and, when that is below GL2_MIN, 1 with the vector v
+ * (G L, already made) 0. */
+static inline void cored_strength(double g, double l2, float *gf, float *gl2, float *vx, float *vy,
+                                  float *vz)
+{
+    const double g2l2 = g * g * l2;
+    *gf = (float)g;
+    *gl2 = g2l2 >= GL2_MIN ? (float)g2l2 : 1.0f;
+    if (!(g2l2 >= GL2_MIN)) *vx = *vy = *vz = 0;
+}
+
 /* The segments' vectors and strengths in single precision; the vectors
  * from the double-precision points, so that a short segment keeps its
  * direction. */
@@ -771,18 +784,11 @@ static inline __attribute__((always_inline)) void single_segments(const dmf_uvlm
     }
     if (cored) {
         for (int q = 0; q < np - 1; q++) {
-            const double gl2 = L->gs[q] * L->gs[q] * L->l2s[q];
-            S->gs[q] = (float)L->gs[q];
-            S->l2s[q] = gl2 >= GL2_MIN ? (float)gl2 : 1.0f;
-            if (!(gl2 >= GL2_MIN)) S->sx[q] = S->sy[q] = S->sz[q] = 0;
+            cored_strength(L->gs[q], L->l2s[q], &S->gs[q], &S->l2s[q], &S->sx[q], &S->sy[q], &S->sz[q]);
             S->ts[q] = (q + 1) % nc == 0 ? 5.0f : 1.0f;
         }
-        for (int q = 0; q < np - nc; q++) {
-            const double gl2 = L->gc[q] * L->gc[q] * L->l2c[q];
-            S->gc[q] = (float)L->gc[q];
-            S->l2c[q] = gl2 >= GL2_MIN ? (float)gl2 : 1.0f;
-            if (!(gl2 >= GL2_MIN)) S->cx[q] = S->cy[q] = S->cz[q] = 0;
-        }
+        for (int q = 0; q < np - nc; q++)
+            cored_strength(L->gc[q], L->l2c[q], &S->gc[q], &S->l2c[q], &S->cx[q], &S->cy[q], &S->cz[q]);
     }
 }
 
@@ -1071,8 +1077,10 @@ static void cored_thread(mixed_call *c, int tid);
  * which the compiler cannot move across the switch): a steady wake's rows
  * have nearly equal circulations, and the squares of its segments' G L x r
  * fell below 1.2e-38 - measured, the gliding drone's free wake 8 to 15 %
- * slower a step than a flapping one's, and as fast with them flushed; no
- * result changed in its first 15 digits.  Restored at the share's end. */
+ * slower a step than a flapping one's, and as fast with them flushed; the
+ * drone's flights the same to 15 digits, the rolled wake of the precision
+ * test 2.17e-6 -> 2.14e-6 of the rms from double.  Restored at the share's
+ * end. */
 static unsigned flush_denormals(void)
 {
 #if defined(__x86_64__)

@@ -50,11 +50,12 @@ assert_match "watched lines came" "$(screen w | grep -Ec '^ *[0-9.e+]+$')" '^([3
 # Sharing, the bar would stay in front of a watched line: "[###  ] 3%  t = 3e+04 s  eta 20 s40000".
 assert_no_match "no watched line shares a line with the bar, none is left after the run" "$(screen w)" '%  t = '
 
-# Slow steps (32 x 40 panels: milliseconds each) show the bar a second
+# Slow steps (40 x 60 panels: some 15 ms each) show the bar a second
 # into the run too, long before step 1024 (t = 0.666 s at dt = 0.00065 s).
+# (32 x 40 panels became fast enough to reach t = 0.65 s in that second.)
 start u
 wait_for u '^dymoflaps> $' 30
-type_line u "source drone.dmf; set aero uvlm; set wing.nx 32; set wing.ny 40; run 10"
+type_line u "source drone.dmf; set aero uvlm; set wing.nx 40; set wing.ny 60; run 10"
 wait_for u '\] +[0-9]+%  t = [0-9.e+-]+ s  eta [0-9]+ s$'
 t_bar=$(screen u | sed -n 's/.*%  t = \([0-9.e+-]*\) s  eta.*/\1/p' | tail -1)
 tmx send-keys -t u C-c
